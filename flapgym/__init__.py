@@ -1,0 +1,41 @@
+"""flapgym: flapping-wing insect flight dynamics (monarch butterfly with abdomen
+undulation) as a fast simulator and Gymnasium environments.
+
+Importing flapgym is cheap: the compiled simulator loads on first use, and torch is
+never imported.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+__version__ = "0.1.0"
+
+_LAZY = {
+    "Insect": "flapgym.model.insect",
+    "AeroModel": "flapgym.model.insect",
+    "load_insect": "flapgym.model.insect",
+    "insect_names": "flapgym.model.insect",
+    "Gait": "flapgym.model.gait",
+    "load_gait": "flapgym.model.gait",
+    "gait_names": "flapgym.model.gait",
+    "ModelOptions": "flapgym.sim.simulate",
+    "WingbeatResult": "flapgym.sim.simulate",
+    "simulate": "flapgym.sim.simulate",
+    "simulate_batch": "flapgym.sim.simulate",
+    "FlapgymValueError": "flapgym.errors",
+    "SimulationError": "flapgym.errors",
+}
+
+__all__ = sorted(_LAZY) + ["__version__"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'flapgym' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return __all__

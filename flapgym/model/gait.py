@@ -1,0 +1,300 @@
+"""Gaits: the 18 kinematic parameters of paper eqs 4-8 plus the initial velocity.
+
+A :class:`Gait` is frozen and validated on construction (finite values, the open
+intervals of phi_K and theta_C, psi_N in {1, 2}); :meth:`Gait.check` adds the Table 1
+bounds (which depend on the insect's natural frequency) and the two nonlinear
+constraints. Angles are radians, f is Hz, v0 and x_f are m/s and m.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+from flapgym.physics import layout as L
+
+__all__ = [
+    "Gait",
+    "PARAM_NAMES",
+    "GAIT_KEYS",
+    "bounds",
+    "PHI_MAX",
+    "PSI_MAX",
+    "load_gait",
+    "gait_names",
+    "gait_insect",
+    "CLIMB_X_F",
+]
+
+#: The 18 kinematic parameters in the order of paper Table 1 (psi_N included).
+PARAM_NAMES: tuple[str, ...] = (
+    "f", "beta", "phi_m", "phi_K", "phi_0", "theta_m", "theta_C", "theta_0", "theta_a",
+    "psi_m", "psi_N", "psi_a", "psi_0", "theta_Bm", "theta_B0", "theta_Ba",
+    "theta_Am", "theta_A0", "theta_Aa",
+)
+GAIT_KEYS = PARAM_NAMES + ("v0",)
+OPTIONAL_KEYS = ("x_f", "name", "notes")
+
+PHI_MAX = 5 * math.pi / 12
+PSI_MAX = math.pi / 36
+CLIMB_X_F = (0.1654, 0.0, -0.0626)
+_BOUND_TOL = 1e-9
+
+_PI = math.pi
+#: Table 1 bounds except f (0.85 f_n .. 1.15 f_n) and psi_N (1 or 2).
+TABLE1_BOUNDS: dict[str, tuple[float, float]] = {
+    "beta": (-_PI / 8, _PI / 5),
+    "phi_m": (0.0, _PI / 2),
+    "phi_K": (0.0, 1.0),
+    "phi_0": (-_PI / 3, _PI / 36),
+    "theta_m": (0.0, 4 * _PI / 18),
+    "theta_C": (0.0, 3.0),
+    "theta_0": (-_PI / 6, _PI / 6),
+    "theta_a": (-_PI / 2, _PI / 2),
+    "psi_m": (0.0, _PI / 36),
+    "psi_a": (-_PI, _PI),
+    "psi_0": (-_PI / 36, _PI / 36),
+    "theta_Bm": (0.0, _PI / 12),
+    "theta_B0": (_PI / 12, _PI / 3),
+    "theta_Ba": (-_PI / 2, -5 * _PI / 12),
+    "theta_Am": (0.0, _PI / 12),
+    "theta_A0": (-_PI / 12, _PI / 4),
+    "theta_Aa": (-7 * _PI / 6, -_PI),
+}
+V0_BOUNDS = (-2.0, 2.0)
+
+
+def bounds(f_n: float) -> dict[str, tuple[float, float]]:
+    """Table 1 bounds for an insect of natural frequency ``f_n`` (Hz); psi_N excluded."""
+    b = {"f": (0.85 * f_n, 1.15 * f_n)}
+    b.update(TABLE1_BOUNDS)
+    return b
+
+
+@dataclass(frozen=True)
+class Gait:
+    """One wingbeat's kinematics (paper eqs 4-8) and the initial velocity v0 = xdot(0)."""
+
+    f: float
+    beta: float
+    phi_m: float
+    phi_K: float
+    phi_0: float
+    theta_m: float
+    theta_C: float
+    theta_0: float
+    theta_a: float
+    psi_m: float
+    psi_N: int
+    psi_a: float
+    psi_0: float
+    theta_Bm: float
+    theta_B0: float
+    theta_Ba: float
+    theta_Am: float
+    theta_A0: float
+    theta_Aa: float
+    v0: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    x_f: tuple[float, float, float] | None = None
+    name: str = ""
+    notes: str = ""
+
+    def __post_init__(self) -> None:
+        for k in PARAM_NAMES:
+            v = getattr(self, k)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
+                raise FlapgymValueError(f"gait.{k} must be a number, got {v!r}")
+            if not math.isfinite(float(v)):
+                raise FlapgymValueError(f"gait.{k} must be finite, got {v!r}")
+            object.__setattr__(self, k, int(v) if k == "psi_N" else float(v))
+        if self.psi_N not in (1, 2):
+            raise FlapgymValueError(f"gait.psi_N must be 1 or 2, got {self.psi_N}")
+        if not 0.0 < self.phi_K < 1.0:
+            raise FlapgymValueError(
+                f"gait.phi_K must lie in the open interval (0, 1), got {self.phi_K!r} "
+                "(eq 4 divides by asin(phi_K); phi_K = 1 is a triangle wave with infinite joint torque)"
+            )
+        if not self.theta_C > 0.0:
+            raise FlapgymValueError(
+                f"gait.theta_C must be > 0 (open interval (0, 3] in Table 1), got {self.theta_C!r} "
+                "(eq 5 divides by tanh(theta_C))"
+            )
+        if self.f <= 0:
+            raise FlapgymValueError(f"gait.f must be > 0 Hz, got {self.f!r}")
+        object.__setattr__(self, "v0", _vec3("v0", self.v0))
+        if self.x_f is not None:
+            object.__setattr__(self, "x_f", _vec3("x_f", self.x_f))
+
+    # -- derived --------------------------------------------------------------------
+    @property
+    def T(self) -> float:
+        """Wingbeat period 1/f (s)."""
+        return 1.0 / self.f
+
+    @property
+    def target(self) -> np.ndarray:
+        """x_f (m per wingbeat); zero (hover) when the gait does not carry one."""
+        return np.zeros(3) if self.x_f is None else np.asarray(self.x_f, dtype=float)
+
+    def replace(self, **changes: Any) -> "Gait":
+        return dataclasses.replace(self, **changes)
+
+    def without_abdomen(self) -> "Gait":
+        """The same gait with the abdomen held at theta_A0 (theta_Am = 0)."""
+        return self.replace(theta_Am=0.0)
+
+    def params(self) -> np.ndarray:
+        """The 18 parameters as an array in :data:`PARAM_NAMES` order."""
+        return np.array([getattr(self, k) for k in PARAM_NAMES], dtype=float)
+
+    def kin(self) -> np.ndarray:
+        """The flat kinematics array the compiled code reads (see ``physics.layout``)."""
+        k = L.empty_kin()
+        k[L.K_KIND] = L.KIND_PARAMETRIC
+        k[L.K_F : L.K_THA_A + 1] = self.params()
+        return k
+
+    def violations(self, f_n: float) -> list[str]:
+        """Messages for every bound or nonlinear constraint this gait breaks."""
+        out = []
+        for k, (lo, hi) in bounds(f_n).items():
+            v = getattr(self, k)
+            if not (lo - _BOUND_TOL <= v <= hi + _BOUND_TOL):
+                out.append(f"gait.{k} = {v:.6g} is outside its bounds [{lo:.6g}, {hi:.6g}]")
+        for i, v in enumerate(self.v0):
+            lo, hi = V0_BOUNDS
+            if not (lo <= v <= hi):
+                out.append(f"gait.v0[{i}] = {v:.6g} m/s is outside its bounds [{lo}, {hi}]")
+        if abs(self.phi_m) + abs(self.phi_0) > PHI_MAX + _BOUND_TOL:
+            out.append(
+                f"|phi_m| + |phi_0| = {abs(self.phi_m) + abs(self.phi_0):.6g} exceeds phi_max = 5 pi/12 = {PHI_MAX:.6g}"
+            )
+        if abs(self.psi_m) + abs(self.psi_0) > PSI_MAX + _BOUND_TOL:
+            out.append(
+                f"|psi_m| + |psi_0| = {abs(self.psi_m) + abs(self.psi_0):.6g} exceeds psi_max = pi/36 = {PSI_MAX:.6g}"
+            )
+        return out
+
+    def check(self, f_n: float) -> "Gait":
+        """Raise :class:`FlapgymValueError` naming the first violated bound; return self."""
+        v = self.violations(f_n)
+        if v:
+            raise FlapgymValueError(v[0] + ("" if len(v) == 1 else f" (and {len(v) - 1} more)"))
+        return self
+
+    def constraint_violation(self, f_n: float) -> float:
+        """Largest amount by which a bound or nonlinear constraint is broken (0 if feasible)."""
+        worst = 0.0
+        for k, (lo, hi) in bounds(f_n).items():
+            v = getattr(self, k)
+            worst = max(worst, lo - v, v - hi)
+        worst = max(worst, abs(self.phi_m) + abs(self.phi_0) - PHI_MAX)
+        worst = max(worst, abs(self.psi_m) + abs(self.psi_0) - PSI_MAX)
+        return max(0.0, worst)
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {k: getattr(self, k) for k in PARAM_NAMES}
+        d["v0"] = list(self.v0)
+        if self.x_f is not None:
+            d["x_f"] = list(self.x_f)
+        if self.name:
+            d["name"] = self.name
+        if self.notes:
+            d["notes"] = self.notes
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], source: str = "gait") -> "Gait":
+        """Build a gait from a mapping with exactly the keys of the gait file format."""
+        if not isinstance(d, Mapping):
+            raise FlapgymValueError(f"{source}: a gait must be a mapping of parameter names to values")
+        unknown = sorted(set(d) - set(GAIT_KEYS) - set(OPTIONAL_KEYS))
+        if unknown:
+            raise FlapgymValueError(
+                f"{source}: unknown key(s) {unknown}; allowed keys: {list(GAIT_KEYS) + list(OPTIONAL_KEYS)}"
+            )
+        missing = [k for k in GAIT_KEYS if k not in d]
+        if missing:
+            raise FlapgymValueError(f"{source}: missing key(s) {missing}")
+        kw = {k: d[k] for k in GAIT_KEYS}
+        for k in OPTIONAL_KEYS:
+            if k in d:
+                kw[k] = d[k]
+        for k in ("name", "notes"):
+            if k in kw and not isinstance(kw[k], str):
+                raise FlapgymValueError(f"{source}: {k} must be a string")
+        try:
+            return cls(**kw)
+        except FlapgymValueError as e:
+            raise FlapgymValueError(f"{source}: {e}") from None
+
+    @classmethod
+    def from_params(cls, p: np.ndarray, v0: Any = (0.0, 0.0, 0.0), **kw: Any) -> "Gait":
+        """Inverse of :meth:`params`."""
+        p = np.asarray(p, dtype=float)
+        if p.shape != (len(PARAM_NAMES),):
+            raise FlapgymValueError(f"gait parameter vector must have shape ({len(PARAM_NAMES)},), got {p.shape}")
+        d = dict(zip(PARAM_NAMES, p.tolist()))
+        d["psi_N"] = int(round(d["psi_N"]))
+        return cls(**d, v0=v0, **kw)
+
+
+def _vec3(name: str, v: Any) -> tuple[float, float, float]:
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {v!r}") from None
+    if a.shape != (3,):
+        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {v!r}")
+    if not np.all(np.isfinite(a)):
+        raise FlapgymValueError(f"gait.{name} must be finite, got {v!r}")
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+# -- shipped gaits --------------------------------------------------------------------
+_DATA = Path(__file__).resolve().parent.parent / "data" / "gaits"
+
+
+def gait_names() -> list[str]:
+    """Names of the shipped gaits (paper Table 1 and Table 3)."""
+    return sorted(p.stem for p in _DATA.glob("*.yaml"))
+
+
+def gait_insect(name: str) -> str | None:
+    """The insect a shipped gait belongs to (the name's prefix), or None for a file."""
+    if name in gait_names():
+        return name.split("-", 1)[0]
+    return None
+
+
+def load_gait(name_or_path: str | Path | Gait) -> Gait:
+    """A gait by shipped name (e.g. ``monarch-hover``) or from a YAML/JSON file."""
+    if isinstance(name_or_path, Gait):
+        return name_or_path
+    s = str(name_or_path)
+    p = Path(s)
+    if s in gait_names():
+        p = _DATA / f"{s}.yaml"
+    elif not p.exists():
+        raise FlapgymValueError(f"unknown gait {s!r}: valid names are {gait_names()}, or give a path to a gait YAML/JSON file")
+    text = p.read_text()
+    try:
+        if p.suffix == ".json":
+            d = json.loads(text)
+        else:
+            import yaml
+
+            d = yaml.safe_load(text)
+    except Exception as e:  # noqa: BLE001 - parse errors of either library
+        raise FlapgymValueError(f"{p}: cannot parse gait file: {e}") from None
+    g = Gait.from_dict(d, source=str(p))
+    if not g.name:
+        g = g.replace(name=p.stem)
+    return g

@@ -1,0 +1,449 @@
+"""Insect morphology: the frozen :class:`Insect` dataclass and its builders.
+
+Everything here is SI (kg, m) unless a name says otherwise. The monarch is built
+from the measured chord table and masses (SPEC 3); the hawkmoth, bumblebee and
+fruit fly are scaled from the monarch (SPEC 4, paper section 4.6).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = [
+    "AeroModel",
+    "Insect",
+    "monarch",
+    "scaled_insect",
+    "load_insect",
+    "insect_names",
+    "WING_CENTROIDS",
+    "BODY_RATE_FRAMES",
+]
+
+#: ``wing_centroid`` options (SPEC 3): the paper's halved spanwise centroid, or the plate's own.
+WING_CENTROIDS = ("paper", "physical")
+#: ``body_rate_frame`` options (SPEC 5): eq 14 as printed (``Q_R W``) or frame-consistent (``Q_R^T W``).
+BODY_RATE_FRAMES = ("paper", "consistent")
+
+MONARCH_MASS = 3.079e-4  # kg, total
+G = 9.81
+RHO = 1.225
+
+
+@dataclass(frozen=True)
+class AeroModel:
+    """Lift and drag coefficient model.
+
+    ``kind="monarch"``: paper eqs 9-10 (alpha in degrees inside), no further parameters.
+    ``kind="sinusoidal"``: ``C_L = C_T sin(2 alpha)``,
+    ``C_D = C_D0 cos^2(alpha) + C_Dpi2 sin^2(alpha)`` (paper section 4.6).
+    """
+
+    kind: str = "monarch"
+    C_T: float = 0.0
+    C_D0: float = 0.0
+    C_Dpi2: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("monarch", "sinusoidal"):
+            raise FlapgymValueError(
+                f"aero.kind must be 'monarch' or 'sinusoidal', got {self.kind!r}"
+            )
+
+    def coefficients(self, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """C_L, C_D at angle of attack ``alpha`` (rad, any shape)."""
+        alpha = np.asarray(alpha, dtype=float)
+        if self.kind == "monarch":
+            a = np.degrees(alpha)
+            CL = 0.225 + 1.58 * np.sin(np.radians(2.13 * a - 7.2))
+            CD = 1.92 - 1.55 * np.cos(np.radians(2.04 * a - 9.82))
+        else:
+            CL = self.C_T * np.sin(2 * alpha)
+            CD = self.C_D0 * np.cos(alpha) ** 2 + self.C_Dpi2 * np.sin(alpha) ** 2
+        return CL, CD
+
+
+def _polyfit(r: np.ndarray, y: np.ndarray, deg: int = 6) -> np.ndarray:
+    return np.polyfit(r, y, deg)
+
+
+@dataclass(frozen=True)
+class Insect:
+    """Morphology and aerodynamic model of a four-body flapping-wing insect.
+
+    Attributes (SI): masses ``m_B``, ``m_R`` (= ``m_L``), ``m_A``; body and abdomen
+    lengths/widths ``h_B, w_B, h_A, w_A``; the right-wing chord polynomials
+    ``chord_poly``, ``le_poly``, ``te_poly`` (highest power first) in ``length_unit``
+    (metres per unit: 0.01 for cm, 0.001 for mm) and wing length ``l`` (m).
+    Derived quantities (``S``, ``J_R``, ``nu_R`` ...) are properties computed from these.
+    ``f_n`` is the natural flapping frequency used for the frequency bounds (Hz).
+    """
+
+    name: str
+    m_B: float
+    m_A: float
+    m_R: float
+    h_B: float
+    w_B: float
+    h_A: float
+    w_A: float
+    l: float
+    le_poly: tuple[float, ...]
+    te_poly: tuple[float, ...]
+    length_unit: float
+    f_n: float
+    aero: AeroModel = field(default_factory=AeroModel)
+    chord_poly: tuple[float, ...] | None = None
+    notes: str = ""
+
+    def __post_init__(self) -> None:
+        for key in ("m_B", "m_A", "m_R", "h_B", "w_B", "h_A", "w_A", "l", "length_unit", "f_n"):
+            v = getattr(self, key)
+            if not np.isfinite(v) or v <= 0:
+                raise FlapgymValueError(f"insect.{key} must be a finite number > 0, got {v!r}")
+        for key in ("le_poly", "te_poly"):
+            p = getattr(self, key)
+            if len(p) < 1 or not np.all(np.isfinite(p)):
+                raise FlapgymValueError(f"insect.{key} must be a non-empty list of finite numbers")
+        if self.chord_poly is None:
+            cp = np.polysub(np.asarray(self.le_poly), np.asarray(self.te_poly))
+            object.__setattr__(self, "chord_poly", tuple(float(x) for x in cp))
+        object.__setattr__(self, "le_poly", tuple(float(x) for x in self.le_poly))
+        object.__setattr__(self, "te_poly", tuple(float(x) for x in self.te_poly))
+
+    # -- geometry -----------------------------------------------------------------
+    @property
+    def m_L(self) -> float:
+        return self.m_R
+
+    @property
+    def m(self) -> float:
+        """Total mass (kg)."""
+        return self.m_B + self.m_A + 2 * self.m_R
+
+    def _poly_si(self, p: tuple[float, ...]) -> np.poly1d:
+        """Polynomial in r (m) returning metres, from one in ``length_unit``."""
+        u = self.length_unit
+        n = len(p) - 1
+        return np.poly1d([c * u ** (1 - (n - k)) for k, c in enumerate(p)])
+
+    def chord(self, r: np.ndarray) -> np.ndarray:
+        """Whole chord c(r) (m) at span station r (m)."""
+        return self._poly_si(self.chord_poly)(np.asarray(r, dtype=float))
+
+    def _integral(self, p: np.poly1d) -> float:
+        P = np.polyint(p)
+        return float(P(self.l) - P(0.0))
+
+    @property
+    def S(self) -> float:
+        """Wing area (m^2), the integral of the chord polynomial over [0, l]."""
+        return self._integral(self._poly_si(self.chord_poly))
+
+    @property
+    def mean_chord(self) -> float:
+        return self.S / self.l
+
+    def _le_te(self) -> tuple[np.poly1d, np.poly1d]:
+        return self._poly_si(self.le_poly), self._poly_si(self.te_poly)
+
+    @property
+    def J_R(self) -> np.ndarray:
+        """Right-wing inertia about the root, wing frame (kg m^2), uniform thin plate."""
+        le, te = self._le_te()
+        r = np.poly1d([1.0, 0.0])
+        rho_a = self.m_R / self.S
+        Jxx = rho_a * self._integral(r * r * (le - te))
+        Jxy = -rho_a * self._integral(r * (le * le - te * te) / 2)
+        Jyy = rho_a * self._integral((le ** 3 - te ** 3) / 3)
+        return np.array([[Jxx, Jxy, 0.0], [Jxy, Jyy, 0.0], [0.0, 0.0, Jxx + Jyy]])
+
+    @property
+    def J_L(self) -> np.ndarray:
+        J = self.J_R.copy()
+        J[0, 1] = J[1, 0] = -J[0, 1]
+        return J
+
+    def nu_R(self, wing_centroid: str = "paper") -> np.ndarray:
+        """Right-wing centre of mass in the wing frame (m).
+
+        ``"paper"``: the halved spanwise entry that reproduces the published figures;
+        ``"physical"``: the plate's true centroid (SPEC 3, known issue).
+        """
+        _check_choice("wing_centroid", wing_centroid, WING_CENTROIDS)
+        le, te = self._le_te()
+        r = np.poly1d([1.0, 0.0])
+        x = self._integral((le * le - te * te) / 2) / self.S
+        y = self._integral(r * (le - te)) / self.S
+        if wing_centroid == "paper":
+            y = y / 2
+        return np.array([x, y, 0.0])
+
+    def nu_L(self, wing_centroid: str = "paper") -> np.ndarray:
+        n = self.nu_R(wing_centroid)
+        n[1] = -n[1]
+        return n
+
+    @property
+    def mu_R(self) -> np.ndarray:
+        return np.array([0.0, self.w_B / 2, 0.0])
+
+    @property
+    def mu_L(self) -> np.ndarray:
+        return np.array([0.0, -self.w_B / 2, 0.0])
+
+    @property
+    def mu_A(self) -> np.ndarray:
+        return np.array([-self.h_B / 2, 0.0, 0.0])
+
+    @property
+    def nu_A(self) -> np.ndarray:
+        return np.array([-self.h_A / 2, 0.0, 0.0])
+
+    @property
+    def J_B(self) -> np.ndarray:
+        m, w, h = self.m_B, self.w_B, self.h_B
+        return np.diag([m * w**2 / 8, m * (w**2 / 16 + h**2 / 12), m * (w**2 / 16 + h**2 / 12)])
+
+    @property
+    def J_A(self) -> np.ndarray:
+        m, w, h = self.m_A, self.w_A, self.h_A
+        return np.diag([m * w**2 / 8, m * (w**2 / 16 + h**2 / 3), m * (w**2 / 16 + h**2 / 3)])
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["le_poly"] = list(self.le_poly)
+        d["te_poly"] = list(self.te_poly)
+        d["chord_poly"] = list(self.chord_poly or ())
+        return d
+
+
+def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
+    if value not in allowed:
+        raise FlapgymValueError(f"{name} must be one of {list(allowed)}, got {value!r}")
+
+
+# -- builders -----------------------------------------------------------------------
+MONARCH_CHORD_TABLE_CM = np.array(
+    [
+        [0, 0.172, 0.0329, -0.1391],
+        [0.4475, 0.6961, 0.2329, -0.4632],
+        [0.895, 1.326, 0.3974, -0.9286],
+        [1.3425, 1.9723, 0.5329, -1.4394],
+        [1.79, 2.6186, 0.6595, -1.9591],
+        [2.2375, 3.2319, 0.765, -2.4669],
+        [2.685, 3.6628, 0.8822, -2.7806],
+        [3.1325, 3.5136, 0.9702, -2.5434],
+        [3.58, 3.149, 1.0346, -2.1144],
+        [4.0275, 2.6849, 1.0727, -1.6122],
+        [4.475, 1.8895, 1.0815, -0.808],
+        [4.9225, 1.5414, 1.0845, -0.4569],
+        [5.37, 1.2762, 1.0933, -0.1829],
+        [5.8175, 0.746, 0.9614, 0.2154],
+        [6.0997, 0.3319, 0.7621, 0.4302],
+    ]
+)
+
+
+def insect_from_chord_table(
+    name: str,
+    table: np.ndarray,
+    length_unit: float,
+    *,
+    m_B: float,
+    m_A: float,
+    m_R: float,
+    h_B: float,
+    w_B: float,
+    h_A: float,
+    w_A: float,
+    f_n: float,
+    aero: AeroModel,
+    notes: str = "",
+) -> Insect:
+    """Build an Insect from a chord table ``[r, c, c_LE, c_TE]`` in ``length_unit``.
+
+    Each column is fitted by a degree-6 least-squares polynomial in r (SPEC 3).
+    """
+    table = np.asarray(table, dtype=float)
+    if table.ndim != 2 or table.shape[1] != 4 or table.shape[0] < 7:
+        raise FlapgymValueError("chord table must have shape (n >= 7, 4): columns r, c, c_LE, c_TE")
+    r, c, le, te = table.T
+    return Insect(
+        name=name,
+        m_B=m_B,
+        m_A=m_A,
+        m_R=m_R,
+        h_B=h_B,
+        w_B=w_B,
+        h_A=h_A,
+        w_A=w_A,
+        l=float(r[-1]) * length_unit,
+        le_poly=tuple(_polyfit(r, le)),
+        te_poly=tuple(_polyfit(r, te)),
+        chord_poly=tuple(_polyfit(r, c)),
+        length_unit=length_unit,
+        f_n=f_n,
+        aero=aero,
+        notes=notes,
+    )
+
+
+def monarch() -> Insect:
+    """The monarch butterfly of the paper, from the measured chord table (SPEC 3)."""
+    return insect_from_chord_table(
+        "monarch",
+        MONARCH_CHORD_TABLE_CM,
+        0.01,
+        m_B=1.485e-4,
+        m_A=1.092e-4,
+        m_R=2.510e-5,
+        h_B=1.463e-2,
+        w_B=5.680e-3,
+        h_A=1.738e-2,
+        w_A=3.710e-3,
+        f_n=10.2247,
+        aero=AeroModel("monarch"),
+        notes="Measured monarch morphology (paper supplementary data, SPEC 3).",
+    )
+
+
+def scaled_insect(
+    name: str,
+    *,
+    M: float,
+    M_w: float,
+    R: float,
+    mean_chord: float,
+    C_T: float,
+    C_D0: float,
+    C_Dpi2: float,
+    f_n: float,
+    length_unit: float = 0.01,
+) -> Insect:
+    """An insect scaled from the monarch by the paper's recipe (SPEC 4).
+
+    ``s = (M / m_monarch)^(1/3)`` scales the body and abdomen lengths; the body
+    takes 60% and the abdomen 40% of the non-wing mass; the wing is the ellipse
+    ``c(r) = 4 c̄/pi sqrt(1 - r^2/R^2)`` sampled at 15 points and fitted in ``length_unit``.
+    """
+    mon = monarch()
+    s = (M / MONARCH_MASS) ** (1.0 / 3.0)
+    rr = np.linspace(0.0, R, 15)
+    c = 4 * mean_chord / np.pi * np.sqrt(np.clip(1 - rr**2 / R**2, 0.0, None))
+    table = np.column_stack([rr, c, c / 2, -c / 2]) / length_unit
+    return insect_from_chord_table(
+        name,
+        table,
+        length_unit,
+        m_B=0.6 * (M - 2 * M_w),
+        m_A=0.4 * (M - 2 * M_w),
+        m_R=M_w,
+        h_B=mon.h_B * s,
+        w_B=mon.w_B * s,
+        h_A=mon.h_A * s,
+        w_A=mon.w_A * s,
+        f_n=f_n,
+        aero=AeroModel("sinusoidal", C_T=C_T, C_D0=C_D0, C_Dpi2=C_Dpi2),
+        notes="Scaled from the monarch (paper section 4.6, Table 2; SPEC 4).",
+    )
+
+
+# -- YAML ---------------------------------------------------------------------------
+_DATA = Path(__file__).resolve().parent.parent / "data" / "insects"
+
+_INSECT_KEYS_TABLE = {"name", "kind", "chord_table", "length_unit", "masses", "dimensions", "f_n", "aero", "notes"}
+_INSECT_KEYS_SCALED = {"name", "kind", "scaling", "f_n", "aero", "length_unit", "notes"}
+
+
+def insect_names() -> list[str]:
+    """Names of the shipped insects."""
+    return sorted(p.stem for p in _DATA.glob("*.yaml"))
+
+
+def _aero_from(d: Mapping[str, Any]) -> AeroModel:
+    d = dict(d)
+    kind = d.pop("kind", "monarch")
+    unknown = set(d) - {"C_T", "C_D0", "C_Dpi2"}
+    if unknown:
+        raise FlapgymValueError(f"insect.aero: unknown keys {sorted(unknown)}; allowed: kind, C_T, C_D0, C_Dpi2")
+    return AeroModel(kind, **{k: float(v) for k, v in d.items()})
+
+
+def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Insect:
+    """Build an Insect from the shipped YAML schema (see ``flapgym/data/insects``)."""
+    if not isinstance(d, Mapping):
+        raise FlapgymValueError(f"{source}: an insect file must be a mapping")
+    kind = d.get("kind", "chord_table")
+    try:
+        if kind == "chord_table":
+            unknown = set(d) - _INSECT_KEYS_TABLE
+            if unknown:
+                raise FlapgymValueError(f"{source}: unknown keys {sorted(unknown)}; allowed: {sorted(_INSECT_KEYS_TABLE)}")
+            m, dim = d["masses"], d["dimensions"]
+            return insect_from_chord_table(
+                d["name"],
+                np.asarray(d["chord_table"], dtype=float),
+                float(d.get("length_unit", 0.01)),
+                m_B=float(m["m_B"]),
+                m_A=float(m["m_A"]),
+                m_R=float(m["m_R"]),
+                h_B=float(dim["h_B"]),
+                w_B=float(dim["w_B"]),
+                h_A=float(dim["h_A"]),
+                w_A=float(dim["w_A"]),
+                f_n=float(d["f_n"]),
+                aero=_aero_from(d.get("aero", {"kind": "monarch"})),
+                notes=str(d.get("notes", "")),
+            )
+        if kind == "scaled":
+            unknown = set(d) - _INSECT_KEYS_SCALED
+            if unknown:
+                raise FlapgymValueError(f"{source}: unknown keys {sorted(unknown)}; allowed: {sorted(_INSECT_KEYS_SCALED)}")
+            sc = d["scaling"]
+            aero = _aero_from(d["aero"])
+            return scaled_insect(
+                d["name"],
+                M=float(sc["M"]),
+                M_w=float(sc["M_w"]),
+                R=float(sc["R"]),
+                mean_chord=float(sc["mean_chord"]),
+                C_T=aero.C_T,
+                C_D0=aero.C_D0,
+                C_Dpi2=aero.C_Dpi2,
+                f_n=float(d["f_n"]),
+                length_unit=float(d.get("length_unit", 0.01)),
+            )
+    except KeyError as e:
+        raise FlapgymValueError(f"{source}: missing key {e.args[0]!r}") from None
+    except (TypeError, ValueError) as e:
+        if isinstance(e, FlapgymValueError):
+            raise
+        raise FlapgymValueError(f"{source}: {e}") from None
+    raise FlapgymValueError(f"{source}: insect kind must be 'chord_table' or 'scaled', got {kind!r}")
+
+
+def load_insect(name_or_path: str | Path | Insect) -> Insect:
+    """An Insect by shipped name (``monarch``, ``hawkmoth``, ``bumblebee``, ``fruitfly``) or YAML path."""
+    if isinstance(name_or_path, Insect):
+        return name_or_path
+    import yaml
+
+    s = str(name_or_path)
+    p = Path(s)
+    if s in insect_names():
+        p = _DATA / f"{s}.yaml"
+    elif not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
+        raise FlapgymValueError(
+            f"unknown insect {s!r}: valid names are {insect_names()}, or give a path to an insect YAML file"
+        )
+    with open(p) as fh:
+        d = yaml.safe_load(fh)
+    return insect_from_dict(d, source=str(p))

@@ -1,0 +1,104 @@
+"""Compiled wingbeat driver: integrate, sample, and reduce to the objective.
+
+:func:`run_wingbeats` is the single compiled path behind every simulation: it calls
+the integrator (:func:`flapgym.sim.integrate.dp5`) over ``periods`` wingbeats with
+the dense output on the sample grid, evaluates the sampled outputs (torques, energy,
+powers, forces) and reduces them to the scalars of the objective (paper eq 19):
+``J = w1 |int E dt| + w2 |int ||tau|| dt|`` over the first wingbeat with the
+trapezoid rule. :func:`run_batch` runs N independent gaits in parallel threads
+through the same function.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from flapgym.physics.dynamics import sample_outputs
+from flapgym.physics.layout import (
+    O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
+)
+from flapgym.sim.integrate import dp5
+
+__all__ = ["run_wingbeats", "run_batch", "S_LEN"]
+
+# scalar outputs of run_wingbeats
+S_STATUS, S_NFEV, S_NACC, S_NREJ = 0, 1, 2, 3
+S_EINT, S_TINT, S_J = 4, 5, 6
+S_MEANP, S_MEANE = 7, 8
+S_LEN = 9
+
+
+@njit(cache=True, nogil=True)
+def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                  w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
+    """Simulate ``periods`` wingbeats of period T from y0 (x0 is taken as the origin for E).
+
+    ``n_samples`` points per wingbeat (1001 reference), so the grid has
+    ``periods (n_samples - 1) + 1`` points: ``t_grid`` (m,), ``y_grid`` (m, n) and
+    ``outs`` (m, O_LEN) (only filled when ``want_outputs``; the objective scalars need
+    them). Returns nothing; ``scal`` receives the scalars (``S_*``).
+    """
+    m = periods * (n_samples - 1) + 1
+    dt = T / (n_samples - 1)
+    for k in range(m):
+        t_grid[k] = k * dt
+    t_grid[m - 1] = periods * T
+    status, nfev, nacc, nrej = dp5(model, kin, ins, 0.0, periods * T, y0, rtol, atol, h0,
+                                   max_steps, t_grid, y_grid, y_end)
+    scal[S_STATUS] = status
+    scal[S_NFEV] = nfev
+    scal[S_NACC] = nacc
+    scal[S_NREJ] = nrej
+    for k in range(S_EINT, S_LEN):
+        scal[k] = np.nan
+    if not want_outputs or status != 0:
+        return
+    x0 = (y0[0], y0[1], y0[2])
+    for k in range(m):
+        x = (y_grid[k, 0] - x0[0], y_grid[k, 1] - x0[1], y_grid[k, 2] - x0[2])
+        v = (y_grid[k, 3], y_grid[k, 4], y_grid[k, 5])
+        sample_outputs(t_grid[k], x, v, kin, ins, outs[k])
+    # first-wingbeat integrals (trapezoid) and means over all wingbeats
+    eint = 0.0
+    tint = 0.0
+    for k in range(n_samples):
+        wgt = dt if 0 < k < n_samples - 1 else 0.5 * dt
+        tn = 0.0
+        for q in range(3):
+            tn += outs[k, O_TAUR + q] ** 2 + outs[k, O_TAUL + q] ** 2 + outs[k, O_TAUA + q] ** 2
+        eint += wgt * outs[k, O_E]
+        tint += wgt * np.sqrt(tn)
+    pm = 0.0
+    em = 0.0
+    for k in range(m):
+        wgt = dt if 0 < k < m - 1 else 0.5 * dt
+        pm += wgt * (abs(outs[k, O_PR]) + abs(outs[k, O_PL]) + abs(outs[k, O_PA]))
+        em += wgt * outs[k, O_E]
+    scal[S_EINT] = eint
+    scal[S_TINT] = tint
+    scal[S_J] = w1 * abs(eint) + w2 * abs(tint)
+    scal[S_MEANP] = pm / (periods * T)
+    scal[S_MEANE] = em / (periods * T)
+
+
+@njit(cache=True, parallel=True)
+def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+              w1, w2, want_outputs, y_ends, scals):
+    """N gaits at once (rows of ``kins``, ``y0s``), in parallel threads.
+
+    Each row goes through :func:`run_wingbeats` unchanged, so results equal the single
+    path's bit for bit. Returns nothing; ``y_ends`` (N, n) and ``scals`` (N, S_LEN).
+    """
+    N = kins.shape[0]
+    n = y0s.shape[1]
+    m = periods * (n_samples - 1) + 1
+    for i in prange(N):
+        T = 1.0 / kins[i, 1]
+        t_grid = np.empty(m)
+        y_grid = np.empty((m, n))
+        outs = np.empty((m if want_outputs else 1, O_LEN))
+        run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
+                      h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
+                      y_ends[i], scals[i])
+
