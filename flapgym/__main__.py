@@ -1,0 +1,5 @@
+import sys
+
+from flapgym.cli import main
+
+sys.exit(main())
