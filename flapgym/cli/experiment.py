@@ -1,0 +1,228 @@
+"""``flapgym experiment``: the live-monarch reconstruction (paper sections 2.4 and 4.5).
+
+Runs the motion-capture pipeline, prints the fitted stroke plane, frequency and Fourier
+coefficients beside the paper's (SPEC 10), simulates 5 wingbeats from v0 = [1.0, 0, -0.3]
+with the published coefficients and with the fit, compares them with the measured
+thorax (Fig 5), and computes the Floquet multipliers of the wingbeat after 4T (eq 31).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["register", "run", "run_experiment"]
+
+_HELP = "reconstruct the live monarch from motion capture, simulate it and compare (paper 2.4, 4.5)"
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "experiment",
+        help=_HELP,
+        description=(
+            "Reconstruct a freely flying monarch from marker data (paper section 2.4): stroke plane, "
+            "flapping frequency, Fourier fits; simulate 5 wingbeats with the published and the fitted "
+            "coefficients and compare with the measured flight (Fig 5); Floquet multipliers of the "
+            "wingbeat after 4T (eq 31). CSV schema: docs/experiment.md."
+        ),
+    )
+    p.add_argument("--data", metavar="FILE", default=None,
+                   help="marker CSV (default: the shipped monarch trial 196)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="write figures (Fig 4, Fig 5), the JSON summary and the fitted kinematics into DIR")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.set_defaults(func=run)
+
+
+def _pairs(ms: Any) -> list[list[float]]:
+    return [[float(z.real), float(z.imag)] for z in ms]
+
+
+def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The whole pipeline; returns (JSON-ready summary, objects for plotting)."""
+    import numpy as np
+
+    from flapgym.experiment import floquet as fq
+    from flapgym.experiment.compare import compare_flight, speed_summary
+    from flapgym.experiment.kinematics import ANGLE_NAMES, PUBLISHED_V0, ExperimentalKinematics
+    from flapgym.experiment.mocap import load_mocap
+    from flapgym.experiment.reconstruct import reconstruct
+
+    rec_data = load_mocap(data)
+    rec = reconstruct(rec_data)
+    published = ExperimentalKinematics.published()
+    fitted = rec.kinematics(PUBLISHED_V0, paper_theta_B_adjustment=True)
+    fitted_raw = rec.kinematics(PUBLISHED_V0, name="monarch-live-fitted-raw")
+
+    flights = {
+        "published": compare_flight(rec, published, name="published"),
+        "fitted": compare_flight(rec, fitted, name="fitted"),
+        "fitted_raw": compare_flight(rec, fitted_raw, name="fitted_raw"),
+    }
+
+    # Floquet: the evaluator of flapgym.stability, with finite differences as the cross-check
+    fd = {k: fq.fd_live_multipliers(kin) for k, kin in (("published", published), ("fitted", fitted))}
+    stab: dict[str, Any] = {}
+    stab_msg = ""
+    try:
+        stab = {k: fq.live_multipliers(kin) for k, kin in (("published", published), ("fitted", fitted))}
+    except fq.StabilityUnavailable as e:
+        stab_msg = str(e)
+    if stab:
+        method = "flapgym.stability"
+        main = stab
+    else:
+        method = f"finite differences (flapgym.stability unavailable: {stab_msg})"
+        main = fd
+
+    paper_first = {}
+    from flapgym.experiment.kinematics import PUBLISHED_DEG
+
+    fourier_fit = {k: rec.fits[k].to_dict() for k in ANGLE_NAMES}
+    for k in ("phi", "theta"):
+        a0, an, bn, _ = PUBLISHED_DEG[k]
+        paper_first[k] = {
+            "AN1": {"fit": fourier_fit[k]["AN"][0], "paper": an[0],
+                    "rel_diff": fourier_fit[k]["AN"][0] / an[0] - 1.0},
+            "BN1": {"fit": fourier_fit[k]["BN"][0], "paper": bn[0],
+                    "rel_diff": fourier_fit[k]["BN"][0] / bn[0] - 1.0},
+        }
+    summary: dict[str, Any] = {
+        "data": rec.info["source"],
+        "frames": rec.info["frames"],
+        "duration_s": rec.info["duration_s"],
+        "beta_deg": math.degrees(rec.beta),
+        "beta_deg_paper": 25.42,
+        "yaw_offset_deg": math.degrees(rec.yaw_offset),
+        "yaw_offset_deg_paper": 7.77,
+        "f_hz": rec.f,
+        "f_hz_paper": 10.2,
+        "wingbeats": rec.wingbeats,
+        "frequency_mode": rec.frequency_mode,
+        "fit_frequencies_hz": {k: s.f_fit / s.multiple for k, s in rec.fits.items()},
+        "fourier": fourier_fit,
+        "fourier_paper": published.to_dict()["fourier"],
+        "first_harmonics_vs_paper": paper_first,
+        "fitted_theta_B_adjustment": "paper (mean -3 deg, harmonic x1.3) for the 'fitted' simulation and multipliers",
+        "mean_velocity_model": flights["published"].mean_velocity_model.tolist(),
+        "mean_velocity_measured": flights["published"].mean_velocity_measured.tolist(),
+        "mean_velocity_model_fitted": flights["fitted"].mean_velocity_model.tolist(),
+        "speeds": {k: speed_summary(c) for k, c in flights.items()},
+        "flight": {k: c.to_dict() for k, c in flights.items()},
+        "multipliers_published": _pairs(main["published"].multipliers),
+        "multipliers_fitted": _pairs(main["fitted"].multipliers),
+        "multipliers_method": method,
+        "multipliers_paper": list(fq.PAPER_MULTIPLIERS),
+        "multipliers_published_fd": _pairs(fd["published"].multipliers),
+        "multipliers_fitted_fd": _pairs(fd["fitted"].multipliers),
+        "floquet_reference": {
+            "start_periods": fq.START_PERIODS,
+            "v_start_published": fd["published"].v_start.tolist(),
+            "v_start_fitted": fd["fitted"].v_start.tolist(),
+            "fd_step_mps": fq.FD_STEP,
+            "fd_rtol": fq.FD_RTOL,
+        },
+        "fitted_kinematics": fitted.to_dict(),
+        "reconstruction_info": rec.info,
+    }
+    if stab:
+        diff = max(
+            float(np.max(np.abs(np.sort_complex(stab[k].multipliers) - np.sort_complex(fd[k].multipliers))))
+            for k in stab
+        )
+        summary["multipliers_stability_vs_fd_max_abs_diff"] = diff
+    objs = {"rec": rec, "published": published, "fitted": fitted, "flights": flights}
+    return summary, objs
+
+
+def _text(s: dict[str, Any]) -> str:
+    from flapgym.experiment.kinematics import ANGLE_NAMES
+
+    L: list[str] = []
+    L.append(f"data: {s['data']} ({s['frames']} frames, {s['duration_s']:.3f} s, {s['wingbeats']:.2f} wingbeats)")
+    L.append(f"stroke plane beta = {s['beta_deg']:.2f} deg   (paper 25.42)")
+    L.append(f"yaw offset        = {s['yaw_offset_deg']:.2f} deg    (paper 7.77)")
+    L.append(f"flapping f        = {s['f_hz']:.4f} Hz (paper 10.2; SPEC 10 uses 10.2247)")
+    fr = s["fit_frequencies_hz"]
+    L.append("fit frequencies (Hz): " + ", ".join(f"{k} {fr[k]:.3f}" for k in ANGLE_NAMES))
+    L.append("")
+    L.append("Fourier coefficients, degrees (fit / SPEC 10)")
+    for k in ANGLE_NAMES:
+        a, p = s["fourier"][k], s["fourier_paper"][k]
+        L.append(f"  {k:8s} A0 {a['A0']:9.4f} / {p['A0']:9.4f}")
+        L.append("           AN " + "  ".join(f"{x:8.3f}/{y:8.3f}" for x, y in zip(a["AN"], p["AN"])))
+        L.append("           BN " + "  ".join(f"{x:8.3f}/{y:8.3f}" for x, y in zip(a["BN"], p["BN"])))
+    L.append("  (the SPEC 10 theta_B row is the fit with mean -3 deg and harmonic x1.3)")
+    L.append("first harmonics vs SPEC 10: " + ", ".join(
+        f"{k} {c} {100 * v['rel_diff']:+.1f}%" for k, d in s["first_harmonics_vs_paper"].items() for c, v in d.items()))
+    L.append("")
+    L.append("mean velocity over the common window (m/s, NED: x forward, z down)")
+    for k, f in s["flight"].items():
+        v = f["mean_velocity_model"]
+        L.append(f"  model ({k:10s}) [{v[0]:7.4f} {v[1]:7.4f} {v[2]:7.4f}]")
+    v = s["mean_velocity_measured"]
+    L.append(f"  measured            [{v[0]:7.4f} {v[1]:7.4f} {v[2]:7.4f}]   window {s['flight']['published']['window_s']:.4f} s")
+    sp = s["speeds"]["published"]
+    L.append(f"  published model: forward {sp['forward_model']:.3f} vs {sp['forward_measured']:.3f} m/s, "
+             f"climb {sp['climb_model']:.3f} vs {sp['climb_measured']:.3f} m/s")
+    L.append("")
+    L.append(f"Floquet multipliers of the wingbeat after 4T ({s['multipliers_method']})")
+    fmt = lambda ms: "  ".join(f"{a:.4f}" + (f"{b:+.4f}j" if abs(b) > 1e-12 else "") for a, b in ms)  # noqa: E731
+    L.append(f"  published kinematics: {fmt(s['multipliers_published'])}   (paper 0.2117 0.1421 0.2991)")
+    L.append(f"  fitted kinematics:    {fmt(s['multipliers_fitted'])}")
+    L.append(f"  finite-difference check, published: {fmt(s['multipliers_published_fd'])}")
+    if "multipliers_stability_vs_fd_max_abs_diff" in s:
+        L.append(f"  max |stability - fd| = {s['multipliers_stability_vs_fd_max_abs_diff']:.2e}")
+    if s.get("files"):
+        L.append("")
+        L.append("wrote: " + ", ".join(s["files"]))
+    return "\n".join(L)
+
+
+def _write_json(path: Path, obj: Any) -> None:
+    from flapgym.cli import _clean
+
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        json.dump(_clean(obj), fh, indent=2)
+    os.replace(tmp, path)
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.cli import print_json
+
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        if out.exists() and not out.is_dir():
+            raise FlapgymValueError(f"--out {str(out)!r} exists and is not a directory")
+        from flapgym.experiment.plots import require_matplotlib
+
+        require_matplotlib()  # fail before the work, not after
+    summary, objs = run_experiment(args.data)
+    if not summary["multipliers_method"].startswith("flapgym.stability"):
+        print("flapgym experiment: note: " + summary["multipliers_method"].replace("finite differences (", "").rstrip(")")
+              + "; multipliers_* come from the finite-difference cross-check", file=sys.stderr)
+    if out is not None:
+        from flapgym.experiment.plots import plot_fig4, plot_fig5
+
+        out.mkdir(parents=True, exist_ok=True)
+        files = [plot_fig4(objs["rec"], objs["published"], out / "fig4_wing_kinematics.png"),
+                 plot_fig5(objs["flights"], out / "fig5_model_vs_experiment.png")]
+        _write_json(out / "fitted_kinematics.json", objs["fitted"].to_dict())
+        files.append(str(out / "fitted_kinematics.json"))
+        summary["files"] = [str(f) for f in files] + [str(out / "experiment.json")]
+        _write_json(out / "experiment.json", summary)
+    if args.json:
+        print_json(summary)
+    else:
+        print(_text(summary))
+    return 0

@@ -1,0 +1,114 @@
+"""Figures of the live-monarch reconstruction: paper Fig 4 (angles) and Fig 5 (model vs experiment).
+
+matplotlib is optional (``pip install 'flapgym[plot]'``); :func:`require_matplotlib`
+raises a clear :class:`~flapgym.errors.FlapgymValueError` when it is missing. Figures are
+written to the paths given and nowhere else.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["require_matplotlib", "plot_fig4", "plot_fig5"]
+
+
+def require_matplotlib() -> Any:
+    """The pyplot module with the non-interactive Agg backend, or a clear error."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg", force=True)
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise FlapgymValueError(
+            "plots need matplotlib, which is not installed: pip install 'flapgym[plot]' (or run without --out)"
+        ) from None
+    return plt
+
+
+_LABELS = {
+    "phi": r"flapping $\phi$ (deg)",
+    "theta": r"pitch $\theta$ (deg)",
+    "psi": r"deviation $\psi$ (deg)",
+    "theta_B": r"body pitch $\theta_B$ (deg)",
+    "theta_A": r"abdomen pitch $\theta_A$ (deg)",
+}
+
+
+def plot_fig4(rec: Any, published: Any, path: str | Path) -> str:
+    """Measured (right, left, mean) and fitted wing, body and abdomen angles vs time, with SPEC 10's series."""
+    plt = require_matplotlib()
+    g = 180.0 / math.pi
+    t = rec.t
+    tt = np.linspace(t[0], t[-1], 800)
+    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
+    names = ("phi", "theta", "psi", "theta_B", "theta_A")
+    for ax, k in zip(axes.ravel(), names):
+        if k in rec.right:
+            ax.plot(t, rec.right[k] * g, ".", ms=3, color="tab:red", label="right wing")
+            ax.plot(t, rec.left[k] * g, ".", ms=3, color="tab:blue", label="left wing")
+        ax.plot(t, rec.angles[k] * g, "o", ms=3, mfc="none", color="k", label="measured" if k not in rec.right else "mean R/L")
+        ax.plot(tt, rec.fitted(k, tt) * g, "-", color="tab:green", label="fit (own frequency)")
+        ax.plot(tt, getattr(published, k)(tt, published.f) * g, "--", color="tab:orange", lw=1, label="SPEC 10 (paper)")
+        ax.set_ylabel(_LABELS[k])
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
+    axes[1, 1].legend(fontsize=7, loc="upper right")
+    ax = axes[2, 1]
+    ax.axis("off")
+    ax.text(0.02, 0.95, "\n".join([
+        f"stroke plane beta = {rec.beta * g:.2f} deg (paper 25.42)",
+        f"yaw offset removed = {rec.yaw_offset * g:.2f} deg (paper 7.77)",
+        f"flapping f = {rec.f:.3f} Hz (paper 10.2)",
+        f"frames {len(t)}, {rec.wingbeats:.2f} wingbeats",
+        "SPEC 10 theta_B: fit -3 deg, harmonic x1.3",
+    ]), va="top", fontsize=9, family="monospace", transform=ax.transAxes)
+    for ax in axes[-1, :1]:
+        ax.set_xlabel("t (s)")
+    axes[1, 1].set_xlabel("t (s)")
+    fig.suptitle("Monarch wing, body and abdomen kinematics from motion capture (paper Fig 4)")
+    fig.tight_layout()
+    p = str(path)
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    return p
+
+
+def plot_fig5(flights: Mapping[str, Any], path: str | Path) -> str:
+    """Model vs measured body position and velocity (x forward, z down, NED), paper Fig 5."""
+    plt = require_matplotlib()
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True)
+    ref = next(iter(flights.values()))
+    styles = {"published": ("tab:orange", "-"), "fitted": ("tab:green", "-"), "fitted_raw": ("tab:green", ":")}
+    for i, comp in enumerate("xyz"):
+        axes[0, i].plot(ref.t, ref.x_measured[:, i], "o", ms=3, mfc="none", color="k", label="experiment")
+        axes[1, i].plot(ref.t, ref.v_measured[:, i], "o", ms=3, mfc="none", color="k", label="experiment")
+        for name, c in flights.items():
+            col, ls = styles.get(name, ("tab:gray", "-"))
+            sel = c.t_model <= c.window + 1e-12
+            axes[0, i].plot(c.t_model[sel], c.x_full[sel, i], ls, color=col, label=f"model ({name})")
+            axes[1, i].plot(c.t_model[sel], c.v_full[sel, i], ls, color=col, label=f"model ({name})")
+        axes[0, i].set_ylabel(f"$x_{i + 1}$ (m)")
+        axes[1, i].set_ylabel(rf"$\dot x_{i + 1}$ (m/s)")
+        axes[1, i].set_xlabel("t (s)")
+        for r in range(2):
+            axes[r, i].grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    pub = flights.get("published", ref)
+    vm, ve = pub.mean_velocity_model, pub.mean_velocity_measured
+    fig.suptitle(
+        "Model vs experiment, NED (z down), v0 = [1.0, 0, -0.3] m/s (paper Fig 5)\n"
+        f"mean velocity: model [{vm[0]:.3f}, {vm[1]:.3f}, {vm[2]:.3f}], "
+        f"experiment [{ve[0]:.3f}, {ve[1]:.3f}, {ve[2]:.3f}] m/s"
+    )
+    fig.tight_layout()
+    p = str(path)
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    return p
