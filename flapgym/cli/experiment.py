@@ -79,9 +79,11 @@ def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict
         stab_msg = str(e)
     if stab:
         method = "flapgym.stability"
+        note = "cross-checked by finite differences (multipliers_*_fd)"
         main = stab
     else:
-        method = f"finite differences (flapgym.stability unavailable: {stab_msg})"
+        method = "finite differences"
+        note = f"{stab_msg}; multipliers_published/_fitted are the finite-difference values"
         main = fd
 
     paper_first = {}
@@ -121,6 +123,7 @@ def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict
         "multipliers_published": _pairs(main["published"].multipliers),
         "multipliers_fitted": _pairs(main["fitted"].multipliers),
         "multipliers_method": method,
+        "multipliers_note": note,
         "multipliers_paper": list(fq.PAPER_MULTIPLIERS),
         "multipliers_published_fd": _pairs(fd["published"].multipliers),
         "multipliers_fitted_fd": _pairs(fd["fitted"].multipliers),
@@ -175,7 +178,7 @@ def _text(s: dict[str, Any]) -> str:
     L.append(f"  published model: forward {sp['forward_model']:.3f} vs {sp['forward_measured']:.3f} m/s, "
              f"climb {sp['climb_model']:.3f} vs {sp['climb_measured']:.3f} m/s")
     L.append("")
-    L.append(f"Floquet multipliers of the wingbeat after 4T ({s['multipliers_method']})")
+    L.append(f"Floquet multipliers of the wingbeat after 4T, velocity block ({s['multipliers_method']})")
     fmt = lambda ms: "  ".join(f"{a:.4f}" + (f"{b:+.4f}j" if abs(b) > 1e-12 else "") for a, b in ms)  # noqa: E731
     L.append(f"  published kinematics: {fmt(s['multipliers_published'])}   (paper 0.2117 0.1421 0.2991)")
     L.append(f"  fitted kinematics:    {fmt(s['multipliers_fitted'])}")
@@ -208,9 +211,8 @@ def run(args: argparse.Namespace) -> int:
 
         require_matplotlib()  # fail before the work, not after
     summary, objs = run_experiment(args.data)
-    if not summary["multipliers_method"].startswith("flapgym.stability"):
-        print("flapgym experiment: note: " + summary["multipliers_method"].replace("finite differences (", "").rstrip(")")
-              + "; multipliers_* come from the finite-difference cross-check", file=sys.stderr)
+    if summary["multipliers_method"] != "flapgym.stability":
+        print(f"flapgym experiment: note: {summary['multipliers_note']}", file=sys.stderr)
     if out is not None:
         from flapgym.experiment.plots import plot_fig4, plot_fig5
 

@@ -1,0 +1,55 @@
+"""Multipliers of the live-monarch wingbeat after 4T (paper eq 31; issue 7, must show 2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flapgym.experiment import floquet as fq
+from flapgym.experiment.kinematics import ExperimentalKinematics
+
+
+@pytest.fixture(scope="module")
+def fd_published():
+    return fq.fd_live_multipliers(ExperimentalKinematics.published())
+
+
+def test_published_multipliers_match_eq31_by_finite_differences(fd_published):
+    m = fd_published.multipliers
+    assert np.all(np.abs(m.imag) < 1e-12)
+    np.testing.assert_allclose(m.real, fq.PAPER_MULTIPLIERS, rtol=0.05)
+
+
+def test_velocity_block_decouples_lateral(fd_published):
+    A = fd_published.monodromy
+    # symmetric kinematics: y is decoupled from x and z (to the differencing error)
+    assert np.max(np.abs(A[1, [0, 2]])) < 1e-6 and np.max(np.abs(A[[0, 2], 1])) < 1e-6
+    assert fd_published.multipliers[2].real == pytest.approx(A[1, 1])
+
+
+def test_reference_is_settled_after_4T(fd_published):
+    k = ExperimentalKinematics.published()
+    v5 = fq.reference_velocity(k, start_periods=5)
+    # the flight is nearly periodic after 4T (paper Fig 12): v(5T) close to v(4T)
+    assert np.max(np.abs(v5 - fd_published.v_start)) < 5e-3
+
+
+def test_difference_step_insensitive(fd_published):
+    m2 = fq.fd_live_multipliers(ExperimentalKinematics.published(), step=3e-5).multipliers
+    np.testing.assert_allclose(m2, fd_published.multipliers, atol=1e-5)
+
+
+def test_multiplier_ordering():
+    A = np.array([[0.2, 0.0, 0.01], [0.0, 0.3, 0.0], [-0.05, 0.0, 0.14]])
+    m = fq.velocity_multipliers(A)
+    assert m[2] == pytest.approx(0.3)
+    assert abs(m[0]) >= abs(m[1])
+
+
+def test_stability_evaluator_agrees_with_finite_differences(fd_published):
+    try:
+        m = fq.live_multipliers(ExperimentalKinematics.published())
+    except fq.StabilityUnavailable as e:
+        pytest.skip(f"Floquet evaluator not available: {e}")
+    np.testing.assert_allclose(np.sort_complex(m.multipliers), np.sort_complex(fd_published.multipliers), atol=1e-4)
+    np.testing.assert_allclose(np.sort(m.multipliers.real), np.sort(fq.PAPER_MULTIPLIERS), rtol=0.05)
