@@ -443,6 +443,13 @@ def reconstruct(
             f"{rec.source or 'record'}: the record covers {beats:.2f} wingbeats ({t[-1] - t[0]:.4g} s at an "
             f"estimated {f:.3g} Hz); need at least {min_wingbeats:g} wingbeats for the frequency and Fourier fits"
         )
+    rate = rec.rate_hz
+    top = max(nh * mult for nh, mult in harm.values()) * f
+    if rate < 2.0 * top * (1 + _PER_ANGLE_BAND):
+        raise FlapgymValueError(
+            f"{rec.source or 'record'}: frame rate {rate:.4g} Hz is too low for the Fourier fits: the highest "
+            f"harmonic is at {top:.4g} Hz, so at least {2 * top * (1 + _PER_ANGLE_BAND):.4g} Hz is needed"
+        )
     fits: dict[str, FourierSeries] = {}
     for name in ANGLE_NAMES:
         nh, mult = harm[name]

@@ -158,3 +158,10 @@ def test_too_few_frames(table, tmp_path):
 def test_unreadable_file(tmp_path):
     with pytest.raises(FlapgymValueError, match="cannot read"):
         load_mocap(tmp_path / "nope.csv")
+
+
+def test_frame_rate_too_low_for_five_harmonics(table, tmp_path):
+    t = table()
+    t.rows = t.rows[::3]  # 66.7 Hz: cannot resolve the 5th harmonic of 10.2 Hz
+    with pytest.raises(FlapgymValueError, match="frame rate .* too low"):
+        reconstruct(t.write(tmp_path / "slow.csv"))
