@@ -170,8 +170,10 @@ def _stability_call(kin_at_start: ExperimentalKinematics, insect: Any) -> tuple[
     Expects ``flapgym.stability.floquet(insect, kinematics, find_orbit=False)`` returning a
     result whose ``to_dict()`` holds ``velocity_multipliers`` ([[re, im]] x 3, issue 4's JSON).
     """
+    import importlib
+
     try:
-        import flapgym.stability as stability
+        stability = importlib.import_module("flapgym.stability")
     except ImportError as e:  # pragma: no cover - depends on the tree
         raise StabilityUnavailable(
             f"flapgym.stability is not importable ({e}); the Floquet evaluator (issue 4) is needed for the "
@@ -183,11 +185,24 @@ def _stability_call(kin_at_start: ExperimentalKinematics, insect: Any) -> tuple[
             "flapgym.stability has no floquet(insect, kinematics) entry point yet (issue 4); "
             "the variational multipliers cannot be computed"
         )
-    res = fn(insect, kin_at_start, find_orbit=False)
-    d = res.to_dict() if hasattr(res, "to_dict") else dict(res)
-    if d.get("velocity_multipliers") is None:
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")  # the live flight is only nearly periodic: the evaluator may warn
+        try:
+            res = fn(insect, kin_at_start, find_orbit=False)
+            d = res.to_dict() if hasattr(res, "to_dict") else dict(res)
+            vm_pairs = d.get("velocity_multipliers")
+        except (TypeError, AttributeError, KeyError) as e:
+            raise StabilityUnavailable(
+                f"flapgym.stability.floquet does not have the interface expected here "
+                f"(floquet(insect, kinematics, find_orbit=False).to_dict()['velocity_multipliers']): {e}"
+            ) from None
+    if vm_pairs is None:
         raise StabilityUnavailable(f"flapgym.stability.floquet gave no velocity multipliers: {d.get('message', '')}")
-    vm = np.array([complex(a, b) for a, b in d["velocity_multipliers"]])
+    vm = np.array([complex(a, b) for a, b in vm_pairs])
+    if caught:
+        d.setdefault("warnings", [str(w.message) for w in caught])
     M = d.get("monodromy")
     A = None
     if M is not None:
@@ -195,7 +210,7 @@ def _stability_call(kin_at_start: ExperimentalKinematics, insect: Any) -> tuple[
         A = M[3:6, 3:6] if M.shape == (6, 6) else None
     if A is not None:
         vm = velocity_multipliers(A)
-    return vm, A, str(d.get("method", "flapgym.stability"))
+    return vm, A, str(d.get("method", "variational"))
 
 
 def live_multipliers(

@@ -53,3 +53,43 @@ def test_stability_evaluator_agrees_with_finite_differences(fd_published):
         pytest.skip(f"Floquet evaluator not available: {e}")
     np.testing.assert_allclose(np.sort_complex(m.multipliers), np.sort_complex(fd_published.multipliers), atol=1e-4)
     np.testing.assert_allclose(np.sort(m.multipliers.real), np.sort(fq.PAPER_MULTIPLIERS), rtol=0.05)
+
+
+def test_adapter_to_the_stability_package(monkeypatch, fd_published):
+    """The call into flapgym.stability, exercised with a stand-in evaluator of issue 4's interface."""
+    import sys
+    import types
+    import warnings
+
+    calls = []
+
+    class Result:
+        def __init__(self, A):
+            self.A = A
+
+        def to_dict(self):
+            M = np.eye(6)
+            M[3:, 3:] = self.A
+            return {"velocity_multipliers": [[z.real, z.imag] for z in np.linalg.eigvals(self.A)],
+                    "monodromy": M.tolist(), "method": "stand-in"}
+
+    def floquet(insect, kinematics, find_orbit=False):
+        calls.append(np.array(kinematics.v0))
+        warnings.warn("gait is not periodic", RuntimeWarning)
+        return Result(fq.fd_velocity_monodromy(kinematics, np.array(kinematics.v0), insect))
+
+    stand_in = types.ModuleType("flapgym.stability")
+    stand_in.floquet = floquet
+    monkeypatch.setitem(sys.modules, "flapgym.stability", stand_in)
+    m = fq.live_multipliers(ExperimentalKinematics.published())
+    # the evaluator was handed the flight at 4T
+    np.testing.assert_allclose(calls[0], fd_published.v_start, atol=1e-8)
+    np.testing.assert_allclose(m.multipliers, fd_published.multipliers, atol=1e-6)
+    assert m.method == "flapgym.stability (stand-in)"
+
+    stand_in.floquet = lambda insect, gait: None  # an interface this module does not know
+    with pytest.raises(fq.StabilityUnavailable, match="interface"):
+        fq.live_multipliers(ExperimentalKinematics.published())
+    del stand_in.floquet
+    with pytest.raises(fq.StabilityUnavailable, match="no floquet"):
+        fq.live_multipliers(ExperimentalKinematics.published())
