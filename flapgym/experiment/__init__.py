@@ -5,8 +5,10 @@
   stroke plane, Euler angles, flapping frequency, Fourier fits.
 - :mod:`flapgym.experiment.kinematics`: :class:`ExperimentalKinematics`, Fourier-series
   kinematics that :func:`flapgym.simulate` flies like a gait.
-- :mod:`flapgym.experiment.compare`: model vs measured flight (Fig 5) and the Floquet
-  multipliers of the wingbeat after 4T (eq 31).
+- :mod:`flapgym.experiment.compare`: model vs measured flight (Fig 5).
+- :mod:`flapgym.experiment.floquet`: multipliers of the wingbeat after 4T (eq 31), through
+  :mod:`flapgym.stability`, with a finite-difference cross-check.
+- :mod:`flapgym.experiment.plots`: Fig 4 and Fig 5 (matplotlib, optional).
 """
 
 from __future__ import annotations
