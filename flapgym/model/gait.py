@@ -9,6 +9,7 @@ constraints. Angles are radians, f is Hz, v0 and x_f are m/s and m.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -262,9 +263,14 @@ def _vec3(name: str, v: Any) -> tuple[float, float, float]:
 _DATA = Path(__file__).resolve().parent.parent / "data" / "gaits"
 
 
+@functools.lru_cache(maxsize=None)
+def _gait_names() -> tuple[str, ...]:
+    return tuple(sorted(p.stem for p in _DATA.glob("*.yaml")))
+
+
 def gait_names() -> list[str]:
     """Names of the shipped gaits (paper Table 1 and Table 3)."""
-    return sorted(p.stem for p in _DATA.glob("*.yaml"))
+    return list(_gait_names())
 
 
 def gait_insect(name: str) -> str | None:

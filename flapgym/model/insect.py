@@ -8,6 +8,7 @@ fruit fly are scaled from the monarch (SPEC 4, paper section 4.6).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -365,7 +366,12 @@ _INSECT_KEYS_SCALED = {"name", "kind", "scaling", "f_n", "aero", "length_unit", 
 
 def insect_names() -> list[str]:
     """Names of the shipped insects."""
-    return sorted(p.stem for p in _DATA.glob("*.yaml"))
+    return list(_insect_names())
+
+
+@functools.lru_cache(maxsize=None)
+def _insect_names() -> tuple[str, ...]:
+    return tuple(sorted(p.stem for p in _DATA.glob("*.yaml")))
 
 
 def _aero_from(d: Mapping[str, Any]) -> AeroModel:
@@ -434,13 +440,22 @@ def load_insect(name_or_path: str | Path | Insect) -> Insect:
     """An Insect by shipped name (``monarch``, ``hawkmoth``, ``bumblebee``, ``fruitfly``) or YAML path."""
     if isinstance(name_or_path, Insect):
         return name_or_path
+    s = str(name_or_path)
+    if s in insect_names():
+        return _load_shipped(s)
+    return _load_file(s)
+
+
+@functools.lru_cache(maxsize=None)
+def _load_shipped(s: str) -> Insect:
+    return _load_file(str(_DATA / f"{s}.yaml"))
+
+
+def _load_file(s: str) -> Insect:
     import yaml
 
-    s = str(name_or_path)
     p = Path(s)
-    if s in insect_names():
-        p = _DATA / f"{s}.yaml"
-    elif not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
+    if not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
         raise FlapgymValueError(
             f"unknown insect {s!r}: valid names are {insect_names()}, or give a path to an insect YAML file"
         )

@@ -18,19 +18,44 @@ from flapgym.physics.layout import (
 )
 from flapgym.physics.so3 import add, cross, mtv, mv
 
-__all__ = ["wing_velocity_terms", "wing_force", "coefficients"]
+__all__ = ["wing_velocity_terms", "wing_force", "station_force", "classify_wing", "coefficients"]
 
 _JIT = dict(cache=True, nogil=True)
 DEG = np.pi / 180.0
 
 
 @njit(**_JIT)
+def _sincos_small(x):
+    """(sin x, cos x) by Taylor series; exact to rounding for |x| < 0.6."""
+    x2 = x * x
+    sn = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (
+        -1.0 / 39916800 + x2 * (1.0 / 6227020800 + x2 * (-1.0 / 1307674368000))))))))
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (
+        -1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200 + x2 / 20922789888000)))))))
+    return sn, cs
+
+
+@njit(**_JIT)
 def coefficients(ins, cu, su):
-    """(C_L, C_D) for cos(alpha) = cu, sin(alpha) = su, alpha in [0, pi/2]."""
+    """(C_L, C_D) at the angle of attack with cos(alpha) = cu, sin(alpha) = su.
+
+    alpha = atan2(su, cu): in [0, pi/2] for the true signs (it equals eq 15's
+    acos(|U1|/|U|)); with frozen signs (see :func:`wing_force`) it continues smoothly
+    past 0 and pi/2.
+    """
     if ins[I_AERO] == AERO_MONARCH:
-        a = np.arccos(min(cu, 1.0)) / DEG
-        CL = 0.225 + 1.58 * np.sin((2.13 * a - 7.2) * DEG)
-        CD = 1.92 - 1.55 * np.cos((2.04 * a - 9.82) * DEG)
+        # eq 9-10 with alpha in degrees: C_L = 0.225 + 1.58 sin(2.13 alpha - 7.2 deg),
+        # C_D = 1.92 - 1.55 cos(2.04 alpha - 9.82 deg). Split 2.13 alpha = 2 alpha + 0.13 alpha:
+        # sin/cos of 2 alpha are exact polynomials of (cu, su), and the small remainders
+        # (|x| < 0.5 rad) go through Taylor series that are exact to rounding.
+        a = np.arctan2(su, cu)
+        s2 = 2.0 * su * cu
+        c2 = cu * cu - su * su
+        x = 0.13 * a - 7.2 * DEG
+        sx, cx = _sincos_small(x)
+        sz, cz = _sincos_small(0.04 * a - 9.82 * DEG)
+        CL = 0.225 + 1.58 * (s2 * cx + c2 * sx)
+        CD = 1.92 - 1.55 * (c2 * cz - s2 * sz)
         return CL, CD
     CL = ins[I_CT] * 2.0 * su * cu
     CD = ins[I_CD0] * cu * cu + ins[I_CDPI2] * su * su
@@ -53,43 +78,73 @@ def wing_velocity_terms(ins, R, W, Q, Wi, mu, v):
 
 
 @njit(**_JIT)
-def wing_force(ins, a1, a3, b1, b3, sign):
+def _sgn(x):
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    return 0.0
+
+
+@njit(**_JIT)
+def station_force(ins, U1, U3, s1, s3, w):
+    """Force (dF1, dF3) of one blade element with weight ``w = c dr`` (wing frame).
+
+    ``s1``, ``s3`` are the signs used for U1 and U3: the true signs reproduce eqs 11-12
+    (|U1| = s1 U1, sgn(U1 U3) = s1 s3); frozen signs give the smooth continuation of
+    one side of a sign change, which the integrator uses within a step.
+    """
+    UU = np.sqrt(U1 * U1 + U3 * U3)
+    if UU == 0.0:
+        return 0.0, 0.0
+    iu = 1.0 / UU
+    CL, CD = coefficients(ins, s1 * U1 * iu, s3 * U3 * iu)
+    k0 = 0.5 * ins[I_RHO] * UU * w
+    sg = s1 * s3
+    # e2 x U = (U3, 0, -U1)
+    return k0 * (CL * sg * U3 - CD * U1), k0 * (-CL * sg * U1 - CD * U3)
+
+
+@njit(**_JIT)
+def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
     """Aerodynamic force and moment about the root of one wing, wing frame.
 
     ``sign`` is +1 for the right wing and -1 for the left (mirrored r axis: U uses
-    ``a + sign r b`` and the moment ``sign * sum r e2 x dF``).
+    ``a + sign r b`` and the moment ``sign * sum r e2 x dF``). ``aux[0] == 0``: the
+    true signs of U1, U3 (eqs 11-15 exactly); otherwise the frozen signs
+    ``aux[1 + off + k]`` (U1) and ``aux[1 + off + n + k]`` (U3) of station k.
     Returns (F1, F3, M1, M3); the e2 components vanish identically.
     """
     n = int(ins[I_NST])
-    half_rho = 0.5 * ins[I_RHO]
+    live = aux[0] == 0.0
     F1 = 0.0
     F3 = 0.0
     M1 = 0.0
     M3 = 0.0
     for k in range(n):
         r = ins[I_ST + k]
-        w = ins[I_ST + n + k]  # c_k dr
         U1 = a1 + sign * r * b1
         U3 = a3 + sign * r * b3
-        UU = np.sqrt(U1 * U1 + U3 * U3)
-        if UU == 0.0:
-            continue
-        cu = abs(U1) / UU
-        su = abs(U3) / UU
-        CL, CD = coefficients(ins, cu, su)
-        sg = 0.0
-        p = U1 * U3
-        if p > 0.0:
-            sg = 1.0
-        elif p < 0.0:
-            sg = -1.0
-        k0 = half_rho * UU * w
-        # e2 x U = (U3, 0, -U1)
-        dF1 = k0 * (CL * sg * U3 - CD * U1)
-        dF3 = k0 * (-CL * sg * U1 - CD * U3)
+        if live:
+            s1 = _sgn(U1)
+            s3 = _sgn(U3)
+        else:
+            s1 = aux[1 + off + k]
+            s3 = aux[1 + off + n + k]
+        dF1, dF3 = station_force(ins, U1, U3, s1, s3, ins[I_ST + n + k])
         F1 += dF1
         F3 += dF3
         # r e2 x dF = r (dF3, 0, -dF1)
         M1 += r * dF3
         M3 -= r * dF1
     return F1, F3, sign * M1, sign * M3
+
+
+@njit(**_JIT)
+def classify_wing(ins, a1, a3, b1, b3, sign, aux, off):
+    """Write the true signs of U1, U3 at every station into ``aux`` (layout of :func:`wing_force`)."""
+    n = int(ins[I_NST])
+    for k in range(n):
+        r = ins[I_ST + k]
+        aux[1 + off + k] = _sgn(a1 + sign * r * b1)
+        aux[1 + off + n + k] = _sgn(a3 + sign * r * b3)

@@ -13,18 +13,22 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.aero import wing_force, wing_velocity_terms
+from flapgym.physics.aero import classify_wing, station_force, wing_force, wing_velocity_terms
 from flapgym.physics.kinematics import frames
 from flapgym.physics.layout import (
     I_G, I_JA, I_JB, I_JL, I_JR, I_M, I_MA, I_MB, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA,
-    I_NUL, I_NUR, O_E, O_FL, O_FR, O_KE, O_ML, O_MR, O_PA,
+    I_NST, I_NUL, I_NUR, I_ST, O_E, O_FL, O_FR, O_KE, O_ML, O_MR, O_PA,
     O_PAERO, O_PL, O_PR, O_TAUA, O_TAUB, O_TAUL, O_TAUR, O_XDD,
 )
 from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
-__all__ = ["wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel"]
+__all__ = [
+    "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
+    "switch_value", "classify", "jump_accel",
+]
 
 _JIT = dict(cache=True, nogil=True)
+_LIVE = np.zeros(1)  # aux for true-sign evaluation
 
 
 @njit(**_JIT)
@@ -49,23 +53,98 @@ def part_accel(R, W, Wd, Q, Wi, Wdi, mu, nu):
 
 
 @njit(**_JIT)
-def wing_forces(ins, fr, v):
+def wing_forces(ins, fr, v, aux):
     """Aerodynamic forces and root moments of both wings (wing frames).
 
-    Returns (F_R, M_R, F_L, M_L) as 3-tuples. With zero lateral velocity the
+    Returns (F_R, M_R, F_L, M_L) as 3-tuples. ``aux`` selects true or frozen signs
+    (see :func:`flapgym.physics.aero.wing_force`). With zero lateral velocity the
     symmetric kinematics make the left wing's airflow the mirror image of the
     right's (U_L(r) = U_R(r)), so only one wing is evaluated.
     """
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
+    n = int(ins[I_NST])
     a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, QR, WR, _v3(ins, I_MUR), v)
-    F1, F3, M1, M3 = wing_force(ins, a1, a3, b1, b3, 1.0)
+    F1, F3, M1, M3 = wing_force(ins, a1, a3, b1, b3, 1.0, aux, 0)
     FR = (F1, 0.0, F3)
     MR = (M1, 0.0, M3)
     if v[1] == 0.0:
         return FR, MR, FR, (-M1, 0.0, -M3)
     c1, c3, d1, d3 = wing_velocity_terms(ins, R, W, QL, WL, _v3(ins, I_MUL), v)
-    G1, G3, N1, N3 = wing_force(ins, c1, c3, d1, d3, -1.0)
+    G1, G3, N1, N3 = wing_force(ins, c1, c3, d1, d3, -1.0, aux, 2 * n)
     return FR, MR, (G1, 0.0, G3), (N1, 0.0, N3)
+
+
+@njit(**_JIT)
+def switch_basis(ins, fr, v):
+    """(a1, a3, b1, b3) of the right wing and (c1, c3, d1, d3) of the left: station k's
+    airflow is U1 = a1 + r_k b1, U3 = a3 + r_k b3 (right), U1 = c1 - r_k d1, ... (left)."""
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
+    a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, QR, WR, _v3(ins, I_MUR), v)
+    c1, c3, d1, d3 = wing_velocity_terms(ins, R, W, QL, WL, _v3(ins, I_MUL), v)
+    return (a1, a3, b1, b3, c1, c3, d1, d3)
+
+
+@njit(**_JIT)
+def switch_value(ins, basis, j):
+    """Switching function j in [0, 4n): U1 or U3 of one station of one wing."""
+    n = int(ins[I_NST])
+    wing = j // (2 * n)
+    comp = (j // n) % 2
+    k = j % n
+    r = ins[I_ST + k]
+    if wing == 0:
+        return basis[comp] + r * basis[2 + comp]
+    return basis[4 + comp] - r * basis[6 + comp]
+
+
+@njit(**_JIT)
+def classify(ins, fr, v, aux):
+    """Store the true signs of every station's U1, U3 (both wings) in ``aux[1:]``."""
+    n = int(ins[I_NST])
+    b = switch_basis(ins, fr, v)
+    classify_wing(ins, b[0], b[1], b[2], b[3], 1.0, aux, 0)
+    classify_wing(ins, b[4], b[5], b[6], b[7], -1.0, aux, 2 * n)
+
+
+@njit(**_JIT)
+def jump_accel(ins, fr, b, sym, j, s_old, s_new, s_other):
+    """Change of xddot (inertial) when switching function j changes sign from s_old to s_new.
+
+    ``fr`` are the frames and ``b`` the :func:`switch_basis` at the evaluation point.
+    Only station k of one wing changes (its lift flips direction, its alpha reflects);
+    the station's other airflow component has the sign ``s_other`` (its sign at the
+    switching time, so that two switches of one station in one step compose exactly). With ``sym`` (zero lateral
+    velocity) the left wing mirrors the right and the right-wing index accounts for
+    both (left indices return zero).
+    """
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
+    n = int(ins[I_NST])
+    wing = j // (2 * n)
+    comp = (j // n) % 2
+    k = j % n
+    if sym and wing == 1:
+        return (0.0, 0.0, 0.0)
+    sign = 1.0 if wing == 0 else -1.0
+    o = 4 * wing
+    r = ins[I_ST + k]
+    w = ins[I_ST + n + k]
+    U1 = b[o] + sign * r * b[o + 2]
+    U3 = b[o + 1] + sign * r * b[o + 3]
+    if comp == 0:
+        d1a, d3a = station_force(ins, U1, U3, s_new, s_other, w)
+        d1b, d3b = station_force(ins, U1, U3, s_old, s_other, w)
+    else:
+        d1a, d3a = station_force(ins, U1, U3, s_other, s_new, w)
+        d1b, d3b = station_force(ins, U1, U3, s_other, s_old, w)
+    dF = (d1a - d1b, 0.0, d3a - d3b)
+    if sym:
+        g = mv(R, add(mv(QR, dF), mv(QL, dF)))
+    elif wing == 0:
+        g = mv(R, mv(QR, dF))
+    else:
+        g = mv(R, mv(QL, dF))
+    m = ins[I_M]
+    return (g[0] / m, g[1] / m, g[2] / m)
 
 
 @njit(**_JIT)
@@ -83,11 +162,14 @@ def accel(ins, fr, FR, FL):
 
 
 @njit(**_JIT)
-def rhs_prescribed(t, y, kin, ins, dy):
-    """Right-hand side of the 6-state position ODE (x, xdot): writes dy."""
+def rhs_prescribed(t, y, kin, ins, aux, dy):
+    """Right-hand side of the 6-state position ODE (x, xdot): writes dy.
+
+    ``aux`` carries the sign mode and frozen signs of the blade elements.
+    """
     fr = frames(kin, t)
     v = (y[3], y[4], y[5])
-    FR, MR, FL, ML = wing_forces(ins, fr, v)
+    FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
     a = accel(ins, fr, FR, FL)
     dy[0] = y[3]
     dy[1] = y[4]
@@ -125,10 +207,10 @@ def _part_ke(ins, R, W, v, Q, Wi, J, nu, mu, m):
 
 @njit(**_JIT)
 def sample_outputs(t, x, v, kin, ins, out):
-    """All sampled quantities at (t, x, v): fills ``out`` per the ``O_*`` layout."""
+    """All sampled quantities at (t, x, v) (true signs): fills ``out`` per the ``O_*`` layout."""
     fr = frames(kin, t)
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
-    FR, MR, FL, ML = wing_forces(ins, fr, v)
+    FR, MR, FL, ML = wing_forces(ins, fr, v, _LIVE)
     xdd = accel(ins, fr, FR, FL)
     zero = (0.0, 0.0, 0.0)
     fR, wR = _joint_torque(ins, R, W, Wd, QR, WR, WdR, _m3(ins, I_JR), _v3(ins, I_NUR), _v3(ins, I_MUR), ins[I_MR], MR, xdd)

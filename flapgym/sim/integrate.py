@@ -15,7 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.sim.models import rhs
+from flapgym.physics.dynamics import switch_value
+from flapgym.sim.models import (
+    classify_state, derivative_after_switches, jacobian, jacobian_max_age, jump_at, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
+)
 
 __all__ = ["dp5", "STATUS_MESSAGES", "C", "A", "B", "E", "P"]
 
@@ -56,6 +59,107 @@ STATUS_MESSAGES = {
 }
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _dense(y, K, h, th, out):
+    """out = y(t + th h) from the step's stages (4th-order continuous extension)."""
+    th2 = th * th
+    q0 = th
+    q1 = th2
+    q2 = th2 * th
+    q3 = th2 * th2
+    for i in range(y.shape[0]):
+        acc = 0.0
+        for q in range(7):
+            acc += K[q, i] * (P[q, 0] * q0 + P[q, 1] * q1 + P[q, 2] * q2 + P[q, 3] * q3)
+        out[i] = y[i] + h * acc
+
+
+# monomial coefficients of the cubic through s = 0, 1/3, 2/3, 1: c = VINV @ u
+_V = np.array([[1.0, sv, sv * sv, sv**3] for sv in (0.0, 1 / 3, 2 / 3, 1.0)])
+VINV = np.linalg.inv(_V)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _poly(c0, c1, c2, c3, x):
+    return c0 + x * (c1 + x * (c2 + x * c3))
+
+
+@njit(cache=True, nogil=True)
+def _cubic_roots(u0, u1, u2, u3, roots):
+    """Roots in (0, 1] of the cubic through (0, u0), (1/3, u1), (2/3, u2), (1, u3),
+    in increasing order, written to ``roots``; returns their number (<= 3).
+
+    The cubic is split at its extrema into monotone pieces and each piece with a sign
+    change is bisected, so a switching function that crosses zero and back within
+    one step is found, not only one whose end values differ in sign.
+    """
+    c0 = VINV[0, 0] * u0 + VINV[0, 1] * u1 + VINV[0, 2] * u2 + VINV[0, 3] * u3
+    c1 = VINV[1, 0] * u0 + VINV[1, 1] * u1 + VINV[1, 2] * u2 + VINV[1, 3] * u3
+    c2 = VINV[2, 0] * u0 + VINV[2, 1] * u1 + VINV[2, 2] * u2 + VINV[2, 3] * u3
+    c3 = VINV[3, 0] * u0 + VINV[3, 1] * u1 + VINV[3, 2] * u2 + VINV[3, 3] * u3
+    # breakpoints: 0, extrema in (0, 1), 1
+    bp = np.empty(4)
+    nb = 0
+    bp[nb] = 0.0
+    nb += 1
+    qa = 3.0 * c3
+    qb = 2.0 * c2
+    qc = c1
+    e1 = -1.0
+    e2 = -1.0
+    if qa != 0.0:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc > 0.0:
+            sq = np.sqrt(disc)
+            r1 = (-qb - sq) / (2.0 * qa)
+            r2 = (-qb + sq) / (2.0 * qa)
+            e1 = min(r1, r2)
+            e2 = max(r1, r2)
+    elif qb != 0.0:
+        e1 = -qc / qb
+    if 0.0 < e1 < 1.0:
+        bp[nb] = e1
+        nb += 1
+    if 0.0 < e2 < 1.0:
+        bp[nb] = e2
+        nb += 1
+    bp[nb] = 1.0
+    nb += 1
+    nr = 0
+    for i in range(nb - 1):
+        lo = bp[i]
+        hi = bp[i + 1]
+        flo = _poly(c0, c1, c2, c3, lo) if i > 0 else u0
+        fhi = _poly(c0, c1, c2, c3, hi) if i < nb - 2 else u3
+        if flo == 0.0 or fhi == 0.0 or (flo < 0.0) == (fhi < 0.0):
+            continue
+        # Illinois iteration on the bracket [lo, hi]
+        side = 0
+        xr = lo
+        for _ in range(60):
+            xr = (lo * fhi - hi * flo) / (fhi - flo)
+            fr = _poly(c0, c1, c2, c3, xr)
+            if fr == 0.0 or hi - lo < 1e-13:
+                break
+            if (fr < 0.0) == (fhi < 0.0):
+                hi = xr
+                fhi = fr
+                if side == -1:
+                    flo *= 0.5
+                side = -1
+            else:
+                lo = xr
+                flo = fr
+                if side == 1:
+                    fhi *= 0.5
+                side = 1
+            if abs(fr) < 1e-15 * (abs(u0) + abs(u3)):
+                break
+        roots[nr] = xr
+        nr += 1
+    return nr
+
+
 @njit(cache=True, nogil=True)
 def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
     """Integrate ``model`` from t0 to t1 (t1 > t0).
@@ -65,21 +169,51 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     at which the dense output is written into ``y_eval`` (m, n); ``y_end`` (n,)
     receives y(t1). Returns (status, nfev, n_accepted, n_rejected), status per
     :data:`STATUS_MESSAGES`.
+
+    Switches: each step is computed with the signs of the model's switching functions
+    frozen at the step's start, so the stages see a smooth right-hand side and the
+    embedded error estimate is valid. After an accepted step, every switching
+    function whose sign changed is located by a cubic fit through four points of the
+    step and the state is corrected for the jump of the derivative from the switching
+    time to the step's end (trapezoidal in the jump; exact to second order in the time
+    left in the step), in the dense output as well. Without this, each of the ~200
+    small jumps per wingbeat costs an error the embedded estimate cannot see.
     """
     n = y0.shape[0]
     K = np.empty((7, n))
     y = y0.copy()
     ynew = np.empty(n)
     tmp = np.empty(n)
+    ns = n_switch(model, ins)
+    aux = np.zeros(1 + ns)
+    aux[0] = 1.0
+    aux_chk = np.zeros(1 + ns)
+    aux_chk[0] = 1.0
+    cap = 3 * ns + 1
+    flips = np.empty(cap, dtype=np.int64)
+    sfrom = np.empty(cap)
+    sto = np.empty(cap)
+    sstar = np.empty(cap)
+    Dn = np.empty((cap, 4, n))
+    y13 = np.empty(n)
+    y23 = np.empty(n)
+    roots = np.empty(3)
+    corr = np.zeros(n)
+    cerr = np.zeros(n)
+    Ajac = np.zeros((3, 3))
+    tjac = -np.inf
+    jac_age = jacobian_max_age(model, kin)
+    tmp2 = np.empty(n)
+    dtmp = np.empty(n)
     m_eval = t_eval.shape[0]
     j = 0
-    # points at t0 exactly
     while j < m_eval and t_eval[j] <= t0:
         for i in range(n):
             y_eval[j, i] = y0[i]
         j += 1
     t = t0
-    rhs(model, t, y, kin, ins, K[0])
+    classify_state(model, t, y, kin, ins, aux)
+    rhs(model, t, y, kin, ins, aux, K[0])
     nfev = 1
     for i in range(n):
         if not np.isfinite(K[0, i]):
@@ -98,23 +232,22 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
         if h < 10.0 * abs(np.nextafter(t, np.inf) - t):
             y_end[:] = y
             return -3, nfev, nacc, nrej
-        if t + h > t1 or t + 1.01 * h > t1:
+        if t + 1.01 * h > t1:
             h = t1 - t
-        # stages
         for s in range(1, 6):
             for i in range(n):
                 acc = 0.0
                 for q in range(s):
                     acc += A[s, q] * K[q, i]
                 tmp[i] = y[i] + h * acc
-            rhs(model, t + C[s] * h, tmp, kin, ins, K[s])
+            rhs(model, t + C[s] * h, tmp, kin, ins, aux, K[s])
         for i in range(n):
             acc = 0.0
             for q in range(6):
                 acc += B[q] * K[q, i]
             ynew[i] = y[i] + h * acc
         tn = t + h if t + h < t1 else t1
-        rhs(model, tn, ynew, kin, ins, K[6])
+        rhs(model, tn, ynew, kin, ins, aux, K[6])
         nfev += 6
         err = 0.0
         finite = True
@@ -137,35 +270,130 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
             y_end[:] = y
             return -2, nfev, nacc, nrej
         err = np.sqrt(err / n)
-        if err < 1.0:
-            # dense output for eval points in (t, tn]
-            while j < m_eval and t_eval[j] <= tn:
-                th = (t_eval[j] - t) / h
-                th2 = th * th
-                for i in range(n):
-                    acc = 0.0
-                    for q in range(7):
-                        acc += K[q, i] * (P[q, 0] * th + P[q, 1] * th2 + P[q, 2] * th2 * th + P[q, 3] * th2 * th2)
-                    y_eval[j, i] = y[i] + h * acc
-                j += 1
-            if err == 0.0:
-                factor = MAX_FACTOR
-            else:
-                factor = min(MAX_FACTOR, SAFETY * err ** -0.2)
-            if rejected:
-                factor = min(1.0, factor)
-            t = tn
-            for i in range(n):
-                y[i] = ynew[i]
-                K[0, i] = K[6, i]
-            h *= factor
-            rejected = False
-            nacc += 1
-        else:
+        if err >= 1.0:
             h *= max(MIN_FACTOR, SAFETY * err ** -0.2)
             rejected = True
             nrej += 1
-    # eval points at t1 (rounding)
+            continue
+        # ---- accepted: locate the switches inside the step -------------------------
+        nd0 = node_at(model, t, y, kin, ins)
+        nd3 = node_at(model, tn, ynew, kin, ins)
+        _dense(y, K, h, 1.0 / 3.0, y13)
+        nd1 = node_at(model, t + h / 3.0, y13, kin, ins)
+        _dense(y, K, h, 2.0 / 3.0, y23)
+        nd2 = node_at(model, t + 2.0 * h / 3.0, y23, kin, ins)
+        nq = n_active_switch(model, ns, y)
+        nf = 0
+        for q in range(nq):
+            u0 = switch_value(ins, nd0[1], q)
+            u1 = switch_value(ins, nd1[1], q)
+            u2 = switch_value(ins, nd2[1], q)
+            u3 = switch_value(ins, nd3[1], q)
+            # cheap exclusion: four values of one sign, far from zero compared with
+            # their variation, leave no room for a crossing within the step
+            if u0 > 0.0 and u1 > 0.0 and u2 > 0.0 and u3 > 0.0 or u0 < 0.0 and u1 < 0.0 and u2 < 0.0 and u3 < 0.0:
+                dmax = max(abs(u1 - u0), abs(u2 - u1), abs(u3 - u2))
+                if min(abs(u0), abs(u1), abs(u2), abs(u3)) > 2.0 * dmax:
+                    continue
+            sgn = aux[1 + q]
+            if u0 == 0.0:
+                # starts exactly on the surface: it takes the sign it moves to
+                sgn = 1.0 if u1 > 0.0 else -1.0
+                flips[nf] = q
+                sfrom[nf] = aux[1 + q]
+                sto[nf] = sgn
+                sstar[nf] = 0.0
+                nf += 1
+            nr = _cubic_roots(u0, u1, u2, u3, roots)
+            for k in range(nr):
+                flips[nf] = q
+                sfrom[nf] = sgn
+                sgn = -sgn
+                sto[nf] = sgn
+                sstar[nf] = roots[k]
+                nf += 1
+        if nf > 0:
+            for i in range(n):
+                corr[i] = 0.0
+                cerr[i] = 0.0
+            if tn - tjac > jac_age:
+                nfev += jacobian(model, tn, ynew, kin, ins, aux, K[6], Ajac, tmp2, dtmp)
+                tjac = tn
+            for f in range(nf):
+                q = flips[f]
+                # the partner's sign at this switch: its start sign, updated by its own
+                # earlier switches in this step
+                qp = partner(model, ins, q)
+                so = aux[1 + qp]
+                tbest = -1.0
+                for g in range(nf):
+                    if flips[g] == qp and sstar[g] < sstar[f] and sstar[g] > tbest:
+                        tbest = sstar[g]
+                        so = sto[g]
+                jump_at(model, ins, nd0, y, q, sfrom[f], sto[f], so, Dn[f, 0])
+                jump_at(model, ins, nd1, y13, q, sfrom[f], sto[f], so, Dn[f, 1])
+                jump_at(model, ins, nd2, y23, q, sfrom[f], sto[f], so, Dn[f, 2])
+                jump_at(model, ins, nd3, ynew, q, sfrom[f], sto[f], so, Dn[f, 3])
+                jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr)
+            # the switch corrections' neglected terms count as step error
+            e2 = 0.0
+            for i in range(n):
+                sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+                e2 += (cerr[i] / sc) ** 2
+            e2 = np.sqrt(e2 / n)
+            if e2 >= 1.0 and h > 1e-4 * (t1 - t0):
+                h *= max(MIN_FACTOR, SAFETY * e2 ** -(1.0 / 3.0))
+                rejected = True
+                nrej += 1
+                continue
+            err = max(err, e2)
+        # dense output for eval points in (t, tn]
+        while j < m_eval and t_eval[j] <= tn:
+            _dense(y, K, h, (t_eval[j] - t) / h, tmp)
+            sp = (t_eval[j] - t) / h
+            for f in range(nf):
+                if sp > sstar[f]:
+                    jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2)
+            for i in range(n):
+                y_eval[j, i] = tmp[i]
+            j += 1
+        if err == 0.0:
+            factor = MAX_FACTOR
+        else:
+            factor = min(MAX_FACTOR, SAFETY * err ** -0.2)
+        if rejected:
+            factor = min(1.0, factor)
+        t = tn
+        if nf > 0:
+            for i in range(n):
+                y[i] = ynew[i] + corr[i]
+            # new signs: the flips' final signs; the derivative there follows from the
+            # end-of-step derivative, the jumps at the end node and A times the
+            # velocity correction (first order in the correction, which is ~1e-5).
+            for f in range(nf):
+                aux[1 + flips[f]] = sto[f]
+            classify_state(model, t, y, kin, ins, aux_chk)
+            same = True
+            for q in range(nq):
+                if aux_chk[1 + q] != aux[1 + q]:
+                    same = False
+                    break
+            if same:
+                derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0])
+                for q in range(ns):
+                    aux[1 + q] = aux_chk[1 + q]
+            else:
+                for q in range(ns):
+                    aux[1 + q] = aux_chk[1 + q]
+                rhs(model, t, y, kin, ins, aux, K[0])
+                nfev += 1
+        else:
+            for i in range(n):
+                y[i] = ynew[i]
+                K[0, i] = K[6, i]
+        h *= factor
+        rejected = False
+        nacc += 1
     while j < m_eval:
         for i in range(n):
             y_eval[j, i] = y[i]

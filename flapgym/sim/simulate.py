@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Protocol, Sequence
@@ -35,6 +36,8 @@ __all__ = [
     "SpringDamper",
     "simulate",
     "simulate_batch",
+    "Simulator",
+    "BatchResult",
     "pack_insect",
     "resolve",
     "W1",
@@ -62,9 +65,9 @@ class ModelOptions:
     body_rate_frame: str = "paper"
     wing_centroid: str = "paper"
     n_stations: int = 50
-    rtol: float = 1e-7
-    atol_x: float = 1e-9
-    atol_v: float = 1e-7
+    rtol: float = 2e-7
+    atol_x: float = 2e-9
+    atol_v: float = 2e-7
     max_steps: int = 200_000
 
     def __post_init__(self) -> None:
@@ -97,8 +100,19 @@ class Kinematics(Protocol):
     def without_abdomen(self) -> "Kinematics": ...
 
 
-def pack_insect(insect: Insect, options: ModelOptions = ModelOptions()) -> np.ndarray:
-    """The flat ``ins`` array of the compiled code (layout in ``physics.layout``)."""
+@functools.lru_cache(maxsize=64)
+def _pack_cached(insect: Insect, options: "ModelOptions") -> np.ndarray:
+    a = _pack(insect, options)
+    a.setflags(write=False)
+    return a
+
+
+def pack_insect(insect: Insect, options: "ModelOptions" = None) -> np.ndarray:
+    """The flat ``ins`` array of the compiled code (layout in ``physics.layout``); cached, read-only."""
+    return _pack_cached(insect, options or ModelOptions())
+
+
+def _pack(insect: Insect, options: "ModelOptions") -> np.ndarray:
     n = options.n_stations
     a = np.zeros(L.I_ST + 2 * n)
     a[L.I_RHO], a[L.I_G] = 1.225, 9.81
@@ -268,9 +282,69 @@ def resolve(insect: Insect | str | None, gait: Any) -> tuple[Insect, Any]:
     return ins_obj, k
 
 
-def _grid_and_h0(kin: np.ndarray) -> tuple[float, float]:
-    T = 1.0 / kin[L.K_F]
-    return T, T / 40.0
+class Simulator:
+    """One insect and set of model options, ready to fly wingbeats with little overhead.
+
+    The environments and the optimizer hold one of these: the morphology is packed
+    once, and :meth:`wingbeat` goes straight to the compiled driver. All results are
+    identical to :func:`simulate`'s.
+
+    >>> sim = Simulator("monarch")
+    >>> g = flapgym.load_gait("monarch-hover")
+    >>> out = sim.wingbeat(g.kin(), [0, 0, 0, *g.v0])
+    >>> round(out["J"], 4)
+    0.0298
+    """
+
+    def __init__(self, insect: Insect | str = "monarch", options: ModelOptions | None = None):
+        self.insect = load_insect(insect)
+        self.options = options or ModelOptions()
+        self.ins = pack_insect(self.insect, self.options)
+        self.atol = _atol(self.ins, self.options)
+        self._buffers: dict[tuple[int, int, bool], tuple[np.ndarray, ...]] = {}
+
+    def _buf(self, periods: int, n_samples: int, outputs: bool):
+        key = (periods, n_samples, outputs)
+        b = self._buffers.get(key)
+        if b is None:
+            m = periods * (n_samples - 1) + 1
+            b = (np.empty(m), np.empty((m, 6)), np.empty((m if outputs else 1, L.O_LEN)), np.empty(6), np.empty(S_LEN))
+            self._buffers[key] = b
+        return b
+
+    def wingbeat(self, kin: np.ndarray, y0: Sequence[float], *, periods: int = 1,
+                 n_samples: int = REFERENCE_SAMPLES, outputs: bool = True,
+                 copy: bool = True) -> dict[str, Any]:
+        """Fly ``periods`` wingbeats of kinematics ``kin`` from state ``y0`` = (x, xdot).
+
+        Returns a dict: ``y_T`` (6,), the scalars ``J``, ``energy_integral``,
+        ``torque_integral``, ``mean_power``, ``mean_energy`` (NaN when
+        ``outputs=False``), ``status``, ``nfev``, and the arrays ``t``, ``y`` (m, 6),
+        ``outs`` (m, O_LEN) (copies unless ``copy=False``, in which case they are
+        overwritten by the next call).
+        """
+        y0 = np.ascontiguousarray(y0, dtype=float)
+        t_grid, y_grid, outs, y_end, scal = self._buf(int(periods), int(n_samples), bool(outputs))
+        T = 1.0 / kin[L.K_F]
+        run_wingbeats(MODEL_PRESCRIBED, kin, self.ins, y0, T, int(periods), int(n_samples),
+                      self.options.rtol, self.atol, T / 40.0, self.options.max_steps, W1, W2,
+                      bool(outputs), t_grid, y_grid, outs, y_end, scal)
+        c = np.copy if copy else (lambda a: a)
+        return {
+            "y_T": y_end.copy(),
+            "J": float(scal[S_J]),
+            "energy_integral": float(scal[S_EINT]),
+            "torque_integral": float(scal[S_TINT]),
+            "mean_power": float(scal[S_MEANP]),
+            "mean_energy": float(scal[S_MEANE]),
+            "status": int(scal[S_STATUS]),
+            "nfev": int(scal[S_NFEV]),
+            "n_steps": int(scal[S_NACC]),
+            "n_rejected": int(scal[S_NREJ]),
+            "t": c(t_grid),
+            "y": c(y_grid),
+            "outs": c(outs) if outputs else None,
+        }
 
 
 def simulate(
@@ -303,24 +377,14 @@ def simulate(
         k.check(ins_obj.f_n)
     if not abdomen:
         k = k.without_abdomen()
-    ins = pack_insect(ins_obj, options)
     kin = k.kin()
     v0a = np.asarray(k.v0 if v0 is None else v0, dtype=float)
     if v0a.shape != (3,) or not np.all(np.isfinite(v0a)):
         raise FlapgymValueError(f"v0 must be 3 finite numbers (m/s), got {v0!r}")
     y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
-    T, h0 = _grid_and_h0(kin)
     periods = int(periods)
-    m = periods * (n_samples - 1) + 1
-    t_grid = np.empty(m)
-    y_grid = np.empty((m, 6))
-    outs = np.empty((m if outputs else 1, L.O_LEN))
-    y_end = np.empty(6)
-    scal = np.empty(S_LEN)
-    run_wingbeats(MODEL_PRESCRIBED, kin, ins, y0, T, periods, int(n_samples), options.rtol,
-                  _atol(ins, options), h0, options.max_steps, W1, W2, outputs, t_grid, y_grid,
-                  outs, y_end, scal)
-    status = int(scal[S_STATUS])
+    out = Simulator(ins_obj, options).wingbeat(kin, y0, periods=periods, n_samples=int(n_samples), outputs=outputs)
+    status = out["status"]
     if status != 0 and raise_on_failure:
         raise SimulationError(f"simulation failed: {STATUS_MESSAGES[status]}")
     x_f = k.target if hasattr(k, "target") else np.zeros(3)
@@ -329,6 +393,7 @@ def simulate(
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
     thA = thAd = None
+    t_grid, y_grid = out["t"], out["y"]
     if outputs and status == 0:
         from flapgym.physics.kinematics import abdomen_angle
 
@@ -337,22 +402,22 @@ def simulate(
         t=t_grid,
         x=y_grid[:, :3],
         v=y_grid[:, 3:],
-        outputs=outs if outputs and status == 0 else None,
-        x_T=y_end[:3].copy(),
-        v_T=y_end[3:].copy(),
-        J=float(scal[S_J]),
-        energy_integral=float(scal[S_EINT]),
-        torque_integral=float(scal[S_TINT]),
+        outputs=out["outs"] if outputs and status == 0 else None,
+        x_T=out["y_T"][:3],
+        v_T=out["y_T"][3:],
+        J=out["J"],
+        energy_integral=out["energy_integral"],
+        torque_integral=out["torque_integral"],
         dx=y_grid[iT, :3] - y_grid[0, :3] - x_f,
         dv=y_grid[iT, 3:] - y_grid[0, 3:],
-        mean_power=float(scal[S_MEANP]),
-        mean_energy=float(scal[S_MEANE]),
+        mean_power=out["mean_power"],
+        mean_energy=out["mean_energy"],
         periods=periods,
         status=status,
         message=STATUS_MESSAGES[status],
-        nfev=int(scal[S_NFEV]),
-        n_steps=int(scal[S_NACC]),
-        n_rejected=int(scal[S_NREJ]),
+        nfev=out["nfev"],
+        n_steps=out["n_steps"],
+        n_rejected=out["n_rejected"],
         settings=settings,
         theta_A=thA,
         theta_A_dot=thAd,
