@@ -1,0 +1,97 @@
+"""``flapgym bench``: wingbeats per second of the compiled simulator (medians over repeats)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import time
+
+import numpy as np
+
+__all__ = ["register", "run", "measure"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="simulator speed: wingbeats per second (one core)",
+                       description="Median wingbeats per second over repeats: trajectory only, trajectory plus "
+                                   "the 1001-sample reference objective, and the batched path.")
+    p.add_argument("--gait", default="monarch-hover", help="shipped gait to fly (default monarch-hover)")
+    p.add_argument("--repeats", type=int, default=7, help="timing repeats (default 7)")
+    p.add_argument("--seconds", type=float, default=0.4, help="time per repeat (default 0.4 s)")
+    p.add_argument("--batch", type=int, default=64, help="gaits per batched call (default 64)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _rate(fn, n_per_call: int, repeats: int, seconds: float) -> float:
+    fn()  # warm (compilation, buffers)
+    rates = []
+    for _ in range(repeats):
+        k = 0
+        t0 = time.perf_counter()
+        while True:
+            fn()
+            k += 1
+            dt = time.perf_counter() - t0
+            if dt >= seconds:
+                break
+        rates.append(k * n_per_call / dt)
+    return statistics.median(rates)
+
+
+def measure(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4, batch: int = 64) -> dict:
+    """Median wingbeats/s; single paths and the batch on one thread, the batch also on all cores."""
+    import numba
+
+    import flapgym
+    from flapgym.model.gait import gait_insect
+    from flapgym.sim.simulate import Simulator, simulate_batch
+
+    g = flapgym.load_gait(gait)
+    insect = gait_insect(gait) or "monarch"
+    sim = Simulator(insect)
+    kin = g.kin()
+    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
+    rng = np.random.default_rng(0)
+    # the batch: the same gait with slightly different initial velocities (so no row is cached)
+    kins = np.tile(kin, (batch, 1))
+    v0s = np.asarray(g.v0) + rng.normal(0, 1e-3, (batch, 3)) * [1, 0, 1]
+    out = {"gait": gait, "insect": insect, "machine": platform.machine(), "cpu_count": os.cpu_count()}
+    prev = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        out["trajectory_per_s"] = _rate(lambda: sim.wingbeat(kin, y0, outputs=False, copy=False), 1, repeats, seconds)
+        out["trajectory_objective_per_s"] = _rate(lambda: sim.wingbeat(kin, y0, outputs=True, copy=False), 1, repeats, seconds)
+        out["batch_objective_per_s_1thread"] = _rate(
+            lambda: simulate_batch(insect, kins, v0s, objective=True), batch, repeats, seconds)
+        out["batch_trajectory_per_s_1thread"] = _rate(
+            lambda: simulate_batch(insect, kins, v0s, objective=False), batch, repeats, seconds)
+        numba.set_num_threads(prev)
+        out["batch_objective_per_s_all_cores"] = _rate(
+            lambda: simulate_batch(insect, kins, v0s, objective=True), batch, repeats, seconds)
+        out["threads_all_cores"] = prev
+    finally:
+        numba.set_num_threads(prev)
+    r = flapgym.simulate(insect, g)
+    out["rhs_evaluations_per_wingbeat"] = r.nfev
+    out["flapgym_version"] = flapgym.__version__
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.cli import print_json
+
+    d = measure(args.gait, args.repeats, args.seconds, args.batch)
+    if args.json:
+        print_json(d)
+        return 0
+    print(f"flapgym bench: {d['gait']} ({d['insect']}), medians of {args.repeats} repeats, one core unless stated")
+    print(f"  trajectory only                       {d['trajectory_per_s']:10.0f} wingbeats/s")
+    print(f"  trajectory + 1001-sample objective    {d['trajectory_objective_per_s']:10.0f} wingbeats/s")
+    print(f"  batched ({args.batch}), trajectory           {d['batch_trajectory_per_s_1thread']:10.0f} wingbeats/s")
+    print(f"  batched ({args.batch}), objective            {d['batch_objective_per_s_1thread']:10.0f} wingbeats/s")
+    print(f"  batched ({args.batch}), objective, {d['threads_all_cores']} threads  {d['batch_objective_per_s_all_cores']:10.0f} wingbeats/s")
+    print(f"  right-hand-side evaluations per wingbeat: {d['rhs_evaluations_per_wingbeat']}")
+    return 0

@@ -1,0 +1,106 @@
+"""``flapgym simulate``: fly a gait for N wingbeats and report the paper's quantities."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="simulate a gait (J, periodicity residuals, power, spring-damper fit)",
+        description="Simulate N wingbeats of a gait. GAIT is a shipped name (e.g. monarch-hover) or a YAML/JSON gait file.",
+    )
+    p.add_argument("--insect", default=None, help="monarch, hawkmoth, bumblebee, fruitfly or an insect YAML file (default: the gait's insect)")
+    p.add_argument("--gait", required=True, help="shipped gait name or gait file")
+    p.add_argument("--no-abdomen", action="store_true", help="hold theta_A at theta_A0 (no undulation)")
+    p.add_argument("--periods", type=int, default=1, help="number of wingbeats (default 1)")
+    p.add_argument("--body-rate-frame", choices=["paper", "consistent"], default="paper",
+                   help="eq 14 as printed (paper, default) or frame-consistent (SPEC 5)")
+    p.add_argument("--wing-centroid", choices=["paper", "physical"], default="paper",
+                   help="the paper's halved spanwise wing centroid (default) or the physical one (SPEC 3)")
+    p.add_argument("--samples", type=int, default=1001, help="samples per wingbeat (default 1001, the reference grid)")
+    p.add_argument("--out", type=Path, default=None, help="write the sampled time series to FILE.npz or FILE.csv")
+    p.add_argument("--plot", type=Path, default=None, help="write a PNG of trajectory, torques, energy and power")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _fmt(a) -> str:
+    return "[" + ", ".join(f"{x:+.3e}" for x in a) + "]"
+
+
+def _write_series(path: Path, r) -> None:
+    cols = {
+        "t": r.t, "x1": r.x[:, 0], "x2": r.x[:, 1], "x3": r.x[:, 2],
+        "v1": r.v[:, 0], "v2": r.v[:, 1], "v3": r.v[:, 2],
+    }
+    for name in ("xddot", "tau_R", "tau_L", "tau_A", "F_R", "F_L", "M_R", "M_L"):
+        a = getattr(r, name)
+        for i in range(3):
+            cols[f"{name}_{i + 1}"] = a[:, i]
+    cols["E"] = r.E
+    for i, n in enumerate("RLA"):
+        cols[f"P_{n}"] = r.P[:, i]
+    cols["theta_A"] = r.theta_A
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".npz":
+        np.savez_compressed(path, **cols)
+    elif path.suffix == ".csv":
+        header = ",".join(cols)
+        np.savetxt(path, np.column_stack(list(cols.values())), delimiter=",", header=header, comments="")
+    else:
+        raise FlapgymValueError(f"--out must end in .npz or .csv, got {path.name!r}")
+
+
+def run(args: argparse.Namespace) -> int:
+    import flapgym
+    from flapgym.cli import print_json
+    from flapgym.sim.simulate import ModelOptions
+
+    if args.periods < 1:
+        raise FlapgymValueError(f"--periods must be >= 1, got {args.periods}")
+    if args.out is not None and args.out.suffix not in (".npz", ".csv"):
+        raise FlapgymValueError(f"--out must end in .npz or .csv, got {args.out.name!r}")
+    opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid)
+    r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
+                         options=opts, n_samples=args.samples)
+    if args.out is not None:
+        _write_series(args.out, r)
+    if args.plot is not None:
+        from flapgym.report.plots import plot_wingbeat
+
+        plot_wingbeat(r, args.plot)
+    d = r.to_dict()
+    if args.json:
+        print_json(d)
+        return 0
+    s = r.settings
+    print(f"flapgym {d['flapgym_version']}: {s['insect']} / {s['gait'] or args.gait}, {r.periods} wingbeat(s), "
+          f"abdomen {'undulating' if s['abdomen'] else 'fixed'}, body_rate_frame={s['body_rate_frame']}, "
+          f"wing_centroid={s['wing_centroid']}")
+    print(f"  J (eq 19, first wingbeat)      {r.J:.6g}")
+    print(f"    w1 |int E dt|                {1e4 * abs(r.energy_integral):.6g}")
+    print(f"    w2 |int ||tau|| dt|          {1e3 * abs(r.torque_integral):.6g}")
+    print(f"  dx = x(T) - x(0) - x_f  (m)    {_fmt(r.dx)}")
+    print(f"  dv = v(T) - v(0)        (m/s)  {_fmt(r.dv)}")
+    print(f"  x after {r.periods} wingbeat(s) (m)    {np.array2string(r.x_T, precision=5)}")
+    print(f"  v after {r.periods} wingbeat(s) (m/s)  {np.array2string(r.v_T, precision=5)}")
+    print(f"  mean power (W)                 {r.mean_power:.6g}")
+    print(f"  mean energy (J)                {r.mean_energy:.6g}")
+    sd = d.get("spring_damper")
+    if sd and sd.get("k") is not None:
+        print(f"  spring-damper fit of tau_A2    k={sd['k']:.5g} N m/rad, c={sd['c']:.5g} N m s/rad, tau_0={sd['tau_0']:.5g} N m")
+    if args.out:
+        print(f"  time series written to {args.out}")
+    if args.plot:
+        print(f"  plot written to {args.plot}")
+    return 0
