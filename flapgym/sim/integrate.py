@@ -17,7 +17,8 @@ from numba import njit
 
 from flapgym.physics.dynamics import switch_value
 from flapgym.sim.models import (
-    classify_state, derivative_after_switches, jacobian, jacobian_max_age, jump_at, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
+    classify_state, is_variational, derivative_after_switches, jacobian, jacobian_max_age, jump_at, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
+    saltation_apply, saltation_terms,
 )
 
 __all__ = ["dp5", "STATUS_MESSAGES", "C", "A", "B", "E", "P"]
@@ -72,6 +73,22 @@ def _dense(y, K, h, th, out):
         for q in range(7):
             acc += K[q, i] * (P[q, 0] * q0 + P[q, 1] * q1 + P[q, 2] * q2 + P[q, 3] * q3)
         out[i] = y[i] + h * acc
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _dense_accel(K, th):
+    """d/dt of the dense output's velocity components (3..5) at step fraction th."""
+    d0 = 1.0
+    d1 = 2.0 * th
+    d2 = 3.0 * th * th
+    d3 = 4.0 * th * th * th
+    a = [0.0, 0.0, 0.0]
+    for i in range(3):
+        acc = 0.0
+        for q in range(7):
+            acc += K[q, 3 + i] * (P[q, 0] * d0 + P[q, 1] * d1 + P[q, 2] * d2 + P[q, 3] * d3)
+        a[i] = acc
+    return (a[0], a[1], a[2])
 
 
 # monomial coefficients of the cubic through s = 0, 1/3, 2/3, 1: c = VINV @ u
@@ -178,6 +195,12 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     time to the step's end (trapezoidal in the jump; exact to second order in the time
     left in the step), in the dense output as well. Without this, each of the ~200
     small jumps per wingbeat costs an error the embedded estimate cannot see.
+
+    Variational model (``MODEL_VARIATIONAL``, states 6..41 the fundamental matrix Psi):
+    each located switch also applies its saltation to Psi (the jump of Psi caused by the
+    perturbation of the switching time, plus the change of A at the switch; see
+    :func:`flapgym.sim.models.saltation_terms`), at the step's end and in the dense
+    output. Other models do not enter these branches.
     """
     n = y0.shape[0]
     K = np.empty((7, n))
@@ -205,6 +228,11 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     jac_age = jacobian_max_age(model, kin)
     tmp2 = np.empty(n)
     dtmp = np.empty(n)
+    variational = is_variational(model)
+    nsz = cap if variational else 1
+    Zs = np.zeros((nsz, 3, 6))
+    dAs = np.zeros((nsz, 3, 3))
+    ystar = np.empty(n)
     m_eval = t_eval.shape[0]
     j = 0
     while j < m_eval and t_eval[j] <= t0:
@@ -335,6 +363,12 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 jump_at(model, ins, nd2, y23, q, sfrom[f], sto[f], so, Dn[f, 2])
                 jump_at(model, ins, nd3, ynew, q, sfrom[f], sto[f], so, Dn[f, 3])
                 jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr)
+                if variational:
+                    _dense(y, K, h, sstar[f], ystar)
+                    acc = _dense_accel(K, sstar[f])
+                    saltation_terms(model, kin, ins, t + sstar[f] * h, ystar, acc, q, sfrom[f], sto[f], so,
+                                    y[4] == 0.0, Zs[f], dAs[f])
+                    saltation_apply(model, Zs[f], dAs[f], Ajac, (1.0 - sstar[f]) * h, ynew, corr)
             # the switch corrections' neglected terms count as step error
             e2 = 0.0
             for i in range(n):
@@ -354,6 +388,12 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
             for f in range(nf):
                 if sp > sstar[f]:
                     jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2)
+            if variational:
+                for i in range(n):
+                    ystar[i] = tmp[i]
+                for f in range(nf):
+                    if sp > sstar[f]:
+                        saltation_apply(model, Zs[f], dAs[f], Ajac, (sp - sstar[f]) * h, ystar, tmp)
             for i in range(n):
                 y_eval[j, i] = tmp[i]
             j += 1
@@ -378,11 +418,22 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 if aux_chk[1 + q] != aux[1 + q]:
                     same = False
                     break
-            if same:
+            if same and not variational:
                 derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0])
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
             else:
+                if variational:
+                    # a sign that changed without a located crossing (the crossing
+                    # fell at the step's very end, e.g. moved there by the correction):
+                    # its saltation applies at the end of the step
+                    acc = (K[6, 3], K[6, 4], K[6, 5])
+                    for q in range(nq):
+                        if aux_chk[1 + q] != aux[1 + q] and aux[1 + q] != 0.0 and aux_chk[1 + q] != 0.0:
+                            qp = partner(model, ins, q)
+                            saltation_terms(model, kin, ins, t, y, acc, q, aux[1 + q], aux_chk[1 + q],
+                                            aux_chk[1 + qp], y[4] == 0.0, Zs[0], dAs[0])
+                            saltation_apply(model, Zs[0], dAs[0], Ajac, 0.0, y, y)
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
                 rhs(model, t, y, kin, ins, aux, K[0])

@@ -18,19 +18,36 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.dynamics import classify, jump_accel, rhs_prescribed, switch_basis
+from flapgym.physics.aero import coefficients, station_force, wing_velocity_terms
+from flapgym.physics.dynamics import accel, classify, jump_accel, rhs_prescribed, switch_basis, wing_forces
 from flapgym.physics.kinematics import frames
-from flapgym.physics.layout import I_NST
+from flapgym.physics.layout import (
+    AERO_MONARCH, I_AERO, I_BODYRATE, I_CD0, I_CDPI2, I_CT, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
+)
+from flapgym.physics.so3 import add, cross, mm, mtv, mv
 
 __all__ = [
     "rhs", "n_switch", "classify_state", "node_at", "jump_at", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
-    "n_active_switch",
-    "MODEL_PRESCRIBED", "MODEL_STATE_SIZE",
+    "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply",
+    "is_variational", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
 
 MODEL_PRESCRIBED = 0
-MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6}
+#: 6 + 36 states: (x, xdot) and the fundamental matrix Psi (6x6, row-major) of the
+#: linearised position dynamics (paper eqs 22-25), dPsi/dt = [[0, I], [0, A(t)]] Psi with
+#: A = d xddot / d xdot from the analytic blade-element linearisation (eq 24).
+MODEL_VARIATIONAL = 1
+#: The same variational equation without the saltation at the switches (the "plain"
+#: variational equation; kept to show what the saltation is worth, not for use).
+MODEL_VARIATIONAL_PLAIN = 2
+MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42}
 _JIT = dict(cache=True, nogil=True)
+
+
+@njit(**_JIT)
+def is_variational(model):
+    """Whether ``model`` carries the fundamental matrix in states 6..41."""
+    return model == MODEL_VARIATIONAL or model == MODEL_VARIATIONAL_PLAIN
 
 
 @njit(**_JIT)
@@ -38,6 +55,8 @@ def rhs(model, t, y, kin, ins, aux, dy):
     """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``."""
     if model == MODEL_PRESCRIBED:
         rhs_prescribed(t, y, kin, ins, aux, dy)
+    elif model == MODEL_VARIATIONAL or model == MODEL_VARIATIONAL_PLAIN:
+        rhs_variational(t, y, kin, ins, aux, dy)
     else:
         raise ValueError("unknown model code")
 
@@ -122,7 +141,14 @@ def jacobian_max_age(model, kin):
 def jacobian(model, t, y, kin, ins, aux, f0, A, tmp, dy):
     """A = d(xddot)/d(xdot) (3x3) at (t, y) with the signs in ``aux`` (forward differences
     about ``f0`` = dy/dt there). With zero lateral velocity the lateral column and row
-    vanish by symmetry and are not evaluated. Returns the number of evaluations."""
+    vanish by symmetry and are not evaluated. Returns the number of evaluations.
+    The variational model has the analytic A (:func:`velocity_jacobian`)."""
+    if is_variational(model):
+        Av = velocity_jacobian(ins, frames(kin, t), (y[3], y[4], y[5]), aux)
+        for r in range(3):
+            for c in range(3):
+                A[r, c] = Av[3 * r + c]
+        return 1
     sym = y[4] == 0.0
     for c in range(3):
         if sym and c == 1:
@@ -193,3 +219,269 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err):
         out[3 + i] += I1[i] + AI2 + A2I3
         out[i] += I2[i] + AI3[i]
         err[3 + i] += abs(A2I3) + 0.1 * an * tau * abs(I1[i])
+
+
+# ---- variational model (MODEL_VARIATIONAL) -------------------------------------------
+# The linearisation of eq 18 in the velocity (eqs 22-24). Only the aerodynamic force
+# depends on xdot: station k of a wing sees U = (U1, U3) with dU/dxdot = rows 1 and 3 of
+# (R Q)^T, so d xddot / d xdot = 1/m sum_wings (R Q) E G E^T (R Q)^T, where G is the
+# sum over stations of the 2x2 derivative of the station force (dF1, dF3) with respect
+# to (U1, U3) at frozen signs, and E embeds (1, 3) components in R^3.
+
+
+@njit(**_JIT)
+def _coefficient_slopes(ins, cu, su):
+    """(dC_L/dalpha, dC_D/dalpha) at cos(alpha) = cu, sin(alpha) = su (per radian)."""
+    if ins[I_AERO] == AERO_MONARCH:
+        a = np.arctan2(su, cu)
+        # C_L = 0.225 + 1.58 sin(2.13 a - 7.2 deg), C_D = 1.92 - 1.55 cos(2.04 a - 9.82 deg)
+        dCL = 1.58 * 2.13 * np.cos(2.13 * a - 7.2 * np.pi / 180.0)
+        dCD = 1.55 * 2.04 * np.sin(2.04 * a - 9.82 * np.pi / 180.0)
+        return dCL, dCD
+    # C_L = C_T sin 2a, C_D = C_D0 cos^2 a + C_Dpi2 sin^2 a
+    dCL = 2.0 * ins[I_CT] * (cu * cu - su * su)
+    dCD = (ins[I_CDPI2] - ins[I_CD0]) * 2.0 * su * cu
+    return dCL, dCD
+
+
+@njit(**_JIT)
+def station_jacobian(ins, U1, U3, s1, s3, w):
+    """Derivative of one blade element's force (dF1, dF3) (see
+    :func:`flapgym.physics.aero.station_force`) with respect to (U1, U3) at the signs
+    (s1, s3): returns (G11, G13, G31, G33), G_ij = d dF_i / d U_j.
+
+    With |U| = sqrt(U1^2 + U3^2), alpha = atan2(s3 U3, s1 U1) (so dalpha/dU1 =
+    -s1 s3 U3 / |U|^2, dalpha/dU3 = s1 s3 U1 / |U|^2) and k = rho w / 2:
+    dF1 = k |U| (C_L s U3 - C_D U1), dF3 = k |U| (-C_L s U1 - C_D U3), s = s1 s3.
+    """
+    UU2 = U1 * U1 + U3 * U3
+    if UU2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    UU = np.sqrt(UU2)
+    iu = 1.0 / UU
+    cu = s1 * U1 * iu
+    su = s3 * U3 * iu
+    CL, CD = coefficients(ins, cu, su)
+    dCL, dCD = _coefficient_slopes(ins, cu, su)
+    sg = s1 * s3
+    k = 0.5 * ins[I_RHO] * w
+    da1 = -sg * U3 / UU2
+    da3 = sg * U1 / UU2
+    f1 = CL * sg * U3 - CD * U1
+    f3 = -CL * sg * U1 - CD * U3
+    G11 = k * (U1 * iu * f1 + UU * (dCL * da1 * sg * U3 - dCD * da1 * U1 - CD))
+    G13 = k * (U3 * iu * f1 + UU * (dCL * da3 * sg * U3 + CL * sg - dCD * da3 * U1))
+    G31 = k * (U1 * iu * f3 + UU * (-dCL * da1 * sg * U1 - CL * sg - dCD * da1 * U3))
+    G33 = k * (U3 * iu * f3 + UU * (-dCL * da3 * sg * U1 - dCD * da3 * U3 - CD))
+    return G11, G13, G31, G33
+
+
+@njit(**_JIT)
+def _wing_G(ins, a1, a3, b1, b3, sign, aux, off):
+    """Sum over the stations of one wing of :func:`station_jacobian` (signs as in wing_force)."""
+    n = int(ins[I_NST])
+    live = aux[0] == 0.0
+    G11 = 0.0
+    G13 = 0.0
+    G31 = 0.0
+    G33 = 0.0
+    for k in range(n):
+        r = ins[I_ST + k]
+        U1 = a1 + sign * r * b1
+        U3 = a3 + sign * r * b3
+        if live:
+            s1 = 1.0 if U1 > 0.0 else (-1.0 if U1 < 0.0 else 0.0)
+            s3 = 1.0 if U3 > 0.0 else (-1.0 if U3 < 0.0 else 0.0)
+        else:
+            s1 = aux[1 + off + k]
+            s3 = aux[1 + off + n + k]
+        g11, g13, g31, g33 = station_jacobian(ins, U1, U3, s1, s3, ins[I_ST + n + k])
+        G11 += g11
+        G13 += g13
+        G31 += g31
+        G33 += g33
+    return G11, G13, G31, G33
+
+
+@njit(**_JIT)
+def _add_wing_block(A, RQ, G11, G13, G31, G33, im):
+    """A += im * (R Q) E G E^T (R Q)^T (9-tuples): c0, c2 the first and third columns of R Q."""
+    c0 = (RQ[0], RQ[3], RQ[6])
+    c2 = (RQ[2], RQ[5], RQ[8])
+    out = (
+        A[0] + im * (G11 * c0[0] * c0[0] + G13 * c0[0] * c2[0] + G31 * c2[0] * c0[0] + G33 * c2[0] * c2[0]),
+        A[1] + im * (G11 * c0[0] * c0[1] + G13 * c0[0] * c2[1] + G31 * c2[0] * c0[1] + G33 * c2[0] * c2[1]),
+        A[2] + im * (G11 * c0[0] * c0[2] + G13 * c0[0] * c2[2] + G31 * c2[0] * c0[2] + G33 * c2[0] * c2[2]),
+        A[3] + im * (G11 * c0[1] * c0[0] + G13 * c0[1] * c2[0] + G31 * c2[1] * c0[0] + G33 * c2[1] * c2[0]),
+        A[4] + im * (G11 * c0[1] * c0[1] + G13 * c0[1] * c2[1] + G31 * c2[1] * c0[1] + G33 * c2[1] * c2[1]),
+        A[5] + im * (G11 * c0[1] * c0[2] + G13 * c0[1] * c2[2] + G31 * c2[1] * c0[2] + G33 * c2[1] * c2[2]),
+        A[6] + im * (G11 * c0[2] * c0[0] + G13 * c0[2] * c2[0] + G31 * c2[2] * c0[0] + G33 * c2[2] * c2[0]),
+        A[7] + im * (G11 * c0[2] * c0[1] + G13 * c0[2] * c2[1] + G31 * c2[2] * c0[1] + G33 * c2[2] * c2[1]),
+        A[8] + im * (G11 * c0[2] * c0[2] + G13 * c0[2] * c2[2] + G31 * c2[2] * c0[2] + G33 * c2[2] * c2[2]),
+    )
+    return out
+
+
+@njit(**_JIT)
+def velocity_jacobian(ins, fr, v, aux):
+    """A = d xddot / d xdot (9-tuple, row-major, 1/s) at frames ``fr`` and velocity ``v``
+    with the signs selected by ``aux`` (true or frozen, as in ``wing_forces``).
+
+    With zero lateral velocity the left wing's stations see the right wing's airflow
+    (mirror symmetry), so the right wing's G serves both; their (R Q) differ, so the
+    lateral row and column are not lost.
+    """
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
+    n = int(ins[I_NST])
+    im = 1.0 / ins[I_M]
+    muR = (ins[I_MUR], ins[I_MUR + 1], ins[I_MUR + 2])
+    muL = (ins[I_MUL], ins[I_MUL + 1], ins[I_MUL + 2])
+    a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, QR, WR, muR, v)
+    G11, G13, G31, G33 = _wing_G(ins, a1, a3, b1, b3, 1.0, aux, 0)
+    A = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    A = _add_wing_block(A, mm(R, QR), G11, G13, G31, G33, im)
+    if v[1] != 0.0:
+        c1, c3, d1, d3 = wing_velocity_terms(ins, R, W, QL, WL, muL, v)
+        G11, G13, G31, G33 = _wing_G(ins, c1, c3, d1, d3, -1.0, aux, 2 * n)
+    A = _add_wing_block(A, mm(R, QL), G11, G13, G31, G33, im)
+    return A
+
+
+@njit(**_JIT)
+def rhs_variational(t, y, kin, ins, aux, dy):
+    """(x, xdot) as :func:`rhs_prescribed` (same expressions), plus dPsi/dt = [[0, I], [0, A]] Psi."""
+    fr = frames(kin, t)
+    v = (y[3], y[4], y[5])
+    FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
+    a = accel(ins, fr, FR, FL)
+    dy[0] = y[3]
+    dy[1] = y[4]
+    dy[2] = y[5]
+    dy[3] = a[0]
+    dy[4] = a[1]
+    dy[5] = a[2]
+    A = velocity_jacobian(ins, fr, v, aux)
+    for c in range(6):
+        p3 = y[6 + 18 + c]
+        p4 = y[6 + 24 + c]
+        p5 = y[6 + 30 + c]
+        dy[6 + c] = p3
+        dy[6 + 6 + c] = p4
+        dy[6 + 12 + c] = p5
+        dy[6 + 18 + c] = A[0] * p3 + A[1] * p4 + A[2] * p5
+        dy[6 + 24 + c] = A[3] * p3 + A[4] * p4 + A[5] * p5
+        dy[6 + 30 + c] = A[6] * p3 + A[7] * p4 + A[8] * p5
+
+
+@njit(**_JIT)
+def saltation_terms(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA):
+    """The effect of switch ``j`` (at time ``ts``) on the variations.
+
+    At a switch the state is continuous but xddot jumps by Delta a, so a perturbation
+    that moves the switching time moves the trajectory: the fundamental matrix jumps by
+    the saltation ``Psi+ = (I + [0; Delta a] n^T / gdot) Psi-``, n = d g / d(x, xdot) the
+    switching function's gradient (g = U1 or U3 of one station, which depends on xdot
+    only: n = (0, (R Q) e1 or (R Q) e3)) and gdot its exact time derivative along the
+    incoming trajectory (xddot = ``acc`` there). The Jacobian A also changes there by dA
+    (the station's G at the new minus the old signs).
+
+    ``ys`` is the state (42) at the switch time ``ts``. Writes ``Z`` (3, 6) = Delta a n^T Psi_v / gdot
+    (the jump of the velocity rows of Psi) and ``dA`` (3, 3). With ``sym`` (zero lateral
+    velocity) a right-wing switch stands for its mirror-image left-wing switch too.
+    """
+    for r in range(3):
+        for c in range(6):
+            Z[r, c] = 0.0
+        for c in range(3):
+            dA[r, c] = 0.0
+    if model != MODEL_VARIATIONAL:
+        return
+    n = int(ins[I_NST])
+    wing = j // (2 * n)
+    comp = (j // n) % 2
+    k = j % n
+    if sym and wing == 1:
+        return
+    fr = frames(kin, ts)
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
+    v = (ys[3], ys[4], ys[5])
+    if wing == 0:
+        mu = (ins[I_MUR], ins[I_MUR + 1], ins[I_MUR + 2])
+        Q, Wi, Wdi = QR, WR, WdR
+        sign = 1.0
+    else:
+        mu = (ins[I_MUL], ins[I_MUL + 1], ins[I_MUL + 2])
+        Q, Wi, Wdi = QL, WL, WdL
+        sign = -1.0
+    a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, Q, Wi, mu, v)
+    # gdot: exact time derivative of U = Q^T (R^T v + W x mu) + sign r (om x e2) along the
+    # incoming trajectory (vdot = ``acc``), dR/dt = R hat(W), dQ/dt = Q hat(Wi)
+    Rv = mtv(R, v)
+    sb = add(Rv, cross(W, mu))
+    dsb = add(add(cross(Rv, W), mtv(R, acc)), cross(Wd, mu))
+    qa = mtv(Q, sb)
+    da = add(cross(qa, Wi), mtv(Q, dsb))
+    if ins[I_BODYRATE] == 0:
+        dom = add(add(mv(Q, cross(Wi, W)), mv(Q, Wd)), Wdi)
+    else:
+        dom = add(add(cross(mtv(Q, W), Wi), mtv(Q, Wd)), Wdi)
+    r = ins[I_ST + k]
+    if comp == 0:
+        gdot = da[0] - sign * r * dom[2]
+    else:
+        gdot = da[2] + sign * r * dom[0]
+    umax = abs(a1) + abs(a3) + r * (abs(b1) + abs(b3))
+    if not abs(gdot) > 1e-9 * umax * kin[1]:
+        return
+    w = ins[I_ST + n + k]
+    im = 1.0 / ins[I_M]
+    U1 = a1 + sign * r * b1
+    U3 = a3 + sign * r * b3
+    if comp == 0:
+        f1a, f3a = station_force(ins, U1, U3, s_new, s_other, w)
+        f1b, f3b = station_force(ins, U1, U3, s_old, s_other, w)
+        ga = station_jacobian(ins, U1, U3, s_new, s_other, w)
+        gb = station_jacobian(ins, U1, U3, s_old, s_other, w)
+    else:
+        f1a, f3a = station_force(ins, U1, U3, s_other, s_new, w)
+        f1b, f3b = station_force(ins, U1, U3, s_other, s_old, w)
+        ga = station_jacobian(ins, U1, U3, s_other, s_new, w)
+        gb = station_jacobian(ins, U1, U3, s_other, s_old, w)
+    dF = (f1a - f1b, 0.0, f3a - f3b)
+    nw = 2 if sym else 1
+    dAt = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    for iw in range(nw):
+        if (wing == 0 and iw == 0):
+            RQ = mm(R, QR)
+        else:
+            RQ = mm(R, QL)
+        da = mv(RQ, dF)
+        col = 2 * comp
+        ng = (RQ[col], RQ[3 + col], RQ[6 + col])
+        for c in range(6):
+            npsi = ng[0] * ys[6 + 18 + c] + ng[1] * ys[6 + 24 + c] + ng[2] * ys[6 + 30 + c]
+            for q in range(3):
+                Z[q, c] += im * da[q] * npsi / gdot
+        dAt = _add_wing_block(dAt, RQ, ga[0] - gb[0], ga[1] - gb[1], ga[2] - gb[2], ga[3] - gb[3], im)
+    for q in range(3):
+        for c in range(3):
+            dA[q, c] = dAt[3 * q + c]
+
+
+@njit(**_JIT)
+def saltation_apply(model, Z, dA, A, tau, yp, out):
+    """Add to ``out[6:]`` the change of Psi, a time ``tau`` after a switch, caused by it.
+
+    The computed Psi followed the old signs; the true one jumped by Z (velocity rows)
+    and then followed A + dA. To first order in tau: velocity rows
+    ``Z + tau (A Z + dA Psi_v)``, position rows ``tau Z + tau^2/2 dA Psi_v``, with
+    ``Psi_v`` the velocity rows of ``yp`` (the state at the evaluation point).
+    """
+    if not is_variational(model) or tau < 0.0:
+        return
+    for c in range(6):
+        for q in range(3):
+            dAP = dA[q, 0] * yp[6 + 18 + c] + dA[q, 1] * yp[6 + 24 + c] + dA[q, 2] * yp[6 + 30 + c]
+            AZ = A[q, 0] * Z[0, c] + A[q, 1] * Z[1, c] + A[q, 2] * Z[2, c]
+            out[6 + 18 + 6 * q + c] += Z[q, c] + tau * (AZ + dAP)
+            out[6 + 6 * q + c] += tau * Z[q, c] + 0.5 * tau * tau * dAP
