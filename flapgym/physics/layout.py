@@ -53,3 +53,6 @@ O_TAUB = 28    # body-holding torque (3), N m, body frame (not part of tau)
 O_PAERO = 31   # power of the aerodynamic forces and moments, W
 O_KE = 32      # kinetic energy, J
 O_LEN = 33
+
+# ---- passive abdomen (parametric kinematics only: slots unused by that kind) --------
+K_SPRING_K, K_SPRING_C, K_SPRING_T0 = 64, 65, 66  # N m/rad, N m s/rad, N m

@@ -1,0 +1,35 @@
+"""The passive-abdomen equations against the core model (issue 9, must-show 4)."""
+
+import numpy as np
+import pytest
+
+import flapgym
+from flapgym.physics import layout as L
+from flapgym.physics.dynamics import sample_outputs, wing_forces
+from flapgym.physics.kinematics import angles
+from flapgym.physics.passive import abdomen_pitch_torque, passive_accel, passive_frames
+from flapgym.sim.simulate import pack_insect
+
+
+@pytest.mark.parametrize("name", ["monarch-hover", "monarch-climb", "hawkmoth-hover"])
+def test_forced_undulation_torque_equals_core_tau_A(name):
+    """theta_A forced onto the prescribed undulation: the passive model's joint torque
+    is the core simulator's tau_A2, and the 4x4 solve returns the prescribed motion."""
+    g = flapgym.load_gait(name)
+    ins = pack_insect(flapgym.load_insect(name.split("-")[0]))
+    kin = g.kin()
+    live = np.zeros(1)
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        t = rng.uniform(0, 1 / g.f)
+        v = tuple(np.asarray(g.v0) + rng.normal(0, 0.2, 3))
+        out = np.zeros(L.O_LEN)
+        sample_outputs(t, (0.0, 0.0, 0.0), v, kin, ins, out)
+        a = angles(kin, t)
+        fr = passive_frames(kin, t, a[12], a[13])
+        tau = abdomen_pitch_torque(ins, fr, tuple(out[0:3]), a[14])
+        assert tau == pytest.approx(out[L.O_TAUA + 1], rel=1e-9)
+        FR, MR, FL, ML = wing_forces(ins, fr, v, live)
+        xdd, thA2 = passive_accel(ins, fr, FR, FL, out[L.O_TAUA + 1])
+        assert np.allclose(xdd, out[0:3], rtol=1e-9, atol=1e-12)
+        assert thA2 == pytest.approx(a[14], rel=1e-9, abs=1e-9)
