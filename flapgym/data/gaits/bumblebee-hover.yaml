@@ -1,4 +1,4 @@
-# Table 3, bumblebee hover (J = 9.436e-4). Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 3, bumblebee hover (J = 9.436e-4). Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: bumblebee-hover
 notes: "Table 3, bumblebee hover (J = 9.436e-4)"
 f: 126.7285

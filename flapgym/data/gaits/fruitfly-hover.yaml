@@ -1,4 +1,4 @@
-# Table 3, fruit fly hover (J = 1.018e-6). Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 3, fruit fly hover (J = 1.018e-6). Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: fruitfly-hover
 notes: "Table 3, fruit fly hover (J = 1.018e-6)"
 f: 285.2398

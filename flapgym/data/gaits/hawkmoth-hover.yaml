@@ -1,4 +1,4 @@
-# Table 3, hawkmoth hover (J = 0.1282). Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 3, hawkmoth hover (J = 0.1282). Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: hawkmoth-hover
 notes: "Table 3, hawkmoth hover (J = 0.1282)"
 f: 30.2343

@@ -1,4 +1,4 @@
-# Table 1, forward climbing with abdomen undulation (J = 0.5870). Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 1, forward climbing with abdomen undulation (J = 0.5870). Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: monarch-climb
 notes: "Table 1, forward climbing with abdomen undulation (J = 0.5870)"
 f: 8.6954

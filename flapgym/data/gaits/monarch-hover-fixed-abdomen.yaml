@@ -1,4 +1,4 @@
-# Table 1, hovering without abdomen undulation (J = 0.0313); theta_Aa has no effect with theta_Am = 0. Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 1, hovering without abdomen undulation (J = 0.0313); theta_Aa has no effect with theta_Am = 0. Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: monarch-hover-fixed-abdomen
 notes: "Table 1, hovering without abdomen undulation (J = 0.0313); theta_Aa has no effect with theta_Am = 0"
 f: 11.6431

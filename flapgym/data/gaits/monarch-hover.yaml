@@ -1,4 +1,4 @@
-# Table 1, hovering with abdomen undulation (J = 0.0298). Radians, Hz, m/s (paper: Pohly et al., monarch abdomen undulation).
+# Table 1, hovering with abdomen undulation (J = 0.0298). Radians, Hz, m/s (paper: K. C., Sridhar, Kang and Lee, "Effects of Abdomen Undulation in Energy Consumption and Stability for Monarch Butterfly").
 name: monarch-hover
 notes: "Table 1, hovering with abdomen undulation (J = 0.0298)"
 f: 11.722
