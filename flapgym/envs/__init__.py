@@ -1,0 +1,57 @@
+"""Gymnasium environments: one step per wingbeat of a flapping-wing insect.
+
+Importing this module registers the ids below (string entry points, so nothing heavy
+is imported until an env is made)::
+
+    import gymnasium as gym
+    import flapgym.envs  # or gym.make("flapgym:flapgym/MonarchHover-v0")
+    env = gym.make("flapgym/MonarchHover-v0")
+    venv = gym.make_vec("flapgym/MonarchHover-v0", num_envs=64)  # one batched call per step
+
+See :class:`flapgym.envs.flight.FlightEnv` for the spaces, rewards and arguments,
+and ``docs/envs.md``.
+"""
+
+from __future__ import annotations
+
+__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS"]
+
+MAX_EPISODE_STEPS = 100
+
+#: id -> (task, kwargs of the entry point)
+_FLIGHT_IDS = {
+    "flapgym/MonarchHover-v0": "monarch-hover",
+    "flapgym/MonarchClimb-v0": "monarch-climb",
+    "flapgym/HawkmothHover-v0": "hawkmoth-hover",
+    "flapgym/BumblebeeHover-v0": "bumblebee-hover",
+    "flapgym/FruitflyHover-v0": "fruitfly-hover",
+}
+_GAIT_IDS = {"flapgym/MonarchHoverGait-v0": "monarch-hover"}
+ENV_IDS: tuple[str, ...] = tuple(_FLIGHT_IDS) + tuple(_GAIT_IDS)
+
+
+def register_envs() -> None:
+    """Register every flapgym id with Gymnasium (idempotent)."""
+    from gymnasium.envs.registration import register, registry
+
+    for env_id, task in _FLIGHT_IDS.items():
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point="flapgym.envs.flight:FlightEnv",
+                vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
+                max_episode_steps=MAX_EPISODE_STEPS,
+                kwargs={"task": task},
+            )
+    for env_id, task in _GAIT_IDS.items():
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point="flapgym.envs.flight:GaitEnv",
+                vector_entry_point="flapgym.envs.vector:GaitVectorEnv",
+                # every step terminates; a TimeLimit of 1 would also flag it truncated
+                kwargs={"task": task},
+            )
+
+
+register_envs()

@@ -1,0 +1,145 @@
+"""The action map: a vector in [-1, 1]^k onto an admissible gait (paper Table 1).
+
+Each action entry a_i is first turned into u_i = (a_i + 1) / 2 in [0, 1] and then
+onto one gait parameter:
+
+- linear onto the Table 1 interval [lo, hi] for every parameter except the four below;
+- ``phi_K`` onto [PHI_K_MARGIN, 1 - PHI_K_MARGIN] and ``theta_C`` onto
+  [THETA_C_MARGIN, 3]: the open ends (eq 4 divides by asin(phi_K), eq 5 by
+  tanh(theta_C); phi_K = 1 is a triangle wave with infinite joint torque) are
+  excluded by a margin of 0.01;
+- ``phi_m`` = u * min(pi/2, phi_max - |phi_0|) and ``psi_m`` = u * min(pi/36,
+  psi_max - |psi_0|): the amplitudes are scaled into the room the offsets leave, so
+  ``|phi_m| + |phi_0| <= 5 pi/12`` and ``|psi_m| + |psi_0| <= pi/36`` hold by
+  construction.
+
+There is no nominal-gait offset: a = 0 is the middle of every interval, not a shipped
+gait. Parameters the task does not let the agent set are taken from a fixed gait.
+The map is vectorised over a leading batch axis and has an exact inverse
+(:meth:`GaitMap.to_action`) on the admissible set.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
+from flapgym.physics import layout as L
+
+__all__ = [
+    "GaitMap",
+    "PHI_K_MARGIN",
+    "THETA_C_MARGIN",
+    "ACTION_PARAMS",
+    "ACTION_PARAMS_NO_ABDOMEN",
+]
+
+PHI_K_MARGIN = 0.01
+THETA_C_MARGIN = 0.01
+#: The 18 Table 1 parameters an agent sets by default (psi_N is fixed at 2).
+ACTION_PARAMS: tuple[str, ...] = tuple(n for n in PARAM_NAMES if n != "psi_N")
+#: ``abdomen=False``: theta_Am and theta_Aa dropped (theta_Am = 0), theta_A0 kept.
+ACTION_PARAMS_NO_ABDOMEN: tuple[str, ...] = tuple(n for n in ACTION_PARAMS if n not in ("theta_Am", "theta_Aa"))
+_IDX = {n: i for i, n in enumerate(PARAM_NAMES)}
+
+
+class GaitMap:
+    """Map actions in [-1, 1]^k to gait parameter vectors (``PARAM_NAMES`` order).
+
+    ``names``: the parameters the agent sets, in action order (``"v0_x"``, ``"v0_y"``,
+    ``"v0_z"`` add the initial velocity, each onto [-2, 2] m/s). ``fixed``: the gait
+    the remaining parameters come from. ``abdomen=False`` forces theta_Am = 0.
+    """
+
+    def __init__(self, f_n: float, names: Sequence[str], fixed: Gait, *, abdomen: bool = True):
+        self.f_n = float(f_n)
+        self.names = tuple(names)
+        allowed = ACTION_PARAMS + ("v0_x", "v0_y", "v0_z")
+        for n in self.names:
+            if n not in allowed:
+                raise FlapgymValueError(f"unknown action parameter {n!r}; allowed: {list(allowed)}")
+        if len(set(self.names)) != len(self.names):
+            raise FlapgymValueError(f"action parameters repeat: {list(self.names)}")
+        if not abdomen and "theta_Am" in self.names:
+            raise FlapgymValueError("abdomen=False fixes theta_Am = 0; remove it from the action parameters")
+        self.abdomen = abdomen
+        b = bounds(self.f_n)
+        b["phi_K"] = (PHI_K_MARGIN, 1.0 - PHI_K_MARGIN)
+        b["theta_C"] = (THETA_C_MARGIN, b["theta_C"][1])
+        for k in ("v0_x", "v0_y", "v0_z"):
+            b[k] = V0_BOUNDS
+        self.bounds = {n: b[n] for n in self.names}
+        self.lo = np.array([b[n][0] for n in self.names])
+        self.hi = np.array([b[n][1] for n in self.names])
+        base = fixed.params()
+        if not abdomen:
+            base[_IDX["theta_Am"]] = 0.0
+        self.base_params = base
+        self.base_v0 = np.asarray(fixed.v0, dtype=float)
+        self._cols = [(_IDX[n] if n in _IDX else None) for n in self.names]
+        self._pos = {n: i for i, n in enumerate(self.names)}
+
+    @property
+    def dim(self) -> int:
+        return len(self.names)
+
+    @property
+    def sets_v0(self) -> bool:
+        return any(n.startswith("v0_") for n in self.names)
+
+    def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Actions (N, k) in [-1, 1] -> (params (N, 19), v0 (N, 3)); v0 is the fixed gait's
+        unless the map sets it."""
+        a = np.asarray(action, dtype=float)
+        n = a.shape[0]
+        u = 0.5 * (a + 1.0)
+        vals = self.lo + u * (self.hi - self.lo)
+        P = np.tile(self.base_params, (n, 1))
+        V = np.tile(self.base_v0, (n, 1))
+        for j, name in enumerate(self.names):
+            c = self._cols[j]
+            if c is None:
+                V[:, "xyz".index(name[-1])] = vals[:, j]
+            else:
+                P[:, c] = vals[:, j]
+        # amplitudes into the room the offsets leave (nonlinear constraints by construction)
+        for amp, off, cap, top in (("phi_m", "phi_0", PHI_MAX, math.pi / 2), ("psi_m", "psi_0", PSI_MAX, math.pi / 36)):
+            if amp in self._pos:
+                room = np.minimum(top, cap - np.abs(P[:, _IDX[off]]))
+                P[:, _IDX[amp]] = u[:, self._pos[amp]] * np.maximum(room, 0.0)
+        return P, V
+
+    def to_action(self, gait: Gait) -> np.ndarray:
+        """The action (k,) float64 that maps onto ``gait`` (its parameters must be admissible
+        and inside the margins; values outside are clipped to [-1, 1])."""
+        p = gait.params()
+        v0 = np.asarray(gait.v0, dtype=float)
+        u = np.empty(self.dim)
+        for j, name in enumerate(self.names):
+            if name.startswith("v0_"):
+                val = v0["xyz".index(name[-1])]
+            else:
+                val = p[_IDX[name]]
+            if name in ("phi_m", "psi_m"):
+                off, cap, top = ("phi_0", PHI_MAX, math.pi / 2) if name == "phi_m" else ("psi_0", PSI_MAX, math.pi / 36)
+                room = min(top, cap - abs(p[_IDX[off]]))
+                u[j] = val / room if room > 0 else 0.0
+            else:
+                u[j] = (val - self.lo[j]) / (self.hi[j] - self.lo[j])
+        return np.clip(2.0 * u - 1.0, -1.0, 1.0)
+
+    def gait(self, params: np.ndarray, v0: np.ndarray, **kw) -> Gait:
+        """A :class:`Gait` object from one row of :meth:`__call__`'s output."""
+        return Gait.from_params(np.asarray(params, dtype=float), v0=tuple(np.asarray(v0, dtype=float)), **kw)
+
+
+def kin_rows(params: np.ndarray) -> np.ndarray:
+    """Kinematics arrays (N, KIN_LEN) of parameter rows (N, 19)."""
+    k = np.zeros((params.shape[0], L.KIN_LEN))
+    k[:, L.K_KIND] = L.KIND_PARAMETRIC
+    k[:, L.K_F : L.K_THA_A + 1] = params
+    return k
