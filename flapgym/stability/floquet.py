@@ -185,6 +185,8 @@ def _orbit_result(k, x_f, v, vs, run, it, hist, status, msg, rtol) -> OrbitResul
         xf = _vec3("x_f", x_f)
     elif getattr(k, "x_f", None) is not None:
         xf = np.asarray(k.x_f, dtype=float)
+    elif getattr(k, "target", None) is not None and not callable(k.target):
+        xf = np.asarray(k.target, dtype=float)
     drift = run.y_T[:3] - run.y0[:3] if run.status == 0 else np.full(3, np.nan)
     return OrbitResult(v0=v, converged=status == 0, iterations=it, residual=hist[-1] if hist else float("nan"),
                        history=hist, status=status, message=msg, x_drift=drift, x_f=xf,

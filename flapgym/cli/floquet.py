@@ -1,0 +1,113 @@
+"""``flapgym floquet``: Floquet multipliers of a gait's wingbeat (paper section 4).
+
+Evaluates one wingbeat of a gait (optionally after finding its periodic orbit) and
+prints the multipliers, exponents, mode labels and the stable/unstable verdict;
+``--compare-insects`` gives the paper's Fig 14 comparison of the four insects.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["register", "run"]
+
+_HELP = "Floquet multipliers and exponents of a gait's wingbeat; periodic-orbit finder (paper section 4)"
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "floquet", help=_HELP,
+        description=(
+            "Monodromy of one wingbeat (variational equation with saltation at the lift switches, or "
+            "central finite differences), its multipliers rho, exponents mu = ln(rho)/T, modes and the "
+            "stable/unstable verdict. --find-orbit first finds v0 with v(T) = v(0) by Newton shooting. "
+            "--compare-insects: Fig 14 (the four insects' Table 3 gaits). See docs/stability.md."
+        ),
+    )
+    p.add_argument("--insect", default=None, help="insect name or file (default: the gait's own insect)")
+    p.add_argument("--gait", default=None, help="shipped gait name or gait file (default monarch-hover)")
+    p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
+    p.add_argument("--find-orbit", action="store_true", help="find the periodic orbit's v0 first (Newton shooting)")
+    p.add_argument("--method", default="variational", choices=("variational", "fd"),
+                   help="variational equation with saltation (default) or central finite differences")
+    p.add_argument("--v0", type=float, nargs=3, metavar=("VX", "VY", "VZ"), default=None,
+                   help="initial velocity (m/s) instead of the gait's")
+    p.add_argument("--start-periods", type=int, default=0, metavar="K",
+                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0")
+    p.add_argument("--rtol", type=float, default=None, help="relative tolerance of the variational run (default 1e-11)")
+    p.add_argument("--compare-insects", action="store_true",
+                   help="Fig 14: slowest exponent and multipliers per wingbeat for the four insects")
+    p.add_argument("--plot", metavar="DIR", default=None,
+                   help="write the figures (modes and periodic parts, Figs 10/11; Fig 14) into DIR (needs matplotlib)")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.set_defaults(func=run)
+
+
+def _fmt_c(z: complex) -> str:
+    if abs(z.imag) < 1e-12:
+        return f"{z.real:.4f}"
+    return f"{z.real:.4f}{z.imag:+.4f}i"
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.cli import print_json
+
+    if args.compare_insects:
+        if args.gait is not None or args.insect is not None or args.v0 is not None or args.start_periods:
+            raise FlapgymValueError("--compare-insects uses the four insects' Table 3 gaits; it takes no --insect/--gait/--v0/--start-periods")
+        from flapgym.stability import compare_insects
+
+        out = compare_insects(find_orbit=args.find_orbit, plot_dir=args.plot, method=args.method,
+                              **({"rtol": args.rtol} if args.rtol is not None else {}))
+        if args.json:
+            print_json(out)
+            return 0
+        print(f"Fig 14 comparison ({'periodic orbits' if args.find_orbit else 'published gaits'}, method {args.method})")
+        print(f"{'insect':10s} {'f (Hz)':>9s} {'rho per wingbeat (velocity modes)':>36s} {'slowest mu (1/s)':>17s}  stable")
+        for r in out["insects"]:
+            mods = ", ".join(f"{m:.4f}" for m in (r["multiplier_moduli"] or []))
+            print(f"{r['insect']:10s} {r['f']:9.3f} {mods:>36s} {r['slowest_exponent']:17.4f}  {r['stable']}")
+        for pth in out["plots"]:
+            print(f"wrote {pth}")
+        return 0
+    from flapgym.stability import floquet
+
+    gait = args.gait or "monarch-hover"
+    kw: dict[str, Any] = {}
+    if args.rtol is not None:
+        kw["rtol"] = args.rtol
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # reported in the result's message/warnings
+        res = floquet(args.insect, gait, find_orbit=args.find_orbit, method=args.method,
+                      abdomen=not args.no_abdomen, v0=args.v0, start_periods=args.start_periods,
+                      n_samples=201 if args.plot else 0, **kw)
+    plots: list[str] = []
+    if args.plot and res.multipliers is not None:
+        from flapgym.stability.plots import plot_modes
+
+        plots = plot_modes(res, args.plot)
+    if args.json:
+        d = res.to_dict()
+        d["plots"] = plots
+        print_json(d)
+        return 0 if res.success else 1
+    print(f"{gait}{' (abdomen fixed)' if args.no_abdomen else ''}: {res.message}")
+    print(f"method {res.method}, T = {res.T:.6f} s, v0 = [{', '.join(f'{x:.6f}' for x in res.v0)}] m/s, "
+          f"|v(T) - v(0)| = {res.orbit_residual:.3g} m/s")
+    if res.orbit is not None:
+        print(f"orbit: {res.orbit.message}")
+    if res.multipliers is not None:
+        print(f"{'mode':>4s} {'label':>13s} {'rho':>18s} {'|rho|':>8s} {'mu (1/s)':>10s}")
+        for i in range(6):
+            print(f"{i + 1:4d} {res.labels[i]:>13s} {_fmt_c(res.multipliers[i]):>18s} {abs(res.multipliers[i]):8.4f} "
+                  f"{res.exponents[i].real:10.4f}")
+        print(f"slowest exponent {res.slowest_exponent:.4f} 1/s (mode {res.slowest_mode + 1}); "
+              f"{'stable' if res.stable else 'unstable'}")
+    for pth in plots:
+        print(f"wrote {pth}")
+    return 0 if res.success else 1
