@@ -16,6 +16,7 @@ from __future__ import annotations
 
 __all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS"]
 
+#: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
 
 #: id -> (task, kwargs of the entry point)
@@ -34,13 +35,15 @@ def register_envs() -> None:
     """Register every flapgym id with Gymnasium (idempotent)."""
     from gymnasium.envs.registration import register, registry
 
+    from flapgym.envs.tasks import TASKS
+
     for env_id, task in _FLIGHT_IDS.items():
         if env_id not in registry:
             register(
                 id=env_id,
                 entry_point="flapgym.envs.flight:FlightEnv",
                 vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
-                max_episode_steps=MAX_EPISODE_STEPS,
+                max_episode_steps=TASKS[task].max_episode_steps,
                 kwargs={"task": task},
             )
     for env_id, task in _GAIT_IDS.items():

@@ -1,0 +1,16 @@
+# flapgym task monarch-climb: Monarch forward climbing (paper Table 1): advance x_f = [0.1654, 0, -0.0626] m per wingbeat.
+# Mirrors flapgym/envs/tasks.py TASKS (tests/envs/test_registration.py keeps them equal).
+# A copy with other values is a custom task: gymnasium.make("flapgym/MonarchHover-v0", task="path/to/task.yaml").
+name: monarch-climb
+insect: monarch
+gait: monarch-climb
+gait_fixed_abdomen: monarch-climb-fixed-abdomen
+x_f:
+- 0.1654
+- 0.0
+- -0.0626
+J_ref: 0.587
+J_ref_fixed_abdomen: 0.5899
+max_episode_steps: 100
+description: 'Monarch forward climbing (paper Table 1): advance x_f = [0.1654, 0,
+  -0.0626] m per wingbeat.'

@@ -1,0 +1,93 @@
+"""Reward terms: they sum to the reward, are bounded, and ending never pays better than flying on."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from flapgym.envs.engine import REWARD_TERMS
+
+
+@pytest.mark.parametrize("env_id", ["flapgym/MonarchHover-v0", "flapgym/MonarchClimb-v0", "flapgym/MonarchHoverGait-v0"])
+def test_reward_terms_sum_to_reward(env_id):
+    env = gym.make(env_id, termination_penalty=0.3)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    seen_end = False
+    for _ in range(60):
+        a = rng.uniform(-1, 1, env.action_space.shape)
+        obs, r, term, trunc, info = env.step(a)
+        total = sum(info[k] for k in REWARD_TERMS)
+        assert r == pytest.approx(total, rel=1e-12, abs=1e-15)
+        for k in REWARD_TERMS:
+            assert k in info and np.isfinite(info[k])
+        for k in ("J", "energy_integral", "torque_integral", "dx", "dv", "mean_power", "gait_params",
+                  "angle_jump", "rate_jump", "continuity_jump", "position_error"):
+            assert k in info
+        if info["out_of_envelope"] or info["sim_failed"]:
+            seen_end = True
+            assert term and info["reward_termination"] == -0.3
+        else:
+            assert info["reward_termination"] == 0.0
+        if term:
+            env.reset()
+    assert seen_end or env_id.endswith("Gait-v0")
+
+
+def test_energy_and_torque_terms_are_eq19():
+    """The energy and torque terms are the two halves of J (eq 19) over the wingbeat."""
+    env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(env.unwrapped.gait_to_action("monarch-hover"))
+    J = 1e4 * abs(info["energy_integral"]) + 1e3 * abs(info["torque_integral"])
+    assert info["J"] == pytest.approx(J, rel=1e-14)
+    assert info["J"] == pytest.approx(0.0298, rel=0.01)
+    cE = 1e4 * abs(info["energy_integral"]) / 0.0298
+    assert info["reward_energy"] == pytest.approx(-0.2 * cE / (1 + cE), rel=1e-12)
+
+
+def test_rewards_bounded_and_nonnegative_with_defaults():
+    env = gym.make("flapgym/MonarchHover-v0")
+    env.reset(seed=1)
+    rng = np.random.default_rng(1)
+    rs = []
+    for _ in range(100):
+        _, r, term, trunc, _ = env.step(rng.uniform(-1, 1, 18))
+        rs.append(r)
+        if term or trunc:
+            env.reset()
+    rs = np.array(rs)
+    assert np.all(rs >= 0.0) and np.all(rs <= 1.0)
+
+
+def test_good_gait_beats_random():
+    """The paper's hover gait earns a clearly positive reward, much better than random gaits."""
+    env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    a = env.unwrapped.gait_to_action("monarch-hover")
+    good = [env.step(a)[1] for _ in range(10)]
+    env.reset(seed=0)
+    rng = np.random.default_rng(3)
+    bad = []
+    for _ in range(10):
+        _, r, term, _, _ = env.step(rng.uniform(-1, 1, 18))
+        bad.append(r)
+        if term:
+            env.reset()
+    assert min(good) > 0.75 and np.mean(bad) < min(good) - 0.2
+
+
+def test_continuity_jump_measured():
+    env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    a = env.unwrapped.gait_to_action("monarch-hover")
+    _, _, _, _, info = env.step(a)
+    assert info["continuity_jump"] < 1e-9 and info["reward_continuity"] > -1e-9  # same gait as at reset
+    b = a.copy()
+    b[4] += 0.2  # phi_0 changes: the flapping angle jumps at the boundary
+    _, _, _, _, info = env.step(b)
+    assert info["angle_jump"][1] != 0.0 and info["continuity_jump"] > 0
+    assert info["reward_continuity"] < 0
+    _, _, _, _, info2 = env.step(b)  # flying on with the same gait: no jump
+    assert info2["continuity_jump"] == pytest.approx(0.0, abs=1e-9)
