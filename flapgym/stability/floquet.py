@@ -155,8 +155,13 @@ def _newton(ins: np.ndarray, kin: np.ndarray, v_start: np.ndarray, opts: ModelOp
                 break
             lam *= 0.5
         else:
-            return v, run, it, hist, -2, (f"the orbit search diverges: no damped Newton step reduces "
-                                          f"|v(T) - v(0)| = {rn:.3g} m/s")
+            # no damped Newton step helps (A - I nearly singular far from the orbit): fly
+            # one wingbeat instead (v <- v(T)), which contracts towards a stable orbit
+            vn = run.y_T[3:].copy()
+            if not (np.all(np.isfinite(vn)) and np.max(np.abs(vn)) <= v_limit):
+                return v, run, it, hist, -2, (f"the orbit search diverges: no damped Newton step reduces "
+                                              f"|v(T) - v(0)| = {rn:.3g} m/s and the flight leaves |v| <= {v_limit:g} m/s")
+            rn_run = variational_monodromy(ins, kin, np.r_[0.0, 0.0, 0.0, vn], opts, t0)
         v, run = vn, rn_run
 
 
@@ -166,7 +171,8 @@ def find_orbit(insect: Any = None, gait: Any = "monarch-hover", *, v0: Sequence[
     """Initial velocity v0 of the gait's periodic orbit, v(T) = v(0), by Newton shooting.
 
     Starts from ``v0`` (default: the gait's), uses the variational monodromy (with
-    saltation) as the exact Jacobian, and damps steps that do not reduce the residual.
+    saltation) as the exact Jacobian, and halves steps that do not reduce the residual;
+    if no halved step helps, one wingbeat of flight (v <- v(T)) is taken instead.
     ``x_f`` (default: the gait's target, if it has one) is not imposed (only v0 is
     free) but reported against the orbit's x(T) - x(0). Never raises for a diverging
     search: the result's ``status``/``message`` say what happened.
