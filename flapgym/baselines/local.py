@@ -1,0 +1,179 @@
+"""Local constrained phase: SLSQP on the reduced problem, then a tight-tolerance check.
+
+Variables ``z = (u, sigma)``: the normalised free parameters and an epigraph variable for
+the energy term, so the objective ``sigma + w2 T_int / J_s`` is smooth although eq 19 takes
+``|int E dt|`` (``sigma >= +-w1 E_int / J_s``). The position residual (scaled by the wing
+length) is the equality constraint; v* within [-2, 2] m/s and the two nonlinear
+constraints of Table 1 (linear in u) are inequalities. Gradients: :meth:`Problem.gradient`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, Callable
+
+import numpy as np
+from scipy.optimize import minimize
+
+from flapgym.baselines.problem import Problem, ShootingError
+from flapgym.model.gait import V0_BOUNDS
+from flapgym.sim.simulate import W1, W2
+
+__all__ = ["local_solve", "polish", "Deadline"]
+
+
+class _Penalty:
+    """Stand-in evaluation for a trial point whose shooting failed."""
+
+    def __init__(self, v0, X, T_int):
+        self.v0 = np.asarray(v0, dtype=float)
+        self.X = np.array([X, X])
+        self.E_int = 0.0
+        self.T_int = T_int
+        self.J = float("inf")
+
+
+class Deadline(Exception):
+    """The wall-clock budget ran out inside a local solve."""
+
+
+def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: float = 1e-10,
+                deadline: float | None = None, J_scale: float | None = None,
+                callback: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+    """SLSQP from u0. Returns the final point, its evaluation, the iterate history and why it stopped."""
+    prob.reset()
+    u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+    ev0 = prob.evaluate(u0)
+    Js = float(J_scale or ev0.J)
+    if not (math.isfinite(Js) and Js > 0):
+        raise ShootingError(f"objective at the start is not a positive number ({Js!r})")
+    ls = prob.length_scale
+    vlo, vhi = V0_BOUNDS
+    n = prob.n
+    A, b = prob.linear_constraints()
+
+    failed: dict[bytes, str] = {}
+
+    def evaluate(u):
+        """The evaluation at u; a point where shooting fails gets a large objective and
+        residual, so SLSQP's line search backs off instead of the start ending."""
+        key = np.ascontiguousarray(u).tobytes()
+        try:
+            return prob.evaluate(u)
+        except ShootingError as e:
+            failed[key] = str(e)
+            return _Penalty(ev_last["ev"].v0, 10.0 * ls, 1e3 * Js / W2)
+
+    ev_last = {"ev": ev0}
+
+    def check_time() -> None:
+        if deadline is not None and time.monotonic() > deadline:
+            raise Deadline()
+
+    def f(z):
+        check_time()
+        ev = evaluate(z[:n])
+        return z[n] + W2 * ev.T_int / Js
+
+    def df(z):
+        check_time()
+        g = prob.gradient(z[:n])
+        return np.concatenate([W2 * g["T_int"] / Js, [1.0]])
+
+    def c_eq(z):
+        check_time()
+        return evaluate(z[:n]).X / ls
+
+    def dc_eq(z):
+        check_time()
+        return np.hstack([prob.gradient(z[:n])["X"] / ls, np.zeros((2, 1))])
+
+    def c_in(z):
+        check_time()
+        ev = evaluate(z[:n])
+        e = W1 * ev.E_int / Js
+        v = ev.v0[[0, 2]]
+        return np.concatenate([[z[n] - e, z[n] + e], vhi - v, v - vlo, A @ z[:n] + b])
+
+    def dc_in(z):
+        check_time()
+        g = prob.gradient(z[:n])
+        de = W1 * g["E_int"] / Js
+        S = g["v0"]
+        rows = np.vstack([-de, de, -S, S, A])
+        col = np.zeros((rows.shape[0], 1))
+        col[0:2, 0] = 1.0
+        return np.hstack([rows, col])
+
+    history: list[dict[str, Any]] = []
+    best: dict[str, Any] = {}
+    last: dict[str, np.ndarray] = {}
+
+    def record(z) -> None:
+        ev = prob.evaluate(z[:n])
+        ev_last["ev"] = ev
+        last["u"] = ev.u.copy()
+        viol = max(0.0, float(np.max(-(A @ z[:n] + b))))
+        h = {"it": len(history), "J": ev.J, "dx": float(np.max(np.abs(ev.X))), "viol": viol, "n_sim": prob.n_sim}
+        history.append(h)
+        if h["dx"] <= 1e-5 and viol <= 1e-9 and (not best or ev.J < best["J"]):
+            best.update(J=ev.J, u=ev.u.copy(), v0=ev.v0.copy())
+        if callback:
+            callback(h)
+
+    z0 = np.concatenate([u0, [abs(W1 * ev0.E_int / Js)]])
+    record(z0)
+    bnds = [(0.0, 1.0)] * n + [(0.0, None)]
+    stop = "converged"
+    status = 0
+    try:
+        res = minimize(f, z0, jac=df, method="SLSQP", bounds=bnds,
+                       constraints=[{"type": "eq", "fun": c_eq, "jac": dc_eq},
+                                    {"type": "ineq", "fun": c_in, "jac": dc_in}],
+                       options={"maxiter": maxiter, "ftol": ftol}, callback=record)
+        z = res.x
+        stop = f"SLSQP: {res.message}"
+        status = int(res.status)
+        nit = int(res.nit)
+    except Deadline:
+        stop = "time budget exhausted"
+        status = -2
+        nit = len(history) - 1
+        z = None
+    except ShootingError as e:
+        stop = f"stopped at the best iterate: {e}"
+        status = -3
+        nit = len(history) - 1
+        z = None
+    if z is None or not np.all(np.isfinite(z)):
+        u = best["u"] if best else last["u"]
+    else:
+        u = np.clip(z[:n], 0.0, 1.0)
+        # SLSQP returns its last iterate; keep the best feasible one if that is better
+        try:
+            evf = prob.evaluate(u)
+            if best and (np.max(np.abs(evf.X)) > 1e-5 or evf.J > best["J"]):
+                u = best["u"]
+        except ShootingError:
+            u = best["u"] if best else last["u"]
+    ev = prob.evaluate(u)
+    return {"u": np.asarray(u, dtype=float), "v0": ev.v0, "J": ev.J, "X": ev.X, "status": status,
+            "message": stop, "nit": nit, "n_sim": prob.n_sim, "history": history}
+
+
+def polish(prob: Problem, u: np.ndarray, v0: np.ndarray, *, rtol: float = 1e-10, tol: float = 2e-6,
+           max_iter: int = 4) -> tuple[np.ndarray, dict[str, Any]]:
+    """Check at a tight tolerance; if the position residual exceeds ``tol`` m, take minimum-norm
+    Gauss-Newton steps on it (gradients at the working tolerance) until it does not."""
+    u = prob.project(u)
+    ver = prob.verify(u, v0, rtol=rtol)
+    for _ in range(max_iter):
+        X = ver["dx"][[0, 2]]
+        if np.max(np.abs(X)) <= tol:
+            break
+        g = prob.gradient(u)["X"]
+        du = -np.linalg.lstsq(g, X, rcond=None)[0]
+        u = prob.project(u + du)
+        ver = prob.verify(u, ver["gait"].v0, rtol=rtol)
+    return u, ver

@@ -1,0 +1,380 @@
+"""The periodic-gait problem of paper section 3 in reduced form.
+
+Paper problem (eqs 19-21): over the 18 free kinematic parameters (psi_N = 2 fixed) and
+v0, minimise ``J = w1 |int E| + w2 |int ||tau|||`` subject to ``x(T) - x(0) = x_f``,
+``v(T) = v(0)``, the Table 1 bounds and ``|phi_m| + |phi_0| <= 5 pi/12``,
+``|psi_m| + |psi_0| <= pi/36``.
+
+Structure used here:
+
+- The right-hand side does not depend on x, and the lateral velocity stays exactly 0
+  for the symmetric kinematics (SPEC 1), so v0_y = 0 and the periodicity conditions
+  reduce to two velocity and two position equations (x and z).
+- The velocity condition ``v(T; p, v0) = v0`` is solved for v0 = v*(p) by Newton
+  shooting inside every evaluation (:meth:`Problem.shoot`): the wingbeat map
+  v0 -> v(T) is a contraction for these gaits, its 2x2 Jacobian is taken by finite
+  differences and updated by Broyden steps between evaluations.
+- Gradients of J, of the position residual and of v* with respect to p come from one
+  batched call (:func:`flapgym.sim.simulate.simulate_batch`) of forward differences in
+  (p, v0) and the implicit-function theorem:
+  ``dv*/dp = -(dv_T/dv0 - I)^-1 dv_T/dp``, ``dF/dp = F_p + F_v dv*/dp``.
+
+Parameters are optimised in normalised coordinates ``u`` in [0, 1]: ``p = lo + u (hi - lo)``.
+All simulation goes through :mod:`flapgym.sim`; this module integrates nothing itself.
+A periodic-orbit finder in :mod:`flapgym.stability` (variational Jacobian) could replace
+:meth:`Problem.shoot` and the finite-difference v-columns of :meth:`Problem.gradient`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError, SimulationError
+from flapgym.model.gait import CLIMB_X_F, PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
+from flapgym.model.insect import load_insect
+from flapgym.physics import layout as L
+from flapgym.sim.integrate import STATUS_MESSAGES
+from flapgym.sim.simulate import W1, W2, ModelOptions, Simulator, simulate_batch
+
+__all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
+
+#: Target displacement per wingbeat x_f (m) of each task (SPEC 7).
+TASKS: dict[str, tuple[float, float, float]] = {
+    "hover": (0.0, 0.0, 0.0),
+    "climb": tuple(CLIMB_X_F),
+}
+
+#: phi_K in (0, 1) and theta_C > 0 are open (SPEC 2): the optimiser's box is shrunk by this.
+OPEN_MARGIN = 1e-3
+
+#: velocity components solved by shooting / position components constrained (x and z;
+#: the lateral components are identically 0 for symmetric kinematics).
+_IV = (0, 2)
+
+
+class ShootingError(SimulationError):
+    """No periodic velocity found for a gait (simulation failure or no convergence)."""
+
+
+@dataclass
+class Evaluation:
+    """One point u of the reduced problem.
+
+    ``v0`` (3,) the periodic initial velocity v*(p) (m/s), ``shoot_residual`` |v(T) - v0|
+    after shooting, ``X`` (2,) the position residual x(T) - x(0) - x_f (x and z, m),
+    ``E_int``/``T_int`` the two integrals of eq 19, ``J`` the objective.
+    """
+
+    u: np.ndarray
+    v0: np.ndarray
+    shoot_residual: float
+    X: np.ndarray
+    E_int: float
+    T_int: float
+    J: float
+    n_sim: int
+
+
+class Problem:
+    """Reduced periodic-gait problem for one insect, task and abdomen setting.
+
+    ``n_samples`` is the objective's sample count while optimising (the reference 1001
+    is used by :meth:`verify`); ``options`` the model and tolerance options.
+    """
+
+    def __init__(self, insect: str = "monarch", task: str = "hover", abdomen: bool = True, *,
+                 x_f: Any = None, n_samples: int = 201, options: ModelOptions | None = None):
+        if task not in TASKS and x_f is None:
+            raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS)}")
+        if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 3):
+            raise FlapgymValueError(f"n_samples must be an integer >= 3, got {n_samples!r}")
+        self.insect = load_insect(insect)
+        self.task = task
+        self.abdomen = bool(abdomen)
+        self.x_f = np.asarray(TASKS[task] if x_f is None else x_f, dtype=float)
+        if self.x_f.shape != (3,) or not np.all(np.isfinite(self.x_f)):
+            raise FlapgymValueError(f"x_f must be 3 finite numbers (m), got {x_f!r}")
+        self.n_samples = int(n_samples)
+        self.options = options or ModelOptions()
+        self.sim = Simulator(self.insect, self.options)
+        b = bounds(self.insect.f_n)
+        b["phi_K"] = (OPEN_MARGIN, 1.0 - OPEN_MARGIN)
+        b["theta_C"] = (OPEN_MARGIN, b["theta_C"][1])
+        self.fixed: dict[str, float] = {"psi_N": 2.0}
+        if not self.abdomen:
+            self.fixed.update(theta_Am=0.0, theta_Aa=-math.pi)
+        self.names: tuple[str, ...] = tuple(k for k in PARAM_NAMES if k not in self.fixed)
+        self.lo = np.array([b[k][0] for k in self.names])
+        self.hi = np.array([b[k][1] for k in self.names])
+        self.n = len(self.names)
+        self._idx = {k: i for i, k in enumerate(self.names)}
+        # kin-array slot of every free parameter
+        self._kslot = np.array([L.K_F + PARAM_NAMES.index(k) for k in self.names])
+        self.length_scale = float(self.insect.l)  # m, wing length: scales the position residual
+        self.v_scale = 1.0  # m/s
+        self.h_fd = 1e-6  # forward-difference step in u (and in v0, m/s, times v_scale)
+        self.shoot_tol = 1e-10  # m/s
+        self.reset()
+
+    # -- state ------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Forget warm starts and caches (each local solve starts from a clean state)."""
+        self._v_warm = np.zeros(3)
+        self._Gv: np.ndarray | None = None
+        self._cache: OrderedDict[bytes, Evaluation] = OrderedDict()
+        self._gcache: OrderedDict[bytes, dict[str, np.ndarray]] = OrderedDict()
+        self.n_sim = 0
+
+    # -- parameter maps ---------------------------------------------------------------
+    def params(self, u: np.ndarray) -> np.ndarray:
+        """The 18-vector of :data:`PARAM_NAMES` for normalised point u."""
+        u = np.asarray(u, dtype=float)
+        p = np.empty(len(PARAM_NAMES))
+        free = self.lo + u * (self.hi - self.lo)
+        for i, k in enumerate(PARAM_NAMES):
+            p[i] = self.fixed[k] if k in self.fixed else free[self._idx[k]]
+        return p
+
+    def u_of(self, gait: Gait) -> np.ndarray:
+        """Normalised coordinates of a gait's free parameters (inverse of :meth:`params`)."""
+        return np.array([(getattr(gait, k) - lo) / (hi - lo) for k, lo, hi in zip(self.names, self.lo, self.hi)])
+
+    def kin(self, u: np.ndarray) -> np.ndarray:
+        k = L.empty_kin()
+        k[L.K_KIND] = L.KIND_PARAMETRIC
+        k[L.K_F : L.K_THA_A + 1] = self.params(u)
+        return k
+
+    def gait(self, u: np.ndarray, v0: Any, **kw: Any) -> Gait:
+        v = np.asarray(v0, dtype=float).copy()
+        v[1] = 0.0
+        x_f = None if not np.any(self.x_f) else tuple(self.x_f.tolist())
+        return Gait.from_params(self.params(np.clip(u, 0.0, 1.0)), v0=tuple(v.tolist()), x_f=x_f, **kw)
+
+    def linear_constraints(self) -> tuple[np.ndarray, np.ndarray]:
+        """``A u + b >= 0`` for |phi_m| + |phi_0| <= phi_max and |psi_m| + |psi_0| <= psi_max."""
+        rows, rhs = [], []
+        for (a, c, cmax) in (("phi_m", "phi_0", PHI_MAX), ("psi_m", "psi_0", PSI_MAX)):
+            ia, ic = self._idx[a], self._idx[c]
+            sa, sc = self.hi[ia] - self.lo[ia], self.hi[ic] - self.lo[ic]
+            for sgn in (1.0, -1.0):
+                # cmax - (lo_a + sa u_a) - sgn (lo_c + sc u_c) >= 0  (phi_m, psi_m >= 0 by their bounds)
+                r = np.zeros(self.n)
+                r[ia] = -sa
+                r[ic] = -sgn * sc
+                rows.append(r)
+                rhs.append(cmax - self.lo[ia] - sgn * self.lo[ic])
+        return np.array(rows), np.array(rhs)
+
+    def project(self, u: np.ndarray, margin: float = 1e-12) -> np.ndarray:
+        """Clip u to the box and pull phi_m / psi_m in just enough to satisfy the two
+        nonlinear constraints exactly (the local solver meets them only to its tolerance)."""
+        u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0).copy()
+        for (a, c, cmax) in (("phi_m", "phi_0", PHI_MAX), ("psi_m", "psi_0", PSI_MAX)):
+            ia, ic = self._idx[a], self._idx[c]
+            va = self.lo[ia] + u[ia] * (self.hi[ia] - self.lo[ia])
+            vc = self.lo[ic] + u[ic] * (self.hi[ic] - self.lo[ic])
+            if abs(va) + abs(vc) > cmax - margin:
+                va = max(0.0, cmax - margin - abs(vc))
+                u[ia] = (va - self.lo[ia]) / (self.hi[ia] - self.lo[ia])
+        return u
+
+    # -- simulation -------------------------------------------------------------------
+    def _flight(self, kin: np.ndarray, v: np.ndarray, outputs: bool, sim: Simulator | None = None,
+                n_samples: int | None = None) -> dict[str, Any]:
+        sim = sim or self.sim
+        out = sim.wingbeat(kin, np.concatenate([np.zeros(3), v]), n_samples=n_samples or self.n_samples,
+                           outputs=outputs, copy=False)
+        self.n_sim += 1
+        if out["status"] != 0:
+            raise ShootingError(f"simulation failed: {STATUS_MESSAGES.get(out['status'], out['status'])}")
+        if not np.all(np.isfinite(out["y_T"])):
+            raise ShootingError("simulation failed: non-finite state at the end of the wingbeat")
+        return out
+
+    def shoot(self, kin: np.ndarray, v_guess: np.ndarray | None = None, *, sim: Simulator | None = None,
+              tol: float | None = None, accept: float = 1e-6,
+              max_iter: int = 30) -> tuple[np.ndarray, float, dict[str, Any]]:
+        """Newton shooting for the periodic initial velocity v* with v(T; v*) = v*.
+
+        Damped Newton on ``G(v) = v(T; v) - v`` (x and z components) with a backtracking
+        line search on |G|; the 2x2 Jacobian comes from forward differences and Broyden
+        updates (rebuilt when progress stalls). Starts from ``v_guess`` (default: the last
+        solution, a warm start) and retries once from v = 0 with a fresh Jacobian. When
+        Newton stalls (the map is only as smooth as the integrator's tolerance), the best
+        iterate is accepted if its residual is below ``accept`` (m/s).
+        Returns (v*, |v(T) - v*|, the wingbeat output at v*).
+        Raises :class:`ShootingError` when a simulation fails or Newton does not converge.
+        """
+        tol = self.shoot_tol if tol is None else tol
+        v = np.array(self._v_warm if v_guess is None else v_guess, dtype=float)
+        try:
+            return self._newton(kin, v, self._Gv, sim, tol, accept, max_iter)
+        except ShootingError as first:
+            if not np.any(v) and self._Gv is None:
+                raise
+            try:
+                return self._newton(kin, np.zeros(3), None, sim, tol, accept, max_iter)
+            except ShootingError:
+                raise first from None
+
+    def _newton(self, kin, v, Gv, sim, tol, accept, max_iter):
+        iv = list(_IV)
+        v = v.copy()
+        v[1] = 0.0
+
+        def resid(vv):
+            o = self._flight(kin, vv, False, sim)
+            return o["y_T"][3:][iv] - vv[iv], o["y_T"].copy()
+
+        G, yT = resid(v)
+        r = float(np.linalg.norm(G))
+        best = (r, v.copy(), yT)
+        stalls = 0
+        for _ in range(max_iter):
+            if r < tol:
+                break
+            if Gv is None or stalls > 0:
+                Gv = np.empty((2, 2))
+                h = 1e-6 * max(1.0, float(np.max(np.abs(v))))
+                for j, c in enumerate(_IV):
+                    vp = v.copy()
+                    vp[c] += h
+                    Gv[:, j] = (resid(vp)[0] - G) / h
+            try:
+                dv = -np.linalg.solve(Gv, G)
+            except np.linalg.LinAlgError:
+                raise ShootingError("shooting failed: singular velocity-map Jacobian") from None
+            nd = float(np.linalg.norm(dv))
+            if not np.isfinite(nd):
+                raise ShootingError("shooting failed: non-finite Newton step")
+            if nd > 1.0:  # at most 1 m/s per Newton step
+                dv *= 1.0 / nd
+            lam = 1.0
+            for _ls in range(6):
+                v_new = v.copy()
+                v_new[iv] += lam * dv
+                if np.max(np.abs(v_new)) > 20.0:
+                    raise ShootingError(f"shooting diverged: |v0| = {np.max(np.abs(v_new)):.3g} m/s")
+                G_new, yT = resid(v_new)
+                r_new = float(np.linalg.norm(G_new))
+                if r_new < r * (1 - 1e-4 * lam) or r_new < tol:
+                    break
+                lam *= 0.5
+            step = lam * dv
+            # Broyden update keeps the Jacobian current between rebuilds
+            Gv = Gv + np.outer(G_new - G - Gv @ step, step) / float(step @ step)
+            stalls = stalls + 1 if r_new > 0.5 * r else 0
+            v, G, r = v_new, G_new, r_new
+            if r < best[0]:
+                best = (r, v.copy(), yT)
+        if not r < tol:
+            r, v, yT = best
+            if not r < max(tol, accept):
+                raise ShootingError(f"shooting did not converge: |v(T) - v0| = {r:.3g} m/s after {max_iter} iterations")
+        self._Gv = Gv
+        self._v_warm = v.copy()
+        return v, float(r), {"y_T": yT}
+
+    def evaluate(self, u: np.ndarray) -> Evaluation:
+        """Shoot for v*, then fly one wingbeat with the objective (cached by u)."""
+        u = np.ascontiguousarray(u, dtype=float)
+        key = u.tobytes()
+        ev = self._cache.get(key)
+        if ev is not None:
+            return ev
+        n0 = self.n_sim
+        kin = self.kin(u)
+        v, r, _ = self.shoot(kin)
+        out = self._flight(kin, v, True)
+        x_T = out["y_T"][:3]
+        X = x_T[list(_IV)] - self.x_f[list(_IV)]
+        ev = Evaluation(u=u.copy(), v0=v.copy(), shoot_residual=r, X=X.copy(),
+                        E_int=out["energy_integral"], T_int=out["torque_integral"], J=out["J"],
+                        n_sim=self.n_sim - n0)
+        self._cache[key] = ev
+        if len(self._cache) > 64:
+            self._cache.popitem(last=False)
+        return ev
+
+    def gradient(self, u: np.ndarray) -> dict[str, np.ndarray]:
+        """Reduced gradients at u: ``E_int``, ``T_int`` (n,), ``X`` (2, n), ``v0`` (2, n) (x, z)."""
+        u = np.ascontiguousarray(u, dtype=float)
+        key = u.tobytes()
+        g = self._gcache.get(key)
+        if g is not None:
+            return g
+        ev = self.evaluate(u)
+        base = self.kin(u)
+        n = self.n
+        h = self.h_fd
+        kins = np.tile(base, (n + 3, 1))
+        v0s = np.tile(ev.v0, (n + 3, 1))
+        du = np.empty(n)
+        for j in range(n):
+            # step inward at the upper bound so the kinematics stay inside the box
+            du[j] = -h if u[j] + h > 1.0 else h
+            kins[1 + j, self._kslot[j]] += du[j] * (self.hi[j] - self.lo[j])
+        for j, c in enumerate(_IV):
+            v0s[1 + n + j, c] += h * self.v_scale
+        br = simulate_batch(self.insect, kins, v0s, n_samples=self.n_samples, options=self.options)
+        self.n_sim += n + 3
+        if np.any(br.status != 0):
+            raise ShootingError("simulation failed while differencing: "
+                                + STATUS_MESSAGES.get(int(br.status[br.status != 0][0]), "unknown status"))
+        F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
+                             br.v_T[:, 0], br.v_T[:, 2], br.energy_integral, br.torque_integral])
+        if not np.all(np.isfinite(F)):
+            raise ShootingError("simulation failed while differencing: non-finite result")
+        Fu = (F[1 : n + 1] - F[0]).T / du  # (6, n)
+        Fv = (F[n + 1 :] - F[0]).T / (h * self.v_scale)  # (6, 2)
+        Gv = Fv[2:4] - np.eye(2)
+        Gu = Fu[2:4]
+        try:
+            S = -np.linalg.solve(Gv, Gu)  # dv*/du (2, n)
+        except np.linalg.LinAlgError:
+            raise ShootingError("singular velocity-map Jacobian") from None
+        self._Gv = Gv
+        D = Fu + Fv @ S
+        g = {"X": D[0:2], "v0": S, "E_int": D[4], "T_int": D[5]}
+        self._gcache[key] = g
+        if len(self._gcache) > 16:
+            self._gcache.popitem(last=False)
+        return g
+
+    # -- verification -----------------------------------------------------------------
+    def verify(self, u: np.ndarray, v_guess: np.ndarray, *, rtol: float = 1e-10,
+               n_samples: int = 1001) -> dict[str, Any]:
+        """Re-shoot and re-simulate at a tight tolerance on the reference grid.
+
+        Returns the gait (v0 from the tight shooting), J, dx (3,), dv (3,) and the
+        constraint violation of the bounds and nonlinear constraints.
+        """
+        tight = Simulator(self.insect, self.options.tight(rtol))
+        kin = self.kin(np.clip(u, 0.0, 1.0))
+        save = (self._v_warm, self._Gv)
+        try:
+            v, _, _ = self.shoot(kin, v_guess, sim=tight, tol=1e-12, accept=1e-9)
+        finally:
+            self._v_warm, self._Gv = save
+        out = self._flight(kin, v, True, tight, n_samples)
+        y = out["y"]
+        dx = y[-1, :3] - y[0, :3] - self.x_f
+        dv = y[-1, 3:] - y[0, 3:]
+        g = self.gait(u, v)
+        return {
+            "gait": g, "J": out["J"], "dx": dx.copy(), "dv": dv.copy(),
+            "energy_integral": out["energy_integral"], "torque_integral": out["torque_integral"],
+            "constraint_violation": g.constraint_violation(self.insect.f_n),
+            "violations": g.violations(self.insect.f_n),
+        }
+
+    def describe(self) -> dict[str, Any]:
+        return {"insect": self.insect.name, "task": self.task, "abdomen": self.abdomen,
+                "x_f": self.x_f.tolist(), "free_parameters": list(self.names), "fixed": dict(self.fixed),
+                "n_samples": self.n_samples, "options": self.options.to_dict()}

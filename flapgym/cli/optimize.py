@@ -1,0 +1,97 @@
+"""``flapgym optimize``: multistart search for a periodic gait of least J (paper section 3).
+
+Writes ``DIR/config.json``, ``DIR/starts.jsonl`` (one line per finished start, as it
+finishes), ``DIR/best_gait.yaml`` (a gait file for ``flapgym simulate``) and
+``DIR/result.json``. See docs/optimizer.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["register", "run"]
+
+_HELP = "find a periodic gait of least J by multistart SLSQP (paper section 3: MultiStart + fmincon)"
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "optimize",
+        help=_HELP,
+        description=(
+            "Minimise J (eq 19) over the wing, body and abdomen kinematics subject to periodicity "
+            "(eq 21), the Table 1 bounds and the two nonlinear constraints. The periodic velocity "
+            "is found by Newton shooting inside every evaluation; a Sobol design picks the starts; "
+            "SLSQP solves each; the best gait is re-simulated at rel 1e-10 on 1001 samples."
+        ),
+    )
+    p.add_argument("--insect", required=True, metavar="NAME",
+                   help="monarch, hawkmoth, bumblebee or fruitfly")
+    p.add_argument("--task", required=True, metavar="TASK", help="hover (x_f = 0) or climb (x_f = [0.1654, 0, -0.0626] m)")
+    p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
+    p.add_argument("--starts", type=int, default=None, metavar="N", help="local solves (default 6)")
+    p.add_argument("--workers", type=int, default=None, metavar="K", help="parallel starts (default: cores)")
+    p.add_argument("--budget-s", type=float, default=None, metavar="S",
+                   help="wall-clock budget in seconds (default: none)")
+    p.add_argument("--seed", type=int, default=None, metavar="S", help="seed of the Sobol design (default 0)")
+    p.add_argument("--design", type=int, default=None, metavar="M",
+                   help="Sobol design points screened for the starts (default 64)")
+    p.add_argument("--maxiter", type=int, default=None, metavar="I", help="SLSQP iterations per start (default 200)")
+    p.add_argument("--config", default=None, metavar="FILE",
+                   help="settings YAML (configs/optimizer/*.yaml); command-line options override it")
+    p.add_argument("--backend", default=None, choices=["process", "ray"],
+                   help="run the starts in worker processes (default) or as Ray tasks (extra 'distributed')")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="run directory (default runs/optimize/<case>-seed<S>)")
+    p.add_argument("--resume", action="store_true", help="skip the starts already in DIR/starts.jsonl")
+    p.add_argument("--json", action="store_true", help="print the best result as one JSON object")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.baselines.optimizer import OptimizerSettings, case_name, load_settings, optimize
+    from flapgym.baselines.problem import TASKS
+    from flapgym.cli import print_json
+    from flapgym.model.insect import insect_names
+
+    if args.insect not in insect_names():
+        raise FlapgymValueError(f"unknown insect {args.insect!r}: valid insects are {insect_names()}")
+    if args.task not in TASKS:
+        raise FlapgymValueError(f"unknown task {args.task!r}: valid tasks are {sorted(TASKS)}")
+    if args.budget_s is not None and not args.budget_s > 0:
+        raise FlapgymValueError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
+    for name in ("starts", "workers", "design", "maxiter"):
+        v = getattr(args, name)
+        if v is not None and v < 1:
+            raise FlapgymValueError(f"--{name} must be a positive integer, got {v}")
+    if args.seed is not None and args.seed < 0:
+        raise FlapgymValueError(f"--seed must be a non-negative integer, got {args.seed}")
+    over = dict(starts=args.starts, workers=args.workers, budget_s=args.budget_s, seed=args.seed,
+                n_design=args.design, maxiter=args.maxiter, backend=args.backend)
+    if args.config:
+        settings = load_settings(args.config, **over)
+    else:
+        settings = OptimizerSettings(**{k: v for k, v in over.items() if v is not None})
+    abdomen = not args.no_abdomen
+    out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen)}-seed{settings.seed}"
+    res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
+                   progress=not args.quiet and not args.json)
+    if args.json:
+        d = res.to_dict()
+        print_json({k: d[k] for k in ("status", "message", "J", "dx", "dv", "gait", "constraint_violation",
+                                      "wall_s", "starts_done", "starts_failed", "evaluations", "best_start")}
+                   | {"out": str(out)})
+    else:
+        print(f"{res.problem['case']}: {res.message}")
+        if res.gait is not None:
+            print(f"  J = {res.J:.6g}   |dx| = {max(map(abs, res.dx)):.2e} m   |dv| = {max(map(abs, res.dv)):.2e} m/s"
+                  f"   (re-simulated at rel 1e-10, 1001 samples)")
+            print(f"  wall {res.wall_s:.1f} s, {res.n_evaluations} wingbeat simulations, "
+                  f"{res.starts_done} starts ({res.starts_failed} failed)")
+            print(f"  best gait: {out}/best_gait.yaml")
+    return 0 if res.gait is not None else 1
