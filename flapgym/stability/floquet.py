@@ -215,7 +215,9 @@ class FloquetResult:
     - ``slowest_exponent`` max Re(mu) over the velocity modes (the paper's
       max{mu_i | mu_i < 0} when stable), ``slowest_mode`` its index, ``stable``
       (all velocity |rho| < 1).
-    - ``orbit_residual`` |v(T) - v(0)| (m/s) of the analysed wingbeat; ``orbit`` the
+    - ``orbit_residual`` |v(T) - v(0)| (m/s): the orbit search's (tight accuracy) when
+      the orbit was found, else the analysed wingbeat's; ``wingbeat_residual`` always the
+      analysed wingbeat's at the evaluation accuracy; ``orbit`` the
       :class:`OrbitResult` when the orbit was searched.
     """
 
@@ -234,6 +236,7 @@ class FloquetResult:
     slowest_mode: int = -1
     stable: bool | None = None
     orbit_residual: float = float("nan")
+    wingbeat_residual: float = float("nan")
     x_drift: np.ndarray | None = None
     structure_error: float = float("nan")
     t: np.ndarray | None = None
@@ -283,6 +286,7 @@ class FloquetResult:
             "t0": self.t0,
             "T": self.T,
             "orbit_residual": self.orbit_residual,
+            "wingbeat_residual": self.wingbeat_residual,
             "x_drift": None if self.x_drift is None else self.x_drift.tolist(),
             "structure_error": self.structure_error,
             "orbit": None if self.orbit is None else self.orbit.to_dict(),
@@ -427,14 +431,19 @@ def _result(run: MonodromyRun, T, t0, v0, method, orbit, notes, settings, period
     re = expo[3:].real
     slow = int(3 + np.argmax(re))
     resid = float(np.linalg.norm(run.y_T[3:] - run.y0[3:]))
+    wingbeat_resid = resid
+    if orbit is not None and orbit.status == 0:
+        # the orbit's residual at the tight accuracy of the search (the evaluation run
+        # at EVAL_RTOL sees its own integration error, a few 1e-9 m/s)
+        resid = orbit.residual
     drift = run.y_T[:3] - run.y0[:3]
     status = 0
     wl: list[str] = []
     if orbit is not None and orbit.status != 0:
         status = -2
-    elif resid > periodic_tol:
+    elif wingbeat_resid > periodic_tol:
         status = 1
-        w = (f"the analysed wingbeat is not periodic: |v(T) - v(0)| = {resid:.3g} m/s > {periodic_tol:g}; "
+        w = (f"the analysed wingbeat is not periodic: |v(T) - v(0)| = {wingbeat_resid:.3g} m/s > {periodic_tol:g}; "
              "its multipliers describe this wingbeat, not a periodic orbit (find_orbit=True finds the orbit)")
         wl.append(w)
         warnings.warn(w, RuntimeWarning, stacklevel=3)
@@ -455,7 +464,7 @@ def _result(run: MonodromyRun, T, t0, v0, method, orbit, notes, settings, period
     return FloquetResult(
         status=status, message=msg, method=run.method, T=T, t0=t0, v0=np.asarray(v0, dtype=float), monodromy=run.M,
         multipliers=mult, exponents=expo, eigenvectors=vec, labels=labels, slowest_exponent=float(re.max()),
-        slowest_mode=slow, stable=stable, orbit_residual=resid, x_drift=drift, structure_error=struct,
+        slowest_mode=slow, stable=stable, orbit_residual=resid, wingbeat_residual=wingbeat_resid, x_drift=drift, structure_error=struct,
         t=run.t if modes is not None else None, modes=modes, periodic_parts=pp, trajectory=run.y, orbit=orbit,
         warnings=wl, settings=settings, nfev=run.nfev,
     )

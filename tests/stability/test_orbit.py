@@ -52,7 +52,7 @@ def test_not_periodic_warns_or_finds_orbit():
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
         r2 = floquet("monarch", "monarch-hover", v0=v0, find_orbit=True, n_samples=0)
-    assert r2.status == 0 and r2.orbit.converged and r2.orbit_residual < 1e-8
+    assert r2.status == 0 and r2.orbit.converged and r2.orbit_residual < 1e-10 and r2.wingbeat_residual < 1e-8
 
 
 def test_diverging_search_is_a_status_not_an_exception():
