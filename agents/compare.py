@@ -1,0 +1,240 @@
+"""Compare a learned gait with the optimizer's (or the paper's published) gait.
+
+    python agents/compare.py --rl runs/sac-hover --optimizer out/opt/best_gait.yaml --out runs/compare-hover
+
+For each gait, on its exact periodic orbit: J (eq 19, 1001 samples), mean power, mean
+energy, periodicity residuals, Floquet multipliers and slowest exponent; for the agent
+also its steady closed-loop figures and the closed-loop multipliers with the policy in
+the loop; and a disturbance scenario (a velocity kick) in which the closed-loop agent and
+the open-loop gait recover. Writes ``compare.md``, ``compare.json`` and PNG figures into
+``--out`` (only there). Without ``--optimizer`` the task's published gait (paper Table 1)
+is the yardstick, and the report says so.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from evaluate import evaluate, load_run, make_env  # noqa: E402
+
+KICK = np.array([0.1, 0.0, -0.05])  # m/s, the disturbance of the recovery scenario
+
+
+def orbit_figures(insect: str, gait, label: str) -> dict[str, Any]:
+    import flapgym
+    from flapgym.stability import floquet
+
+    fl = floquet(insect, gait, find_orbit=True, n_samples=0).to_dict()
+    v0 = fl.get("v0") or list(gait.v0)
+    r = flapgym.simulate(insect, gait, v0=v0, periods=3, check_bounds=False)
+    r1 = flapgym.simulate(insect, gait, v0=v0, check_bounds=False)
+    return {
+        "label": label, "gait": gait.to_dict(), "v0_orbit": list(v0), "J": r1.J, "mean_power": r.mean_power,
+        "mean_energy": r.mean_energy, "dx": r1.dx.tolist(), "dv": r1.dv.tolist(),
+        "velocity_multipliers": fl.get("velocity_multipliers"), "slowest_exponent": fl.get("slowest_exponent"),
+        "floquet_status": fl.get("status"), "floquet_message": fl.get("message"),
+    }
+
+
+def recovery(model, cfg, learned, learned_orbit_v0, opt_gait, opt_v0, insect: str, wingbeats: int = 20):
+    """|v(kT) - v*| after a kick: the agent in closed loop vs the gait in open loop."""
+    from flapgym.sim.simulate import Simulator
+
+    env = make_env(cfg, wingbeats)
+    obs, _ = env.reset(seed=0)
+    eng = env.unwrapped.engine
+    eng.v[0] = np.asarray(learned_orbit_v0) + KICK
+    eng.prev_action[0] = eng.map.to_action(learned)
+    obs = eng.observe(np.array([0]))[0][0]
+    rl = [float(np.linalg.norm(eng.v[0] - learned_orbit_v0))]
+    for _ in range(wingbeats):
+        a, _ = model.predict(obs, deterministic=True)
+        out = eng.step(np.clip(np.asarray(a, float), -1, 1)[None, :], np.array([0]))
+        obs = out["obs"][0]
+        rl.append(float(np.linalg.norm(eng.v[0] - learned_orbit_v0)))
+        if out["terminated"][0]:
+            break
+    sim = Simulator(insect)
+    y = np.r_[0, 0, 0, np.asarray(opt_v0) + KICK]
+    ol = [float(np.linalg.norm(y[3:] - opt_v0))]
+    for _ in range(wingbeats):
+        y = sim.wingbeat(opt_gait.kin(), y, outputs=False)["y_T"]
+        ol.append(float(np.linalg.norm(y[3:] - opt_v0)))
+    return {"kick_m_per_s": KICK.tolist(), "closed_loop_agent": rl, "open_loop_gait": ol}
+
+
+def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec) -> list[str]:
+    from flapgym.physics.kinematics import angle_series
+    from flapgym.report.plots import require_matplotlib, shade_downstrokes
+
+    import flapgym
+
+    plt = require_matplotlib()
+    files = []
+    # gait waveforms
+    fig, axs = plt.subplots(1, 5, figsize=(16, 3.2))
+    names = ["phi", "theta", "psi", "theta_B", "theta_A"]
+    for label, g, _ in gaits:
+        t = np.linspace(0, 1 / g.f, 301)
+        a = angle_series(g.kin(), t)
+        for j, ax in enumerate(axs):
+            ax.plot(t / t[-1], np.degrees(a[:, 3 * j]), label=label)
+    for j, ax in enumerate(axs):
+        ax.set_title(names[j])
+        ax.set_xlabel("t / T")
+        ax.set_ylabel("deg")
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    fig.tight_layout()
+    p = out / "gait_waveforms.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    files.append(p.name)
+    # energy and power over the wingbeat
+    fig, axs = plt.subplots(1, 2, figsize=(11, 3.5))
+    for label, g, v0 in gaits:
+        r = flapgym.simulate(insect, g, v0=v0, check_bounds=False)
+        T = 1 / g.f
+        axs[0].plot(r.t / T, r.E * 1e3, label=label)
+        axs[1].plot(r.t / T, r.P.sum(1) * 1e3, label=label)
+    for ax, yl in zip(axs, ["energy E (mJ)", "total joint power (mW)"]):
+        shade_downstrokes(ax, np.array([0, 1.0]), 1.0)
+        ax.set_xlabel("t / T (shaded: downstroke)")
+        ax.set_ylabel(yl)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    p = out / "energy_power.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    files.append(p.name)
+    # closed-loop trajectory (per wingbeat)
+    fig, axs = plt.subplots(1, 3, figsize=(14, 3.5))
+    k = np.arange(1, len(rows) + 1)
+    axs[0].plot(k, [r["J"] for r in rows])
+    axs[0].set_ylabel("J per wingbeat")
+    axs[1].semilogy(k, [max(np.linalg.norm(r["dv"]), 1e-12) for r in rows])
+    axs[1].set_ylabel("|v(T) - v(0)| (m/s)")
+    axs[2].plot(k, [np.linalg.norm(r["position_error"]) * 1e3 for r in rows])
+    axs[2].set_ylabel("position error (mm)")
+    for ax in axs:
+        ax.set_xlabel("wingbeat")
+        ax.grid(alpha=0.3)
+    fig.suptitle("agent, deterministic rollout")
+    fig.tight_layout()
+    p = out / "rollout.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    files.append(p.name)
+    # recovery
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.semilogy(rec["closed_loop_agent"], "o-", label="agent (closed loop)")
+    ax.semilogy(rec["open_loop_gait"], "s-", label="yardstick gait (open loop)")
+    ax.set_xlabel("wingbeat after the kick")
+    ax.set_ylabel("|v - v*| (m/s)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    p = out / "recovery.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    files.append(p.name)
+    return files
+
+
+def _fmt(x, f="{:.4g}"):
+    if x is None:
+        return "n/a"
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(_fmt(v, f) for v in x) + "]"
+    return f.format(x)
+
+
+def _mult(ms):
+    if not ms:
+        return "n/a"
+    return ", ".join(f"{abs(complex(a, b)):.4f}" for a, b in ms)
+
+
+def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int = 60) -> dict[str, Any]:
+    import flapgym
+    from flapgym.model.gait import load_gait
+
+    out.mkdir(parents=True, exist_ok=True)
+    ev = evaluate(rl, wingbeats, out=out / "evaluation")
+    model, cfg = load_run(rl)
+    env = make_env(cfg, wingbeats)
+    eng = env.unwrapped.engine
+    insect = eng.insect.name
+    learned = load_gait(out / "evaluation" / "learned_gait.yaml")
+    if optimizer is not None:
+        opt = load_gait(optimizer)
+        opt_label = f"optimizer ({optimizer.name})"
+    else:
+        opt = eng.ref_gait
+        opt_label = f"published gait ({opt.name}, paper Table 1/3)"
+    L = orbit_figures(insect, learned, "learned")
+    O = orbit_figures(insect, opt, opt_label)
+    rec = recovery(model, cfg, learned, L["v0_orbit"], opt, O["v0_orbit"], insect)
+    files = plots(out, insect, [("learned", learned, L["v0_orbit"]), (opt_label, opt, O["v0_orbit"])],
+                  ev["per_wingbeat"], rec)
+    res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "learned": L, "yardstick": O, "steady": ev["steady"],
+           "closed_loop": ev.get("closed_loop"), "recovery": rec, "figures": files,
+           "J_ratio_learned_to_yardstick": L["J"] / O["J"], "flapgym_version": flapgym.__version__}
+    (out / "compare.json").write_text(json.dumps(res, indent=2))
+    s = ev["steady"]
+    md = [
+        f"# Learned gait vs {opt_label}: {cfg['env_id']} ({cfg['algo'].upper()}, seed {cfg['seed']})",
+        "",
+        "Figures on each gait's exact periodic orbit (Newton shooting) unless marked closed loop.",
+        "",
+        "| quantity | learned (agent) | " + opt_label + " |",
+        "|---|---|---|",
+        f"| J (eq 19, 1001 samples) | {L['J']:.5g} | {O['J']:.5g} |",
+        f"| J ratio learned / yardstick | {L['J'] / O['J']:.4f} | 1 |",
+        f"| mean power (W, 3 wingbeats) | {L['mean_power']:.5g} | {O['mean_power']:.5g} |",
+        f"| mean energy (J, eq 20) | {L['mean_energy']:.5g} | {O['mean_energy']:.5g} |",
+        f"| orbit residual dx (m) | {_fmt(L['dx'], '{:.2e}')} | {_fmt(O['dx'], '{:.2e}')} |",
+        f"| orbit residual dv (m/s) | {_fmt(L['dv'], '{:.2e}')} | {_fmt(O['dv'], '{:.2e}')} |",
+        f"| open-loop velocity multipliers abs(rho) | {_mult(L['velocity_multipliers'])} | {_mult(O['velocity_multipliers'])} |",
+        f"| slowest exponent (1/s) | {_fmt(L['slowest_exponent'])} | {_fmt(O['slowest_exponent'])} |",
+        f"| closed loop: J per wingbeat (last 10) | {s['J_mean']:.5g} | - |",
+        f"| closed loop: max abs(dv) per wingbeat (last 10, m/s) | {s['dv_max']:.2e} | - |",
+        f"| closed loop: max position drift per wingbeat (m) | {s['position_drift_per_wingbeat_max']:.2e} | - |",
+        f"| closed-loop multipliers, spectral radius | {_fmt((ev.get('closed_loop') or {}).get('spectral_radius'))} | - |",
+        "",
+        f"Recovery from a velocity kick of {KICK.tolist()} m/s, |v - v*| (m/s) per wingbeat:",
+        "",
+        "| wingbeat | agent (closed loop) | yardstick gait (open loop) |",
+        "|---|---|---|",
+    ]
+    for k in range(0, min(len(rec["closed_loop_agent"]), len(rec["open_loop_gait"])), 2):
+        md.append(f"| {k} | {rec['closed_loop_agent'][k]:.2e} | {rec['open_loop_gait'][k]:.2e} |")
+    md += ["", *[f"![{f}]({f})" for f in files], ""]
+    (out / "compare.md").write_text("\n".join(md))
+    return res
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--rl", type=Path, required=True, help="training run folder")
+    p.add_argument("--optimizer", type=Path, default=None, help="gait YAML from flapgym optimize (default: published gait)")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--wingbeats", type=int, default=60)
+    a = p.parse_args(argv)
+    res = compare(a.rl, a.out, a.optimizer, a.wingbeats)
+    print(f"wrote {a.out / 'compare.md'}; J learned/yardstick = {res['J_ratio_learned_to_yardstick']:.4f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,184 @@
+"""Evaluate a trained agent: per-wingbeat figures, the learned steady gait, its Floquet
+multipliers (open loop) and the closed-loop multipliers with the policy in the loop.
+
+    python agents/evaluate.py --run runs/sac-hover --wingbeats 60 --out runs/sac-hover/eval
+
+Writes ``evaluation.json`` (and ``learned_gait.yaml``, a gait file usable by
+``flapgym simulate``) into ``--out`` (default: RUN/eval).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from train import ALGOS  # noqa: E402
+
+
+def load_run(run: Path, which: str = "best"):
+    """(model, resolved config) of a training run folder."""
+    import stable_baselines3 as sb3
+
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[cfg["algo"]]
+    path = run / ("best_model.zip" if which == "best" and (run / "best_model.zip").exists() else "final_model.zip")
+    return cls.load(path, device="cpu"), cfg
+
+
+def make_env(cfg: dict[str, Any], wingbeats: int, noise: float = 0.0):
+    import gymnasium as gym
+
+    import flapgym.envs  # noqa: F401
+
+    kw = dict(cfg.get("env_kwargs") or {})
+    kw["reset_noise_scale"] = noise
+    return gym.make(cfg["env_id"], max_episode_steps=wingbeats, **kw)
+
+
+def rollout(model, env, seed: int = 0) -> list[dict[str, Any]]:
+    """Deterministic episode; one dict per wingbeat with the env's info figures."""
+    obs, _ = env.reset(seed=seed)
+    eng = env.unwrapped.engine
+    rows = []
+    done = False
+    while not done:
+        v_start = eng.v[0].copy()
+        e_start = (eng.x[0] - eng.k[0] * eng.x_f).copy()
+        a, _ = model.predict(obs, deterministic=True)
+        obs, r, term, trunc, info = env.step(a)
+        done = term or trunc
+        rows.append({
+            "reward": float(r), "J": float(info["J"]), "dv": np.asarray(info["dv"]).tolist(),
+            "position_error": np.asarray(info["position_error"]).tolist(), "mean_power": float(info["mean_power"]),
+            "gait_params": np.asarray(info["gait_params"]).tolist(), "v_start": v_start.tolist(),
+            "e_start": e_start.tolist(), "action": np.asarray(a, float).tolist(), "terminated": bool(term),
+        })
+    return rows
+
+
+def steady_figures(rows: list[dict[str, Any]], last: int = 10) -> dict[str, Any]:
+    """Figures over the last ``last`` wingbeats (the steady state)."""
+    tail = rows[-last:]
+    e = np.array([r["position_error"] for r in rows])
+    drift = np.linalg.norm(np.diff(e, axis=0), axis=1) if len(e) > 1 else np.array([np.nan])
+    return {
+        "wingbeats": len(rows),
+        "terminated": rows[-1]["terminated"],
+        "J_mean": float(np.mean([r["J"] for r in tail])),
+        "dv_max": float(np.max([np.linalg.norm(r["dv"]) for r in tail])),
+        "position_drift_per_wingbeat_max": float(np.max(drift[-last:])),
+        "position_error_final": float(np.linalg.norm(e[-1])),
+        "mean_power": float(np.mean([r["mean_power"] for r in tail])),
+        "reward_mean": float(np.mean([r["reward"] for r in tail])),
+    }
+
+
+def learned_gait(rows: list[dict[str, Any]], name: str = "learned"):
+    """The gait of the last wingbeat, with v0 the velocity it started from."""
+    from flapgym.model.gait import Gait
+
+    r = rows[-1]
+    return Gait.from_params(np.asarray(r["gait_params"])[:19], v0=r["v_start"], name=name,
+                            notes="steady gait of a trained policy (agents/evaluate.py)")
+
+
+def closed_loop_jacobian(model, env, rows: list[dict[str, Any]], eps_v: float = 1e-4, eps_e: float = 1e-5,
+                         eps_a: float = 1e-4) -> dict[str, Any]:
+    """Jacobian of the wingbeat-to-wingbeat map z_k -> z_{k+1} with the policy in the loop,
+    z = (velocity, position error, previous action), by central differences about the
+    last wingbeat's state; its eigenvalues are the learned controller's multipliers."""
+    eng = env.unwrapped.engine
+    r = rows[-1]
+    k_last = len(rows) - 1
+    v0 = np.asarray(r["v_start"])
+    e0 = np.asarray(r["e_start"])
+    a_prev = np.asarray(rows[-2]["action"] if len(rows) > 1 else eng.ref_action, float)
+    nA = a_prev.size
+
+    def F(z):
+        eng.k[0] = k_last
+        eng.v[0] = z[:3]
+        eng.x[0] = z[3:6] + k_last * eng.x_f
+        eng.prev_action[0] = z[6:]
+        obs = eng.observe(np.array([0]))[0][0]
+        a, _ = model.predict(obs, deterministic=True)
+        a = np.clip(np.asarray(a, float), -1, 1)
+        out = eng.step(a[None, :], np.array([0]))
+        e = eng.x[0] - eng.k[0] * eng.x_f
+        return np.concatenate([eng.v[0], e, a]), out
+
+    z0 = np.concatenate([v0, e0, a_prev])
+    steps = np.concatenate([np.full(3, eps_v), np.full(3, eps_e), np.full(nA, eps_a)])
+    n = z0.size
+    Jac = np.empty((n, n))
+    for i in range(n):
+        zp, zm = z0.copy(), z0.copy()
+        zp[i] += steps[i]
+        zm[i] -= steps[i]
+        Jac[:, i] = (F(zp)[0] - F(zm)[0]) / (2 * steps[i])
+    w = np.linalg.eigvals(Jac)
+    w = w[np.argsort(-np.abs(w))]
+    return {"state": "velocity (3), position error (3), previous action (%d)" % nA,
+            "multipliers": [[float(x.real), float(x.imag)] for x in w],
+            "spectral_radius": float(np.max(np.abs(w))), "stable": bool(np.max(np.abs(w)) < 1)}
+
+
+def open_loop_floquet(insect: str, gait) -> dict[str, Any]:
+    from flapgym.stability import floquet
+
+    res = floquet(insect, gait, find_orbit=True, n_samples=0)
+    d = res.to_dict()
+    return {k: d.get(k) for k in ("status", "message", "velocity_multipliers", "exponents", "slowest_exponent",
+                                  "stable", "v0", "orbit_residual")}
+
+
+def evaluate(run: Path, wingbeats: int = 60, seed: int = 0, out: Path | None = None, floquet: bool = True,
+             closed_loop: bool = True) -> dict[str, Any]:
+    model, cfg = load_run(run)
+    env = make_env(cfg, wingbeats)
+    rows = rollout(model, env, seed)
+    res: dict[str, Any] = {"run": str(run), "env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"],
+                           "steady": steady_figures(rows), "per_wingbeat": rows}
+    insect = env.unwrapped.engine.insect.name
+    g = learned_gait(rows, name=f"learned-{cfg['algo']}-{Path(run).name}")
+    res["learned_gait"] = g.to_dict()
+    res["learned_gait_violations"] = g.violations(env.unwrapped.engine.f_n)
+    if floquet and not rows[-1]["terminated"]:
+        res["open_loop_floquet"] = open_loop_floquet(insect, g)
+    if closed_loop and not rows[-1]["terminated"]:
+        res["closed_loop"] = closed_loop_jacobian(model, env, rows)
+    out = out or run / "eval"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "evaluation.json").write_text(json.dumps(res, indent=2))
+    (out / "learned_gait.yaml").write_text(yaml.safe_dump(g.to_dict(), sort_keys=False))
+    return res
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--run", type=Path, required=True, help="training output folder (agents/train.py --out)")
+    p.add_argument("--wingbeats", type=int, default=60)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", type=Path, default=None)
+    p.add_argument("--no-floquet", action="store_true")
+    p.add_argument("--no-closed-loop", action="store_true")
+    a = p.parse_args(argv)
+    if not (a.run / "config.yml").exists():
+        raise SystemExit(f"evaluate.py: error: {a.run} is not a training run folder (no config.yml)")
+    res = evaluate(a.run, a.wingbeats, a.seed, a.out, not a.no_floquet, not a.no_closed_loop)
+    s = res["steady"]
+    print(json.dumps({"steady": s, "open_loop": res.get("open_loop_floquet", {}).get("velocity_multipliers"),
+                      "closed_loop_spectral_radius": res.get("closed_loop", {}).get("spectral_radius")}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

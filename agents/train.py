@@ -1,0 +1,182 @@
+"""Train a Stable-Baselines3 agent (PPO, SAC, TD3) on a flapgym environment.
+
+    python agents/train.py --env flapgym/MonarchHover-v0 --algo sac --timesteps 50000 --seed 0 --out runs/sac-hover
+
+Hyperparameters come from ``configs/agents/<algo>.yml`` (rl-zoo3 format, keyed by env
+id); command-line flags override. The output folder receives the resolved config
+(``config.yml``), periodic checkpoints (``checkpoints/``, with the replay buffer for
+off-policy algorithms), the best model by deterministic evaluation
+(``best_model.zip``), the final model (``final_model.zip``), the evaluation log
+(``evaluations.npz``) and a ``train_summary.json``. ``--resume`` continues from the
+newest checkpoint. Nothing is written outside ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+ALGOS = ("ppo", "sac", "td3")
+# keys of the rl-zoo3 files that are not constructor arguments of the algorithm
+_ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
+             "callback", "vec_env_wrapper", "normalize_kwargs"}
+
+
+def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[str, Any]:
+    """The env id's entry of ``configs/agents/<algo>.yml`` (or ``conf``), YAML anchors resolved."""
+    path = conf or ROOT / "configs" / "agents" / f"{algo}.yml"
+    if not path.exists():
+        raise SystemExit(f"train.py: error: hyperparameter file {path} not found")
+    with open(path) as fh:
+        d = yaml.safe_load(fh)
+    if env_id in d:
+        return dict(d[env_id])
+    if "default" in d:
+        return dict(d["default"])
+    raise SystemExit(f"train.py: error: {path} has no entry for {env_id!r} (keys: {sorted(d)})")
+
+
+def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None):
+    import gymnasium as gym
+    from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
+    from stable_baselines3.common.monitor import Monitor  # noqa: F401 (make_vec_env wraps in Monitor)
+
+    import flapgym.envs  # noqa: F401  (registers the ids)
+
+    return sb3_make_vec_env(lambda **kw: gym.make(env_id, **(env_kwargs or {})), n_envs=n_envs, seed=seed)
+
+
+def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str | None, device: str = "cpu"):
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[algo]
+    kw = {k: v for k, v in hp.items() if k not in _ZOO_ONLY}
+    policy = kw.pop("policy", "MlpPolicy")
+    if algo == "td3" and hp.get("noise_type", "normal") == "normal":
+        dim = env.action_space.shape[0]
+        kw["action_noise"] = NormalActionNoise(np.zeros(dim), float(hp.get("noise_std", 0.1)) * np.ones(dim))
+    if isinstance(kw.get("policy_kwargs"), str):
+        raise SystemExit("train.py: error: policy_kwargs must be a YAML mapping (flapgym never evaluates strings)")
+    return cls(policy, env, seed=seed, tensorboard_log=tensorboard, device=device, verbose=0, **kw)
+
+
+def latest_checkpoint(out: Path) -> tuple[Path | None, int]:
+    ck = out / "checkpoints"
+    best, steps = None, -1
+    for p in ck.glob("model_*_steps.zip"):
+        m = re.match(r"model_(\d+)_steps\.zip", p.name)
+        if m and int(m.group(1)) > steps:
+            best, steps = p, int(m.group(1))
+    return best, max(steps, 0)
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--env", default="flapgym/MonarchHover-v0", help="environment id")
+    p.add_argument("--algo", choices=ALGOS, default="sac")
+    p.add_argument("--timesteps", type=int, default=None, help="training wingbeats (default: the config's n_timesteps)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: the config's n_envs or 1)")
+    p.add_argument("--out", type=Path, required=True, help="output folder (everything is written inside it)")
+    p.add_argument("--conf", type=Path, default=None, help="hyperparameter file (rl-zoo3 format)")
+    p.add_argument("--env-kwargs", type=str, default="{}", help="JSON dict passed to gymnasium.make")
+    p.add_argument("--eval-freq", type=int, default=5000, help="evaluate every N steps (per env)")
+    p.add_argument("--eval-episodes", type=int, default=3)
+    p.add_argument("--checkpoint-freq", type=int, default=10000, help="checkpoint every N steps (per env)")
+    p.add_argument("--tensorboard", action="store_true", help="log to OUT/tb")
+    p.add_argument("--resume", action="store_true", help="continue from the newest checkpoint in OUT")
+    p.add_argument("--threads", type=int, default=1, help="torch threads (1: reproducible on one core)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    if args.timesteps is not None and args.timesteps <= 0:
+        raise SystemExit("train.py: error: --timesteps must be > 0")
+    try:
+        env_kwargs = json.loads(args.env_kwargs)
+        assert isinstance(env_kwargs, dict)
+    except (json.JSONDecodeError, AssertionError):
+        raise SystemExit(f"train.py: error: --env-kwargs must be a JSON object, got {args.env_kwargs!r}") from None
+
+    import torch
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    torch.set_num_threads(max(1, args.threads))
+    hp = load_hyperparams(args.algo, args.env, args.conf)
+    n_envs = args.n_envs or int(hp.get("n_envs", 1))
+    total = int(args.timesteps or hp.get("n_timesteps", 100000))
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs, "n_timesteps": total,
+                "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
+                "torch_version": str(torch.__version__)}
+    (out / "config.yml").write_text(yaml.safe_dump(resolved, sort_keys=False))
+
+    env = make_vec_env(args.env, n_envs, args.seed, env_kwargs)
+    eval_env = make_vec_env(args.env, 1, args.seed + 10_000, env_kwargs)
+    norm = hp.get("normalize", False)
+    if norm:
+        nk = norm if isinstance(norm, dict) else {}
+        env = VecNormalize(env, **nk)
+        eval_env = VecNormalize(eval_env, training=False, norm_reward=False, **{k: v for k, v in nk.items() if k != "norm_reward"})
+
+    ckpt, done_steps = latest_checkpoint(out) if args.resume else (None, 0)
+    if ckpt is not None:
+        import stable_baselines3 as sb3
+
+        cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[args.algo]
+        model = cls.load(ckpt, env=env, device="cpu")
+        rb = ckpt.with_name(ckpt.name.replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
+        if rb.exists() and hasattr(model, "load_replay_buffer"):
+            model.load_replay_buffer(rb)
+        print(f"resuming from {ckpt.name} ({done_steps} steps done)")
+    else:
+        if args.resume:
+            print("no checkpoint found: starting afresh")
+        model = build_model(args.algo, env, hp, args.seed, str(out / "tb") if args.tensorboard else None)
+
+    callbacks = CallbackList([
+        CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
+                           name_prefix="model", save_replay_buffer=args.algo != "ppo",
+                           save_vecnormalize=bool(norm)),
+        EvalCallback(eval_env, best_model_save_path=str(out), log_path=str(out),
+                     eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
+                     deterministic=True, verbose=0),
+    ])
+    remaining = max(0, total - done_steps)
+    t0 = time.time()
+    model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=not args.quiet,
+                reset_num_timesteps=ckpt is None, tb_log_name=f"{args.algo}")
+    wall = time.time() - t0
+    model.save(out / "final_model")
+    if norm:
+        env.save(str(out / "vecnormalize.pkl"))
+    summary = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "timesteps": int(model.num_timesteps),
+               "wall_s": wall, "steps_per_s": remaining / wall if wall > 0 else None,
+               "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
+    ev = out / "evaluations.npz"
+    if ev.exists():
+        z = np.load(ev)
+        summary["eval_timesteps"] = z["timesteps"].tolist()
+        summary["eval_mean_reward"] = z["results"].mean(1).tolist()
+    (out / "train_summary.json").write_text(json.dumps(summary, indent=2))
+    print(json.dumps({k: v for k, v in summary.items() if not k.startswith("eval_")}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,73 @@
+"""End-to-end smoke test of the agents pipeline (issue 6, must-show 5): train a few
+hundred steps, evaluate, compare; reproducibility and resume."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "agents"))
+
+
+def train(out, steps=300, seed=0, extra=()):
+    import train as T
+
+    return T.main(["--env", "flapgym/MonarchHover-v0", "--algo", "sac", "--timesteps", str(steps), "--seed", str(seed),
+                   "--out", str(out), "--eval-freq", "200", "--eval-episodes", "1", "--checkpoint-freq", "200",
+                   "--quiet", "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"), *extra])
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sac")
+    assert train(out) == 0
+    return out
+
+
+def test_train_writes_everything_inside_out(run):
+    for f in ("config.yml", "final_model.zip", "best_model.zip", "train_summary.json", "evaluations.npz"):
+        assert (run / f).exists(), f
+    assert list((run / "checkpoints").glob("model_*_steps.zip"))
+
+
+def test_evaluate_and_compare_end_to_end(run, tmp_path):
+    import compare as C
+
+    res = C.compare(run, tmp_path / "cmp", wingbeats=8)
+    md = (tmp_path / "cmp" / "compare.md").read_text()
+    assert "J (eq 19, 1001 samples)" in md and "closed-loop multipliers" in md
+    for f in res["figures"]:
+        assert (tmp_path / "cmp" / f).stat().st_size > 5000
+    assert np.isfinite(res["learned"]["J"]) and np.isfinite(res["yardstick"]["J"])
+    assert abs(res["yardstick"]["J"] - 0.0298) < 0.003 * 0.0298 * 2
+
+
+def test_training_is_reproducible_for_a_seed(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    train(a, steps=250, seed=3)
+    train(b, steps=250, seed=3)
+    ea, eb = np.load(a / "evaluations.npz"), np.load(b / "evaluations.npz")
+    assert np.array_equal(ea["results"], eb["results"])
+
+
+def test_resume_continues_from_last_checkpoint(tmp_path):
+    out = tmp_path / "r"
+    train(out, steps=200)
+    assert train(out, steps=400, extra=("--resume",)) == 0
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["resumed_from"] == "model_200_steps.zip" and s["timesteps"] >= 400
+
+
+def test_rl_zoo3_reads_the_shipped_config(tmp_path):
+    pytest.importorskip("rl_zoo3")
+    p = subprocess.run([sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "flapgym/MonarchHover-v0",
+                        "--gym-packages", "flapgym.envs", "--conf-file", str(ROOT / "configs" / "agents" / "sac.yml"),
+                        "-n", "200", "--log-folder", str(tmp_path / "zoo"), "--eval-freq", "-1", "--seed", "0",
+                        "-params", "learning_starts:50"],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
