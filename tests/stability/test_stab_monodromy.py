@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from stab_helpers import evaluate, random_gait
 
 from flapgym.sim.simulate import ModelOptions, pack_insect
 from flapgym.model.insect import load_insect
@@ -17,7 +18,7 @@ def _vm(r):
 
 
 @pytest.mark.parametrize("insect", ["hawkmoth", "bumblebee", "fruitfly"])
-def test_smooth_insects_agree_to_1e6(insect, evaluate):
+def test_smooth_insects_agree_to_1e6(insect):
     v = evaluate(insect, f"{insect}-hover")
     f = evaluate(insect, f"{insect}-hover", method="fd")
     assert v.method == "variational" and f.method == "fd"
@@ -26,7 +27,7 @@ def test_smooth_insects_agree_to_1e6(insect, evaluate):
 
 @pytest.mark.parametrize("gait", ["monarch-hover", "monarch-hover-fixed-abdomen", "monarch-climb",
                                   "monarch-climb-fixed-abdomen"])
-def test_monarch_table1_agree_to_1e4(gait, evaluate):
+def test_monarch_table1_agree_to_1e4(gait):
     v = evaluate("monarch", gait)
     f = evaluate("monarch", gait, method="fd")
     assert np.max(np.abs(_vm(v) - _vm(f))) < 1e-4
@@ -34,7 +35,8 @@ def test_monarch_table1_agree_to_1e4(gait, evaluate):
     assert np.max(np.abs(v.monodromy[3:, 3:] - f.monodromy[3:, 3:])) < 1e-4
 
 
-def test_random_in_bounds_monarch_gaits_with_find_orbit(rng, evaluate, random_gait):
+def test_random_in_bounds_monarch_gaits_with_find_orbit():
+    rng = np.random.default_rng(20261214)
     for _ in range(3):
         g = random_gait(rng)
         v = evaluate("monarch", g, find_orbit=True)
@@ -43,7 +45,7 @@ def test_random_in_bounds_monarch_gaits_with_find_orbit(rng, evaluate, random_ga
         assert np.max(np.abs(_vm(v) - _vm(f))) < 1e-4
 
 
-def test_saltation_is_what_makes_them_agree(evaluate):
+def test_saltation_is_what_makes_them_agree():
     """A plain variational equation (no saltation at the lift switches) is off by ~1e-2 on the monarch."""
     ins = pack_insect(load_insect("monarch"), ModelOptions())
     g = load_gait("monarch-hover")
@@ -57,7 +59,7 @@ def test_saltation_is_what_makes_them_agree(evaluate):
     assert np.max(np.abs(plain - fd)) > 5e-3
 
 
-def test_monodromy_structure_and_eigenvectors(evaluate):
+def test_monodromy_structure_and_eigenvectors():
     r = evaluate("monarch", "monarch-hover", n_samples=101)
     M = r.monodromy
     # no force depends on position: [[I, B], [0, A]] exactly
@@ -80,7 +82,7 @@ def test_monodromy_structure_and_eigenvectors(evaluate):
     np.testing.assert_allclose(v6, [0, -0.3432, 0, 0, 0.9393, 0], atol=0.02)
 
 
-def test_lateral_decoupled(evaluate):
+def test_lateral_decoupled():
     r = evaluate("monarch", "monarch-climb")
     A = r.monodromy[3:, 3:]
     assert np.max(np.abs(A[1, [0, 2]])) < 1e-12 and np.max(np.abs(A[[0, 2], 1])) < 1e-12

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from stab_helpers import evaluate
 
 from flapgym.stability import PAPER_EXPONENTS
 
@@ -15,7 +16,7 @@ SPEC9_SLOWEST = {"monarch-hover": -2.7314, "monarch-hover-fixed-abdomen": -2.717
 
 @pytest.mark.parametrize("find_orbit", [False, True], ids=["published", "orbit"])
 @pytest.mark.parametrize("gait", CASES)
-def test_exponents_within_3_percent(gait, find_orbit, evaluate):
+def test_exponents_within_3_percent(gait, find_orbit):
     r = evaluate("monarch", gait, find_orbit=find_orbit)
     assert r.status == 0, r.message
     mu = r.exponents[3:].real
@@ -26,13 +27,13 @@ def test_exponents_within_3_percent(gait, find_orbit, evaluate):
 
 @pytest.mark.parametrize("find_orbit", [False, True], ids=["published", "orbit"])
 @pytest.mark.parametrize("flight", ["hover", "climb"])
-def test_undulation_makes_the_slowest_mode_faster(flight, find_orbit, evaluate):
+def test_undulation_makes_the_slowest_mode_faster(flight, find_orbit):
     und = evaluate("monarch", f"monarch-{flight}", find_orbit=find_orbit)
     fix = evaluate("monarch", f"monarch-{flight}-fixed-abdomen", find_orbit=find_orbit)
     assert und.slowest_exponent < fix.slowest_exponent
 
 
-def test_same_gait_without_undulation(evaluate):
+def test_same_gait_without_undulation():
     """The hover gait itself with theta_Am = 0 (not the separately optimised fixed-abdomen gait)."""
     und = evaluate("monarch", "monarch-hover", find_orbit=True)
     fix = evaluate("monarch", "monarch-hover", find_orbit=True, abdomen=False)

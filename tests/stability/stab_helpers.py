@@ -1,11 +1,13 @@
-"""Shared helpers for the Floquet evaluator tests (issue 4)."""
+"""Shared helpers for the Floquet evaluator tests (issue 4).
+
+A plain module (not a conftest.py) so that it does not shadow ``tests/conftest.py`` as
+the module ``conftest`` when the whole suite is collected."""
 
 from __future__ import annotations
 
 import warnings
 
 import numpy as np
-import pytest
 
 from flapgym.model.gait import PHI_MAX, PSI_MAX, Gait, bounds
 from flapgym.stability import floquet
@@ -13,7 +15,7 @@ from flapgym.stability import floquet
 MONARCH_F_N = 10.2247
 
 
-def _random_gait(rng: np.random.Generator, f_n: float = MONARCH_F_N) -> Gait:
+def random_gait(rng: np.random.Generator, f_n: float = MONARCH_F_N) -> Gait:
     """A random gait inside the Table 1 bounds and the two nonlinear constraints.
 
     phi_K and theta_C stay away from their open ends (SPEC 2), psi_N = 2 as in the paper.
@@ -35,7 +37,7 @@ def _random_gait(rng: np.random.Generator, f_n: float = MONARCH_F_N) -> Gait:
 _CACHE: dict = {}
 
 
-def _evaluate(insect, gait, **kw):
+def evaluate(insect, gait, **kw):
     """floquet() with RuntimeWarnings silenced, cached per arguments (the tests share evaluations)."""
     key = (insect, gait if isinstance(gait, str) else id(gait), tuple(sorted((k, str(v)) for k, v in kw.items())))
     if key not in _CACHE:
@@ -43,20 +45,3 @@ def _evaluate(insect, gait, **kw):
             warnings.simplefilter("ignore", RuntimeWarning)
             _CACHE[key] = floquet(insect, gait, n_samples=kw.pop("n_samples", 0), **kw)
     return _CACHE[key]
-
-
-@pytest.fixture
-def rng():
-    return np.random.default_rng(20261214)
-
-
-@pytest.fixture
-def evaluate():
-    """floquet() with warnings silenced, cached across the tests of the session."""
-    return _evaluate
-
-
-@pytest.fixture
-def random_gait():
-    """random_gait(rng): a random in-bounds monarch gait."""
-    return _random_gait
