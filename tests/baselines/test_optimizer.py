@@ -229,3 +229,17 @@ def test_ray_backend_matches_processes(tiny_run):
     _, res = tiny_run
     res2 = optimize("hawkmoth", "hover", settings=OptimizerSettings(**(TINY | {"backend": "ray", "workers": 2})))
     assert res2.gait == res.gait and res2.J == res.J
+
+
+def test_shipped_configs_load():
+    from pathlib import Path
+
+    from flapgym.baselines import load_settings
+
+    files = sorted((Path(__file__).resolve().parents[2] / "configs" / "optimizer").glob("*.yaml"))
+    assert files
+    for f in files:
+        s = load_settings(f)
+        assert s.starts >= 1
+    assert load_settings(files[0], starts=3).starts == 3
+    assert load_settings(Path(files[0]).parent / "default.yaml") == OptimizerSettings()
