@@ -86,3 +86,22 @@ def test_lateral_decoupled():
     r = evaluate("monarch", "monarch-climb")
     A = r.monodromy[3:, 3:]
     assert np.max(np.abs(A[1, [0, 2]])) < 1e-12 and np.max(np.abs(A[[0, 2], 1])) < 1e-12
+
+
+def test_non_symmetric_state_agrees():
+    """With lateral velocity both wings' switches are watched and each applies its own saltation."""
+    v = evaluate("monarch", "monarch-hover", v0=(-0.3069, 0.05, -0.0543))
+    f = evaluate("monarch", "monarch-hover", v0=(-0.3069, 0.05, -0.0543), method="fd")
+    assert np.max(np.abs(v.monodromy - f.monodromy)) < 1e-4
+
+
+def test_sampled_fundamental_matrix_agrees():
+    """Psi(t) inside the wingbeat (dense output with the switches' saltation) against fd of the samples."""
+    ins = pack_insect(load_insect("monarch"), ModelOptions())
+    g = load_gait("monarch-climb")
+    y0 = np.r_[0.0, 0.0, 0.0, g.v0]
+    rv = variational_monodromy(ins, g.kin(), y0, ModelOptions().tight(1e-11), n_samples=41)
+    rf = fd_monodromy(ins, g.kin(), y0, n_samples=41)
+    np.testing.assert_array_equal(rv.t, rf.t)
+    assert np.max(np.abs(rv.Psi - rf.Psi)) < 1e-4
+    np.testing.assert_allclose(rv.y, rf.y, atol=1e-8)
