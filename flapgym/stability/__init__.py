@@ -16,8 +16,10 @@ from flapgym.stability.floquet import (
     EVAL_RTOL, ORBIT_RTOL, PERIODIC_TOL, FloquetResult, OrbitResult, analyse_monodromy, find_orbit, floquet,
 )
 from flapgym.stability.compare import compare_insects, PAPER_EXPONENTS
+from flapgym.stability.monodromy import MonodromyRun, fd_monodromy, variational_monodromy
 
 __all__ = [
     "floquet", "find_orbit", "analyse_monodromy", "compare_insects", "FloquetResult", "OrbitResult",
-    "EVAL_RTOL", "ORBIT_RTOL", "PERIODIC_TOL", "PAPER_EXPONENTS",
+    "EVAL_RTOL", "ORBIT_RTOL", "PERIODIC_TOL", "PAPER_EXPONENTS", "MonodromyRun", "variational_monodromy",
+    "fd_monodromy",
 ]

@@ -396,6 +396,8 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
         "model": base.to_dict(), "v0_given": vs.tolist(),
         "saltation": method == "variational",
     }
+    if hasattr(k, "theta_Am"):
+        settings["theta_Am"] = float(k.theta_Am)  # 0: the abdomen does not undulate
     t0 = start_periods * T
     notes: list[str] = []
     if start_periods:
