@@ -101,3 +101,28 @@ def test_start_periods_matches_shifted_start():
     v4 = efq.reference_velocity(k)
     np.testing.assert_allclose(r.v0, v4, atol=1e-9)
     np.testing.assert_allclose(np.sort(np.abs(r.velocity_multipliers)), np.sort(efq.PAPER_MULTIPLIERS), rtol=0.05)
+
+
+# An in-bounds monarch gait (drawn at random) whose wingbeats have a velocity multiplier
+# above 1 and whose Newton search does not find an orbit: the evaluator reports it.
+DIVERGING = dict(f=10.548873547017994, beta=0.43027757192321126, phi_m=0.9901008149642195, phi_K=0.3764271713520635,
+                 phi_0=-0.18411005298680072, theta_m=0.018489703171190912, theta_C=1.3957575600299106,
+                 theta_0=-0.13419358062905967, theta_a=-0.07202413546594388, psi_m=0.0111370058650594, psi_N=2,
+                 psi_a=-1.7435407827295963, psi_0=0.010830045533378449, theta_Bm=0.1015177170861463,
+                 theta_B0=0.8835647177119956, theta_Ba=-1.412371938187178, theta_Am=0.22547909080903805,
+                 theta_A0=0.5051270876405134, theta_Aa=-3.3500774088153604, v0=(-0.2123843978040043, 0.0, -0.2487324218289182))
+
+
+def test_real_unstable_diverging_gait():
+    from flapgym.model.gait import Gait
+
+    g = Gait(**DIVERGING)
+    assert not g.violations(10.2247)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        r = floquet("monarch", g, n_samples=0)
+    assert r.status == 1 and r.stable is False and "unstable" in r.message
+    r = floquet("monarch", g, find_orbit=True, n_samples=0, max_iter=8)
+    assert r.status == -2 and not r.orbit.converged and r.stable is False
+    assert "orbit not found" in r.message and "unstable" in r.message
+    assert r.to_dict()["status"] == -2
