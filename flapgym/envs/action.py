@@ -82,6 +82,10 @@ class GaitMap:
         self.base_v0 = np.asarray(fixed.v0, dtype=float)
         self._cols = [(_IDX[n] if n in _IDX else None) for n in self.names]
         self._pos = {n: i for i, n in enumerate(self.names)}
+        self._p_src = np.array([j for j, c in enumerate(self._cols) if c is not None], dtype=np.intp)
+        self._p_dst = np.array([c for c in self._cols if c is not None], dtype=np.intp)
+        self._v_src = np.array([j for j, n in enumerate(self.names) if n.startswith("v0_")], dtype=np.intp)
+        self._v_dst = np.array(["xyz".index(n[-1]) for n in self.names if n.startswith("v0_")], dtype=np.intp)
 
     @property
     def dim(self) -> int:
@@ -100,12 +104,9 @@ class GaitMap:
         vals = self.lo + u * (self.hi - self.lo)
         P = np.tile(self.base_params, (n, 1))
         V = np.tile(self.base_v0, (n, 1))
-        for j, name in enumerate(self.names):
-            c = self._cols[j]
-            if c is None:
-                V[:, "xyz".index(name[-1])] = vals[:, j]
-            else:
-                P[:, c] = vals[:, j]
+        P[:, self._p_dst] = vals[:, self._p_src]
+        if self._v_src.size:
+            V[:, self._v_dst] = vals[:, self._v_src]
         # amplitudes into the room the offsets leave (nonlinear constraints by construction)
         for amp, off, cap, top in (("phi_m", "phi_0", PHI_MAX, math.pi / 2), ("psi_m", "psi_0", PSI_MAX, math.pi / 36)):
             if amp in self._pos:

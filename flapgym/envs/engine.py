@@ -110,6 +110,10 @@ def _sat(c: np.ndarray) -> np.ndarray:
     return c / (1.0 + c)
 
 
+def _norm(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.sum(a * a, axis=1))
+
+
 class FlightEngine:
     """N flights of one task, stepped one wingbeat at a time.
 
@@ -218,6 +222,12 @@ class FlightEngine:
         return 1 if self.mode == "gait" else 6 + self.action_dim
 
     def obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        b = getattr(self, "_obs_bounds", None)
+        if b is None:
+            b = self._obs_bounds = self._make_obs_bounds()
+        return b
+
+    def _make_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         if self.mode == "gait":
             return np.zeros(1, np.float32), np.ones(1, np.float32)
         hi = np.concatenate([
@@ -331,19 +341,21 @@ class FlightEngine:
                 jump = boundary - self.prev_boundary[rows]
             c_cont = np.sqrt(np.sum((jump[:, :6] / cfg.angle_scale) ** 2, axis=1)
                              + np.sum((jump[:, 6:] / self.rate_scale) ** 2, axis=1))
-            speed = np.linalg.norm(v_T, axis=1)
-            pos_err = np.linalg.norm(e, axis=1)
+            speed = _norm(v_T)
+            pos_err = _norm(e)
             out_of_envelope = ok & ((speed > self.max_speed) | (pos_err > self.max_position_error))
             terms = {
                 "reward_alive": np.full(n, cfg.alive_bonus),
                 "reward_energy": -cfg.energy_weight * _sat(W1 * np.abs(eint) / self.J_scale),
                 "reward_torque": -cfg.torque_weight * _sat(W2 * np.abs(tint) / self.J_scale),
-                "reward_velocity": -cfg.velocity_weight * _sat(np.linalg.norm(dv, axis=1) / self.velocity_scale),
+                "reward_velocity": -cfg.velocity_weight * _sat(_norm(dv) / self.velocity_scale),
                 "reward_position": -cfg.position_weight * _sat(pos_err / self.position_scale),
                 "reward_continuity": -cfg.continuity_weight * _sat(c_cont),
             }
-        for key in terms:
-            terms[key] = np.where(ok, terms[key], 0.0)
+        all_ok = bool(ok.all())
+        if not all_ok:
+            for key in terms:
+                terms[key] = np.where(ok, terms[key], 0.0)
         ended = ~ok | out_of_envelope
         terminated = ended | (self.mode == "gait")
         terms["reward_termination"] = np.where(ended, -cfg.termination_penalty, 0.0)
@@ -353,20 +365,23 @@ class FlightEngine:
         # state update (failed rows keep their last finite state)
         okc = ok[:, None]
         if self.mode == "flight":
-            self.x[rows] = np.where(okc, x_T, x_now)
-            self.v[rows] = np.where(okc, v_T, v_now)
-            self.k[rows] = k_now + ok
-            self.prev_boundary[rows] = np.where(okc, boundary, self.prev_boundary[rows])
-            self.prev_action[rows] = np.where(okc, actions, self.prev_action[rows])
+            if all_ok:
+                self.x[rows], self.v[rows], self.k[rows] = x_T, v_T, k_now + 1
+                self.prev_boundary[rows], self.prev_action[rows] = boundary, actions
+            else:
+                self.x[rows] = np.where(okc, x_T, x_now)
+                self.v[rows] = np.where(okc, v_T, v_now)
+                self.k[rows] = k_now + ok
+                self.prev_boundary[rows] = np.where(okc, boundary, self.prev_boundary[rows])
+                self.prev_action[rows] = np.where(okc, actions, self.prev_action[rows])
         obs, clipped = self.observe(rows)
-        nan = np.nan
+        raw = dict(J=J, energy_integral=eint, torque_integral=tint, mean_power=scal[:, S_MEANP],
+                   dx=dx, dv=dv, position_error=e, speed=speed, x=x_T, v=v_T)
+        if not all_ok:  # a failed simulation has no physical quantities
+            raw = {k: np.where(ok if val.ndim == 1 else okc, val, np.nan) for k, val in raw.items()}
         info: dict[str, Any] = dict(terms)
+        info.update(raw)
         info.update(
-            J=np.where(ok, J, nan), energy_integral=np.where(ok, eint, nan),
-            torque_integral=np.where(ok, tint, nan), mean_power=np.where(ok, scal[:, S_MEANP], nan),
-            dx=np.where(okc, dx, nan), dv=np.where(okc, dv, nan),
-            position_error=np.where(okc, e, nan), speed=np.where(ok, speed, nan),
-            x=np.where(okc, x_T, nan), v=np.where(okc, v_T, nan),
             gait_params=P, v0=v_start.copy(), wind=wind,
             angle_jump=jump[:, :6], rate_jump=jump[:, 6:], continuity_jump=c_cont,
             sim_status=status, sim_failed=~ok, out_of_envelope=out_of_envelope,

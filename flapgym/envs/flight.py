@@ -232,7 +232,8 @@ class FlightEnv(gym.Env):
             raise RuntimeError("call reset() before step() (and after an episode ended)")
         a, clipped = check_action(action, (1, self.engine.action_dim))
         out = self.engine.step(a, None, [self.np_random])
-        info = {k: (v[0].copy() if np.ndim(v) > 1 else v[0].item()) for k, v in out["info"].items()}
+        # row 0 of freshly computed arrays: numpy scalars and (views of) small vectors
+        info = {k: v[0] for k, v in out["info"].items()}
         info["action_clipped"] = bool(clipped[0])
         terminated = bool(out["terminated"][0])
         if self.render_mode == "human":
