@@ -243,3 +243,33 @@ def test_shipped_configs_load():
         assert s.starts >= 1
     assert load_settings(files[0], starts=3).starts == 3
     assert load_settings(Path(files[0]).parent / "default.yaml") == OptimizerSettings()
+
+
+def test_cli_killed_and_resumed(tmp_path, tiny_run):
+    """A real kill (SIGKILL of the CLI process) mid-run, then --resume."""
+    import os
+    import signal
+    import time
+
+    _, full = tiny_run
+    out = tmp_path / "k"
+    args = [sys.executable, "-m", "flapgym", "optimize", "--insect", "hawkmoth", "--task", "hover",
+            "--starts", "2", "--design", "8", "--maxiter", "12", "--workers", "1", "--quiet", "--out", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    sp = out / "starts.jsonl"
+    t0 = time.time()
+    while time.time() - t0 < 120 and proc.poll() is None:
+        if sp.exists() and sp.read_text().count("\n") >= 1:
+            os.kill(proc.pid, signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    proc.wait(timeout=30)
+    if proc.returncode == 0:
+        pytest.skip("the run finished before it could be killed")
+    kept = sp.read_text().splitlines()
+    assert len(kept) == 1
+    r = subprocess.run(args + ["--resume", "--json"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert sp.read_text().splitlines()[0] == kept[0]
+    assert d["starts_done"] == 2 and d["J"] == full.J and d["gait"] == full.gait.to_dict()
