@@ -322,11 +322,12 @@ def read_starts(path: Path) -> dict[int, dict[str, Any]]:
     return done
 
 
-def write_gait_yaml(path: Path, gait: Gait) -> None:
+def write_gait_yaml(path: Path, gait: Gait, insect: str = "monarch") -> None:
     import yaml
 
     d = gait.to_dict()
-    head = "# Found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s; load with `flapgym simulate --gait FILE`.\n"
+    head = (f"# {insect} gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.\n"
+            f"# Fly it with `flapgym simulate --insect {insect} --gait {path.name}`.\n")
     _atomic_write(path, head + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
 
 
@@ -413,7 +414,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
             b = best_of(records)
             if b is not None and best_holder.get("start") != b["start"]:
                 best_holder["start"] = b["start"]
-                write_gait_yaml(outdir / "best_gait.yaml", _gait_from_record(b, case, settings))
+                write_gait_yaml(outdir / "best_gait.yaml", _gait_from_record(b, case, settings), insect)
         if bar is not None:
             b = best_of(records)
             bar.set_postfix_str(f"best J={b['J']:.6g}" if b else "no feasible gait yet")

@@ -1,0 +1,24 @@
+# Found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s; load with `flapgym simulate --gait FILE`.
+f: 30.244999999999997
+beta: 0.4800333724883593
+phi_m: 0.8229353837814961
+phi_K: 0.013560171109797611
+phi_0: 0.08726646259971638
+theta_m: 0.6981317007977318
+theta_C: 1.730696947177655
+theta_0: 0.0195446845818511
+theta_a: 0.0727911965504453
+psi_m: 0.07148257073844705
+psi_N: 2
+psi_a: -1.3598720693819693
+psi_0: 0.01578389186026942
+theta_Bm: 0.035135051446690935
+theta_B0: 1.0471975511965974
+theta_Ba: -1.3089969389957476
+theta_Am: 0.04753935381348169
+theta_A0: 0.5539365983575399
+theta_Aa: -3.66519142918809
+v0: [-0.11994156877319126, 0.0, 0.0030971849168638693]
+name: hawkmoth-hover-optimized
+notes: 'flapgym optimize: hawkmoth-hover, seed 0, start 0; J = 0.127569 re-simulated
+  at rel 1e-10 on 1001 samples'
