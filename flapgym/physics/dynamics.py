@@ -24,7 +24,7 @@ from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
     "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
-    "switch_value", "classify", "jump_accel",
+    "switch_value", "classify", "jump_accel", "outputs_from",
 ]
 
 _JIT = dict(cache=True, nogil=True)
@@ -209,9 +209,16 @@ def _part_ke(ins, R, W, v, Q, Wi, J, nu, mu, m):
 def sample_outputs(t, x, v, kin, ins, out):
     """All sampled quantities at (t, x, v) (true signs): fills ``out`` per the ``O_*`` layout."""
     fr = frames(kin, t)
-    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
     FR, MR, FL, ML = wing_forces(ins, fr, v, _LIVE)
     xdd = accel(ins, fr, FR, FL)
+    outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)
+
+
+@njit(**_JIT)
+def outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out):
+    """The sampled quantities given the frames (with the abdomen's actual motion), the
+    body acceleration and the aerodynamic forces: torques, energy, powers."""
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
     zero = (0.0, 0.0, 0.0)
     fR, wR = _joint_torque(ins, R, W, Wd, QR, WR, WdR, _m3(ins, I_JR), _v3(ins, I_NUR), _v3(ins, I_MUR), ins[I_MR], MR, xdd)
     fL, wL = _joint_torque(ins, R, W, Wd, QL, WL, WdL, _m3(ins, I_JL), _v3(ins, I_NUL), _v3(ins, I_MUL), ins[I_ML], ML, xdd)

@@ -20,15 +20,18 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.dynamics import _m3, _v3, part_accel, wing_forces
+from flapgym.physics.dynamics import _LIVE, _v3, outputs_from, part_accel, wing_forces
 from flapgym.physics.kinematics import frames
 from flapgym.physics.layout import (
-    I_G, I_JA, I_M, I_MA, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA, I_NUL, I_NUR, K_SPRING_C,
+    I_G, I_JA, I_M, I_MA, I_ML, I_MR, I_MUA, I_MUR, I_NUA, I_NUL, I_NUR, K_SPRING_C, I_MUL,
     K_SPRING_K, K_SPRING_T0,
 )
-from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, rot_y, scale, sub
+from flapgym.physics.so3 import add, cross, dot, mv, rot_y, scale, sub
 
-__all__ = ["passive_frames", "passive_accel", "abdomen_pitch_torque", "rhs_passive"]
+__all__ = [
+    "passive_frames", "passive_accel", "abdomen_pitch_torque", "rhs_passive", "spring_torque",
+    "sample_outputs_passive", "passive_jump",
+]
 
 _JIT = dict(cache=True, nogil=True)
 
@@ -92,8 +95,7 @@ def rhs_passive(t, y, kin, ins, aux, dy):
     fr = passive_frames(kin, t, y[6], y[7])
     v = (y[3], y[4], y[5])
     FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
-    tau = -kin[K_SPRING_K] * y[6] - kin[K_SPRING_C] * y[7] + kin[K_SPRING_T0]
-    xdd, thA2 = passive_accel(ins, fr, FR, FL, tau)
+    xdd, thA2 = passive_accel(ins, fr, FR, FL, spring_torque(kin, y[6], y[7]))
     dy[0] = y[3]
     dy[1] = y[4]
     dy[2] = y[5]
@@ -102,3 +104,35 @@ def rhs_passive(t, y, kin, ins, aux, dy):
     dy[5] = xdd[2]
     dy[6] = y[7]
     dy[7] = thA2
+
+
+@njit(**_JIT)
+def spring_torque(kin, thA, thA1):
+    """tau_A2 = -k theta_A - c theta_A' + tau_0 (N m)."""
+    return -kin[K_SPRING_K] * thA - kin[K_SPRING_C] * thA1 + kin[K_SPRING_T0]
+
+
+@njit(**_JIT)
+def sample_outputs_passive(t, x, v, thA, thA1, kin, ins, out):
+    """:func:`flapgym.physics.dynamics.sample_outputs` for the passive abdomen: the same
+    quantities, with the abdomen on its own (state) motion; tau_A2 is the spring-damper's."""
+    fr0 = passive_frames(kin, t, thA, thA1)
+    FR, MR, FL, ML = wing_forces(ins, fr0, v, _LIVE)
+    xdd, thA2 = passive_accel(ins, fr0, FR, FL, spring_torque(kin, thA, thA1))
+    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr0
+    fr = (R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, (0.0, thA2, 0.0))
+    outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)
+
+
+@njit(**_JIT)
+def passive_jump(ins, fr, da):
+    """Jump of (xddot, theta_A'') caused by a jump ``da`` = dF/m of the aerodynamic
+    acceleration (inertial), through the passive model's mass matrix."""
+    m = ins[I_M]
+    mA = ins[I_MA]
+    J22 = ins[I_JA + 4]
+    cA, aA0, bO = _abdomen_terms(ins, fr)
+    den = J22 - mA * mA * dot(cA, cA) / m
+    dth = -mA * dot(cA, da) / den
+    dx = sub(da, scale(mA * dth / m, cA))
+    return dx, dth

@@ -18,7 +18,9 @@ from flapgym.physics.dynamics import sample_outputs
 from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
+from flapgym.physics.passive import sample_outputs_passive
 from flapgym.sim.integrate import dp5
+from flapgym.sim.models import MODEL_PASSIVE
 
 __all__ = ["run_wingbeats", "run_batch", "S_LEN"]
 
@@ -58,7 +60,10 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
     for k in range(m):
         x = (y_grid[k, 0] - x0[0], y_grid[k, 1] - x0[1], y_grid[k, 2] - x0[2])
         v = (y_grid[k, 3], y_grid[k, 4], y_grid[k, 5])
-        sample_outputs(t_grid[k], x, v, kin, ins, outs[k])
+        if model == MODEL_PASSIVE:
+            sample_outputs_passive(t_grid[k], x, v, y_grid[k, 6], y_grid[k, 7], kin, ins, outs[k])
+        else:
+            sample_outputs(t_grid[k], x, v, kin, ins, outs[k])
     # first-wingbeat integrals (trapezoid) and means over all wingbeats
     eint = 0.0
     tint = 0.0

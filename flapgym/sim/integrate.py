@@ -223,7 +223,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     roots = np.empty(3)
     corr = np.zeros(n)
     cerr = np.zeros(n)
-    Ajac = np.zeros((3, 3))
+    Ajac = np.zeros((4, 4))
     tjac = -np.inf
     jac_age = jacobian_max_age(model, kin)
     tmp2 = np.empty(n)
@@ -418,8 +418,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 if aux_chk[1 + q] != aux[1 + q]:
                     same = False
                     break
-            if same and not variational:
-                derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0])
+            if same and not variational and derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0]):
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
             else:

@@ -21,6 +21,7 @@ from numba import njit
 from flapgym.physics.aero import coefficients, station_force, wing_velocity_terms
 from flapgym.physics.dynamics import accel, classify, jump_accel, rhs_prescribed, switch_basis, wing_forces
 from flapgym.physics.kinematics import frames
+from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive
 from flapgym.physics.layout import (
     AERO_MONARCH, I_AERO, I_BODYRATE, I_CD0, I_CDPI2, I_CT, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
 )
@@ -29,7 +30,7 @@ from flapgym.physics.so3 import add, cross, mm, mtv, mv
 __all__ = [
     "rhs", "n_switch", "classify_state", "node_at", "jump_at", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
     "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply",
-    "is_variational", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
+    "is_variational", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
 
 MODEL_PRESCRIBED = 0
@@ -40,7 +41,10 @@ MODEL_VARIATIONAL = 1
 #: The same variational equation without the saltation at the switches (the "plain"
 #: variational equation; kept to show what the saltation is worth, not for use).
 MODEL_VARIATIONAL_PLAIN = 2
-MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42}
+#: 8 states: (x, xdot, theta_A, theta_A'), the abdomen pitch free under a spring-damper
+#: (``flapgym.physics.passive``); wings and body prescribed.
+MODEL_PASSIVE = 3
+MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8}
 _JIT = dict(cache=True, nogil=True)
 
 
@@ -51,12 +55,32 @@ def is_variational(model):
 
 
 @njit(**_JIT)
+def n_vel(model):
+    """Number of velocity-like states (their derivatives jump at a switch)."""
+    return 4 if model == MODEL_PASSIVE else 3
+
+
+@njit(**_JIT)
+def vel_index(model, i):
+    """State index of velocity-like state i: xdot_1..3 (3, 4, 5), theta_A' (7)."""
+    return 3 + i if i < 3 else 7
+
+
+@njit(**_JIT)
+def pos_index(model, i):
+    """State index of the position-like state whose derivative is velocity-like state i."""
+    return i if i < 3 else 6
+
+
+@njit(**_JIT)
 def rhs(model, t, y, kin, ins, aux, dy):
     """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``."""
     if model == MODEL_PRESCRIBED:
         rhs_prescribed(t, y, kin, ins, aux, dy)
     elif model == MODEL_VARIATIONAL or model == MODEL_VARIATIONAL_PLAIN:
         rhs_variational(t, y, kin, ins, aux, dy)
+    elif model == MODEL_PASSIVE:
+        rhs_passive(t, y, kin, ins, aux, dy)
     else:
         raise ValueError("unknown model code")
 
@@ -85,7 +109,10 @@ def classify_state(model, t, y, kin, ins, aux):
 @njit(**_JIT)
 def node_at(model, t, y, kin, ins):
     """(frames, switching basis) at (t, y): what :func:`switch_value` and :func:`jump_at` read."""
-    fr = frames(kin, t)
+    if model == MODEL_PASSIVE:
+        fr = passive_frames(kin, t, y[6], y[7])
+    else:
+        fr = frames(kin, t)
     return fr, switch_basis(ins, fr, (y[3], y[4], y[5]))
 
 
@@ -106,6 +133,13 @@ def jump_at(model, ins, node, y, j, s_old, s_new, s_other, out):
     d = jump_accel(ins, node[0], node[1], y[4] == 0.0, j, s_old, s_new, s_other)
     for i in range(out.shape[0]):
         out[i] = 0.0
+    if model == MODEL_PASSIVE:
+        dx, dth = passive_jump(ins, node[0], d)
+        out[3] = dx[0]
+        out[4] = dx[1]
+        out[5] = dx[2]
+        out[7] = dth
+        return
     out[3] = d[0]
     out[4] = d[1]
     out[5] = d[2]
@@ -117,7 +151,10 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
 
     From the end-of-step derivative K6 (old signs): add the jumps at the end node
     (new signs) and A times the velocity correction; positions' derivative is the
-    corrected velocity itself. First order in the correction (~1e-5 m/s)."""
+    corrected velocity itself. First order in the correction (~1e-5 m/s). Returns False
+    (nothing written) for models where a fresh evaluation is needed instead."""
+    if model == MODEL_PASSIVE:
+        return False
     for i in range(6):
         acc = K6[i]
         for f in range(nf):
@@ -126,6 +163,7 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
     for i in range(3):
         out[i] = y[3 + i]
         out[3 + i] += A[i, 0] * corr[3] + A[i, 1] * corr[4] + A[i, 2] * corr[5]
+    return True
 
 
 @njit(**_JIT)
@@ -150,23 +188,27 @@ def jacobian(model, t, y, kin, ins, aux, f0, A, tmp, dy):
                 A[r, c] = Av[3 * r + c]
         return 1
     sym = y[4] == 0.0
-    for c in range(3):
+    nv = n_vel(model)
+    for c in range(nv):
         if sym and c == 1:
-            for r in range(3):
+            for r in range(nv):
                 A[r, c] = 0.0
             continue
         for i in range(y.shape[0]):
             tmp[i] = y[i]
-        eps = 1e-7 * max(1.0, abs(y[3 + c]))
-        tmp[3 + c] += eps
+        ic = vel_index(model, c)
+        eps = 1e-7 * max(1.0, abs(y[ic]))
+        tmp[ic] += eps
         rhs(model, t, tmp, kin, ins, aux, dy)
-        for r in range(3):
-            A[r, c] = (dy[3 + r] - f0[3 + r]) / eps
+        for r in range(nv):
+            ir = vel_index(model, r)
+            A[r, c] = (dy[ir] - f0[ir]) / eps
     if sym:
-        A[1, 0] = 0.0
-        A[1, 2] = 0.0
-        return 2
-    return 3
+        for c in range(nv):
+            if c != 1:
+                A[1, c] = 0.0
+        return nv - 1
+    return nv
 
 
 # 4-point Gauss-Legendre on [0, 1]
@@ -190,11 +232,12 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err):
     """
     if sp <= s0:
         return
+    nv = n_vel(model)
     L = sp - s0
     tau = L * h
-    I1 = np.zeros(3)
-    I2 = np.zeros(3)
-    I3 = np.zeros(3)
+    I1 = np.zeros(4)
+    I2 = np.zeros(4)
+    I3 = np.zeros(4)
     for g in range(4):
         s = s0 + L * _GL_X[g]
         wgt = _GL_W[g] * tau
@@ -203,22 +246,32 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err):
         b1 = _VNINV[0, 1] + s * (_VNINV[1, 1] + s * (_VNINV[2, 1] + s * _VNINV[3, 1]))
         b2 = _VNINV[0, 2] + s * (_VNINV[1, 2] + s * (_VNINV[2, 2] + s * _VNINV[3, 2]))
         b3 = _VNINV[0, 3] + s * (_VNINV[1, 3] + s * (_VNINV[2, 3] + s * _VNINV[3, 3]))
-        for i in range(3):
-            D = b0 * Dn[0, 3 + i] + b1 * Dn[1, 3 + i] + b2 * Dn[2, 3 + i] + b3 * Dn[3, 3 + i]
+        for i in range(nv):
+            iv = vel_index(model, i)
+            D = b0 * Dn[0, iv] + b1 * Dn[1, iv] + b2 * Dn[2, iv] + b3 * Dn[3, iv]
             I1[i] += wgt * D
             I2[i] += wgt * rem * D
             I3[i] += wgt * 0.5 * rem * rem * D
     an = 0.0
-    AI3 = np.empty(3)
-    for i in range(3):
-        an = max(an, abs(A[i, 0]) + abs(A[i, 1]) + abs(A[i, 2]))
-        AI3[i] = A[i, 0] * I3[0] + A[i, 1] * I3[1] + A[i, 2] * I3[2]
-    for i in range(3):
-        AI2 = A[i, 0] * I2[0] + A[i, 1] * I2[1] + A[i, 2] * I2[2]
-        A2I3 = A[i, 0] * AI3[0] + A[i, 1] * AI3[1] + A[i, 2] * AI3[2]
-        out[3 + i] += I1[i] + AI2 + A2I3
-        out[i] += I2[i] + AI3[i]
-        err[3 + i] += abs(A2I3) + 0.1 * an * tau * abs(I1[i])
+    AI3 = np.empty(4)
+    for i in range(nv):
+        sa = abs(A[i, 0])
+        acc = A[i, 0] * I3[0]
+        for j in range(1, nv):
+            sa += abs(A[i, j])
+            acc += A[i, j] * I3[j]
+        an = max(an, sa)
+        AI3[i] = acc
+    for i in range(nv):
+        AI2 = A[i, 0] * I2[0]
+        A2I3 = A[i, 0] * AI3[0]
+        for j in range(1, nv):
+            AI2 += A[i, j] * I2[j]
+            A2I3 += A[i, j] * AI3[j]
+        iv = vel_index(model, i)
+        out[iv] += I1[i] + AI2 + A2I3
+        out[pos_index(model, i)] += I2[i] + AI3[i]
+        err[iv] += abs(A2I3) + 0.1 * an * tau * abs(I1[i])
 
 
 # ---- variational model (MODEL_VARIATIONAL) -------------------------------------------

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import random_gaits
+from gaitgen import random_gaits
 
 import flapgym
 from flapgym.model.gait import gait_insect

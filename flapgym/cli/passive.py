@@ -1,0 +1,78 @@
+"""``flapgym passive``: fly a Table 1 gait with the abdomen pitch free under a spring-damper."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("passive", help="is the abdomen passive? simulate it as a free spring-damper joint",
+                       description="Let theta_A move freely under tau_A2 = -k theta_A - c theta_A' + tau_0 (default: the "
+                                   "paper's fit for the gait) and compare with the prescribed undulation.")
+    p.add_argument("--gait", choices=["monarch-hover", "monarch-climb"], default="monarch-hover")
+    p.add_argument("--k", type=float, default=None, help="spring constant (N m/rad)")
+    p.add_argument("--c", type=float, default=None, help="damping (N m s/rad)")
+    p.add_argument("--tau0", type=float, default=None, help="preload torque (N m)")
+    p.add_argument("--wingbeats", type=int, default=30, help="wingbeats to fly (default 30)")
+    p.add_argument("--plot", type=Path, default=None, help="PNG of theta_A, passive vs prescribed")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from flapgym.cli import print_json
+    from flapgym.errors import FlapgymValueError
+    from flapgym.sim.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
+
+    if args.wingbeats < 2:
+        raise FlapgymValueError(f"--wingbeats must be >= 2, got {args.wingbeats}")
+    case = args.gait.split("-")[1]
+    k0, c0, t0 = FITTED[case]
+    law = SpringDamperLaw(k0 if args.k is None else args.k, c0 if args.c is None else args.c,
+                          t0 if args.tau0 is None else args.tau0)
+    s = passive_study(case, law, wingbeats=args.wingbeats)
+    if args.plot is not None:
+        import flapgym
+        from flapgym.physics.kinematics import angle_series
+        from flapgym.report.plots import require_matplotlib
+
+        plt = require_matplotlib()
+        g = flapgym.load_gait(args.gait)
+        fl, _ = fly_until_diverged("monarch", g, law, args.wingbeats)
+        fig, ax = plt.subplots(figsize=(9, 3.5))
+        ax.plot(fl.t, np.degrees(fl.theta_A), label="passive")
+        ax.plot(fl.t, np.degrees(angle_series(g.kin(), fl.t)[:, 12]), "--", label="prescribed (eq 8)")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("theta_A (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.plot, dpi=110)
+        plt.close(fig)
+    if args.json:
+        print_json(s)
+        return 0
+    print(f"flapgym passive: {args.gait}, k = {law.k:.5g} N m/rad, c = {law.c:.5g} N m s/rad, tau_0 = {law.tau_0:.5g} N m")
+    if "passive_theta_A" in s:
+        pt, pr = s["passive_theta_A"], s["prescribed_theta_A"]
+        print(f"  settles onto a periodic motion: {'yes' if s['settled'] else 'no'}")
+        print(f"  theta_A amplitude {pt['amplitude_deg']:.3f} deg (prescribed {pr['amplitude_deg']:.3f}), "
+              f"mean {pt['mean_deg']:.3f} deg (prescribed {pr['mean_deg']:.3f}), phase {pt['phase_rad']:.3f} rad "
+              f"(prescribed {pr['phase_wrapped_rad']:.3f})")
+        c = s.get("comparison")
+        if c:
+            for k_ in ("passive", "prescribed_undulation", "fixed_abdomen"):
+                print(f"  {k_:22s} J = {c[k_]['J']:.5g}, mean power = {c[k_]['mean_power']:.5g} W, "
+                      f"mean energy = {c[k_]['mean_energy']:.5g} J")
+    else:
+        print(f"  {s.get('verdict')}")
+    o = s.get("orbit", {})
+    print(f"  passive orbit: {o.get('message')}; velocity-and-abdomen multipliers abs(rho) = "
+          f"{', '.join(f'{m:.4g}' for m in o.get('moduli', []))}; stable: {o.get('stable')}")
+    return 0
