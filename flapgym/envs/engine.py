@@ -76,8 +76,8 @@ class RewardConfig:
     position_weight: float = 0.2
     continuity_weight: float = 0.2
     termination_penalty: float = 0.0
-    velocity_scale: float | None = None  # m/s; None: 0.01 l f_n
-    position_scale: float | None = None  # m; None: 0.02 l
+    velocity_scale: float | None = None  # m/s; None: 0.05 l f_n (monarch 0.031 m/s)
+    position_scale: float | None = None  # m; None: 0.25 l (monarch 0.015 m)
     angle_scale: float = 0.05  # rad; rates are scaled by 2 pi f_n angle_scale
 
     def __post_init__(self) -> None:
@@ -166,8 +166,8 @@ class FlightEngine:
         self.map = GaitMap(self.f_n, action_params, self.ref_gait, abdomen=self.abdomen)
         self.J_scale = self.task.J_scale(self.abdomen)
         self.x_f = np.asarray(self.task.x_f, dtype=float)
-        self.velocity_scale = reward.velocity_scale or 0.01 * self.v_ref
-        self.position_scale = reward.position_scale or 0.02 * self.l
+        self.velocity_scale = reward.velocity_scale or 0.05 * self.v_ref
+        self.position_scale = reward.position_scale or 0.25 * self.l
         self.rate_scale = 2.0 * math.pi * self.f_n * reward.angle_scale
         self.max_speed = envelope.max_speed or 6.0 * self.v_ref
         self.max_position_error = envelope.max_position_error or 5.0 * self.l

@@ -127,8 +127,11 @@ class FlightEnv(gym.Env):
     wingbeat, E from eq 20 with positions measured from the wingbeat's start; J_ref
     is the paper's J of the task's gait (monarch hover 0.0298, fixed abdomen 0.0313,
     climb 0.5870 / 0.5899, hawkmoth 0.1282, bumblebee 9.436e-4, fruit fly 1.018e-6), so
-    the paper's gait costs 1 in total. velocity_scale = 0.01 v_ref, position_scale =
-    0.02 l (constructor arguments). `jump` measures the discontinuity a change of gait
+    the paper's gait costs 1 in total. velocity_scale = 0.05 v_ref (monarch 0.031 m/s)
+    and position_scale = 0.25 l (0.015 m), constructor arguments, chosen so the
+    saturation still has a slope over most of the flight envelope (with much smaller
+    scales the terms sit at their limit for any but a near-periodic gait and give a
+    learner no gradient). `jump` measures the discontinuity a change of gait
     makes at the wingbeat boundary:
     sqrt(sum(dangle^2) / angle_scale^2 + sum(drate^2) / (2 pi f_n angle_scale)^2) over the
     angles (beta, phi, theta, psi, theta_B, theta_A) and rates (phi', theta', psi',
