@@ -12,7 +12,9 @@ Prints env steps per second (one step = one wingbeat) for
   simulator call per step), random actions, total env-steps per second.
 
 Targets (issue 5): single >= 1000 steps/s, make_vec(64) >= 2000 env-steps/s on a 2-core
-machine. The figures depend on the load of the machine; the script prints the load average.
+machine. The figures depend on the load of the machine; the script prints the load average
+and, in brackets, steps per CPU-second of this process (less sensitive to other jobs: on an
+idle machine a single env runs at about that rate, and the vector env at up to cpus times it).
 """
 
 from __future__ import annotations
@@ -43,14 +45,14 @@ def bench_single(env_id: str, seconds: float, policy: str, **kw) -> float:
         if term or trunc:
             env.reset()
     n = 0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     while time.perf_counter() - t0 < seconds:
         for _ in range(50):
             _, _, term, trunc, _ = env.step(act())
             n += 1
             if term or trunc:
                 env.reset()
-    return n / (time.perf_counter() - t0)
+    return n / (time.perf_counter() - t0), n / (time.process_time() - c0)
 
 
 def bench_vec(env_id: str, num_envs: int, seconds: float, **kw) -> float:
@@ -63,11 +65,11 @@ def bench_vec(env_id: str, num_envs: int, seconds: float, **kw) -> float:
     for _ in range(3):
         venv.step(rng.uniform(-1, 1, shape).astype(np.float32))
     n = 0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     while time.perf_counter() - t0 < seconds:
         venv.step(rng.uniform(-1, 1, shape).astype(np.float32))
         n += num_envs
-    return n / (time.perf_counter() - t0)
+    return n / (time.perf_counter() - t0), n / (time.process_time() - c0)
 
 
 def accuracy(task: str, n: int = 200) -> np.ndarray:
@@ -110,12 +112,12 @@ def main() -> None:
 
     print(f"{args.id}: sim_rtol {kw.get('sim_rtol', DEFAULT_SIM_RTOL):g}, n_samples {kw.get('n_samples', DEFAULT_N_SAMPLES)}, "
           f"numba threads {numba.config.NUMBA_NUM_THREADS}, cpus {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
-    s = bench_single(args.id, args.seconds, "random", **kw)
-    print(f"single env (gymnasium.make), random actions:        {s:8.0f} steps/s")
-    s2 = bench_single(args.id, args.seconds, "near-gait", **kw)
-    print(f"single env (gymnasium.make), near the paper's gait: {s2:8.0f} steps/s")
-    v = bench_vec(args.id, args.num_envs, args.seconds, **kw)
-    print(f"make_vec(num_envs={args.num_envs}), random actions:          {v:8.0f} env-steps/s")
+    s, sc = bench_single(args.id, args.seconds, "random", **kw)
+    print(f"single env (gymnasium.make), random actions:        {s:8.0f} steps/s   ({sc:.0f} per CPU-second)")
+    s2, sc2 = bench_single(args.id, args.seconds, "near-gait", **kw)
+    print(f"single env (gymnasium.make), near the paper's gait: {s2:8.0f} steps/s   ({sc2:.0f} per CPU-second)")
+    v, vc = bench_vec(args.id, args.num_envs, args.seconds, **kw)
+    print(f"make_vec(num_envs={args.num_envs}), random actions:          {v:8.0f} env-steps/s ({vc:.0f} per CPU-second, all threads)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     if args.accuracy:
         for task in ("monarch-hover", "fruitfly-hover"):
