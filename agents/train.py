@@ -94,6 +94,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--eval-freq", type=int, default=5000, help="evaluate every N steps (per env)")
     p.add_argument("--eval-episodes", type=int, default=3)
     p.add_argument("--checkpoint-freq", type=int, default=10000, help="checkpoint every N steps (per env)")
+    p.add_argument("--budget-min", type=float, default=None, help="stop after this many minutes of training (wall)")
     p.add_argument("--tensorboard", action="store_true", help="log to OUT/tb")
     p.add_argument("--resume", action="store_true", help="continue from the newest checkpoint in OUT")
     p.add_argument("--threads", type=int, default=1, help="torch threads (1: reproducible on one core)")
@@ -149,7 +150,20 @@ def main(argv=None) -> int:
             print("no checkpoint found: starting afresh")
         model = build_model(args.algo, env, hp, args.seed, str(out / "tb") if args.tensorboard else None)
 
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class WallBudget(BaseCallback):
+        """Stop training when the wall-clock budget is spent (checked every step)."""
+
+        def __init__(self, seconds: float | None):
+            super().__init__()
+            self.seconds, self.t0 = seconds, time.time()
+
+        def _on_step(self) -> bool:
+            return self.seconds is None or time.time() - self.t0 < self.seconds
+
     callbacks = CallbackList([
+        WallBudget(None if args.budget_min is None else 60.0 * args.budget_min),
         CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
                            name_prefix="model", save_replay_buffer=args.algo != "ppo",
                            save_vecnormalize=bool(norm)),
@@ -166,6 +180,7 @@ def main(argv=None) -> int:
     if norm:
         env.save(str(out / "vecnormalize.pkl"))
     summary = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "timesteps": int(model.num_timesteps),
+               "budget_min": args.budget_min,
                "wall_s": wall, "steps_per_s": remaining / wall if wall > 0 else None,
                "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
     ev = out / "evaluations.npz"

@@ -1,0 +1,35 @@
+"""``flapgym reproduce``: the paper's tables and figures with flapgym's numbers, as a report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("reproduce", help="write a report reproducing every table and figure of the paper",
+                       description="Write DIR/report.md (with PNG figures) and DIR/report.json. --quick evaluates "
+                                   "the published gaits only (minutes); the full run re-optimises the seven cases "
+                                   "(hours on 2 cores; cached and resumable in DIR/optimize).")
+    p.add_argument("--quick", action="store_true", help="published gaits only: no re-optimisation, no training")
+    p.add_argument("--out", type=Path, default=Path("out/report"), help="output folder (default out/report)")
+    p.add_argument("--rl", type=Path, default=None, help="include an agents/compare.py output folder")
+    p.add_argument("--only", nargs="*", default=None, help="only these sections (names as in report.json)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.report.reproduce import SECTIONS, reproduce
+    from flapgym.errors import FlapgymValueError
+
+    if args.only:
+        bad = [n for n in args.only if n not in dict(SECTIONS)]
+        if bad:
+            raise FlapgymValueError(f"--only: unknown section(s) {bad}; valid: {[n for n, _ in SECTIONS]}")
+    r = reproduce(args.out, quick=args.quick, rl=args.rl, progress=not args.quiet and sys.stderr.isatty(), only=args.only)
+    print(f"wrote {args.out / 'report.md'} and {args.out / 'report.json'} in {r['wall_s']:.0f} s")
+    return 0
