@@ -9,7 +9,7 @@ same numpy code as the single env's. Sub-env i reset with ``seed = s + i`` (what
 env reset with ``seed = s + i`` and fed the same actions.
 
 Autoreset. ``autoreset_mode`` (keyword; default ``AutoresetMode.NEXT_STEP``, the
-Gymnasium default): with NEXT_STEP, the step after a sub-env terminated or was
+Gymnasium default, for the flight envs and SAME_STEP for the one-shot gait env): with NEXT_STEP, the step after a sub-env terminated or was
 truncated resets it and returns its first observation with reward 0 and
 terminated = truncated = False (its action is ignored). With SAME_STEP, a sub-env that
 ends is reset in the same step: the returned observation is the new episode's first,
@@ -49,10 +49,11 @@ class FlightVectorEnv(VectorEnv):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS, "autoreset_mode": AutoresetMode.NEXT_STEP}
     _mode = "flight"
+    _default_autoreset = AutoresetMode.NEXT_STEP
 
     def __init__(self, num_envs: int = 1, task: Task | str = "monarch-hover", *,
                  max_episode_steps: int | None = None,
-                 autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+                 autoreset_mode: AutoresetMode | str | None = None,
                  render_mode: str | None = None, abdomen: bool = True,
                  action_params: Sequence[str] | None = None, reset_noise_scale: float = 0.05,
                  body_rate_frame: str = "paper", wing_centroid: str = "paper",
@@ -70,7 +71,7 @@ class FlightVectorEnv(VectorEnv):
             wing_centroid=wing_centroid, wind=wind, gust_std=gust_std,
             gust_correlation=gust_correlation, sim_rtol=sim_rtol, n_samples=n_samples, **kw,
         )
-        self.autoreset_mode = AutoresetMode(autoreset_mode)
+        self.autoreset_mode = AutoresetMode(self._default_autoreset if autoreset_mode is None else autoreset_mode)
         self.metadata = dict(self.metadata, autoreset_mode=self.autoreset_mode)
         if max_episode_steps is not None and int(max_episode_steps) < 1:
             raise FlapgymValueError(f"max_episode_steps must be >= 1 or None, got {max_episode_steps!r}")
@@ -182,9 +183,10 @@ class FlightVectorEnv(VectorEnv):
 
 
 class GaitVectorEnv(FlightVectorEnv):
-    """N one-shot :class:`~flapgym.envs.flight.GaitEnv` bandits in one batched call (every
-    step terminates every sub-env; with NEXT_STEP autoreset, steps alternate between
-    evaluating gaits and resetting, so use ``autoreset_mode="same-step"`` for a batch of
-    gait evaluations per step)."""
+    """N one-shot :class:`~flapgym.envs.flight.GaitEnv` bandits in one batched call: N gait
+    evaluations per step. Every step terminates every sub-env, so the default autoreset
+    here is SAME_STEP (with NEXT_STEP every other step would only reset)."""
 
+    metadata = dict(FlightVectorEnv.metadata, autoreset_mode=AutoresetMode.SAME_STEP)
     _mode = "gait"
+    _default_autoreset = AutoresetMode.SAME_STEP

@@ -74,3 +74,17 @@ def test_render_rgb_array():
     assert img0.shape == img.shape and img.std() > 0
     assert env.metadata["render_fps"] > 0
     env.close()
+
+
+def test_record_video(tmp_path):
+    pytest.importorskip("moviepy")
+    from gymnasium.wrappers import RecordVideo
+
+    folder = tmp_path / "videos"
+    env = RecordVideo(gym.make("flapgym/MonarchHover-v0", render_mode="rgb_array"), str(folder),
+                      episode_trigger=lambda e: True, disable_logger=True)
+    env.reset(seed=0)
+    for _ in range(3):
+        env.step(env.action_space.sample())
+    env.close()
+    assert list(folder.glob("*.mp4"))

@@ -63,3 +63,11 @@ def test_gait_bandit_table1_gait():
     env.reset(seed=0)
     _, r_bad, *_ = env.step(np.zeros(21, np.float32))
     assert r_bad < r
+
+
+def test_gait_vector_env_evaluates_every_step():
+    venv = gym.make_vec("flapgym/MonarchHoverGait-v0", num_envs=4)
+    venv.reset(seed=0)
+    for _ in range(3):
+        obs, r, term, trunc, info = venv.step(venv.action_space.sample())
+        assert np.all(term) and np.all(info["_J"]) and np.all(np.isfinite(info["J"]))
