@@ -24,6 +24,14 @@ _LAZY = {
     "WingbeatResult": "flapgym.sim.simulate",
     "simulate": "flapgym.sim.simulate",
     "simulate_batch": "flapgym.sim.simulate",
+    "Simulator": "flapgym.sim.simulate",
+    "floquet": "flapgym.stability",
+    "find_orbit": "flapgym.stability",
+    "optimize": "flapgym.baselines",
+    "ExperimentalKinematics": "flapgym.experiment.kinematics",
+    "simulate_passive": "flapgym.sim.passive",
+    "SpringDamperLaw": "flapgym.sim.passive",
+    "reproduce": "flapgym.report.reproduce",
     "FlapgymValueError": "flapgym.errors",
     "SimulationError": "flapgym.errors",
 }
@@ -39,3 +47,13 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return __all__
+
+
+# Gymnasium >= 1.0 loads no entry-point plugins, so `gymnasium.make("flapgym:flapgym/...")`
+# and rl-zoo3's `--gym-packages flapgym` rely on this import registering the ids. Do it only
+# when Gymnasium is already loaded, so that a plain `import flapgym` stays cheap.
+import sys as _sys
+
+if "gymnasium" in _sys.modules:
+    import flapgym.envs  # noqa: E402,F401  (registers the flapgym/... ids)
+del _sys
