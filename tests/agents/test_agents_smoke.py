@@ -66,7 +66,7 @@ def test_resume_continues_from_last_checkpoint(tmp_path):
 def test_rl_zoo3_reads_the_shipped_config(tmp_path):
     pytest.importorskip("rl_zoo3")
     p = subprocess.run([sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "flapgym/MonarchHover-v0",
-                        "--gym-packages", "flapgym.envs", "--conf-file", str(ROOT / "configs" / "agents" / "sac.yml"),
+                        "--gym-packages", "flapgym", "--conf-file", str(ROOT / "configs" / "agents" / "sac.yml"),
                         "-n", "200", "--log-folder", str(tmp_path / "zoo"), "--eval-freq", "-1", "--seed", "0",
                         "-params", "learning_starts:50"],
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
