@@ -270,6 +270,9 @@ class FlightEngine:
 
     # -- step -------------------------------------------------------------------------
     def _boundary(self, kin: np.ndarray) -> np.ndarray:
+        """beta, the five angles and their rates at phase 0. The kinematics are T-periodic
+        (psi_N is an integer), so these are also the values at the end of a wingbeat of
+        this gait: a gait change's jump is boundary(new) - boundary(previous)."""
         a = angles(kin, 0.0)
         return np.array([kin[L.K_BETA]] + [a[j] for j in _ANGLE_IDX] + [a[j] for j in _RATE_IDX])
 
