@@ -20,7 +20,7 @@ from flapgym.baselines.problem import Problem, ShootingError
 from flapgym.model.gait import V0_BOUNDS
 from flapgym.sim.simulate import W1, W2
 
-__all__ = ["local_solve", "polish", "Deadline"]
+__all__ = ["local_solve", "local_solve_full", "polish", "Deadline"]
 
 
 class _Penalty:
@@ -160,6 +160,119 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
     ev = prob.evaluate(u)
     return {"u": np.asarray(u, dtype=float), "v0": ev.v0, "J": ev.J, "X": ev.X, "status": status,
             "message": stop, "nit": nit, "n_sim": prob.n_sim, "history": history}
+
+
+def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol: float = 1e-10,
+                     deadline: float | None = None,
+                     callback: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+    """SLSQP over ``y = (u, w, sigma)``, w the normalised (v0_x, v0_z): the velocity
+    periodicity is two more equality constraints instead of being shot for in every
+    evaluation. v0 starts at the shot periodic velocity of u0 (v0 = 0 if shooting fails).
+    Same result dict as :func:`local_solve`."""
+    prob.reset()
+    n = prob.n
+    u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+    try:
+        v_start = prob.evaluate(u0).v0
+    except ShootingError:
+        v_start = np.zeros(3)
+    y0 = np.concatenate([u0, np.clip(prob.w_of_v(v_start), 0.0, 1.0)])
+    F0 = prob.residuals_full(y0)
+    Js = float(W1 * abs(F0[4]) + W2 * abs(F0[5]))
+    if not (math.isfinite(Js) and Js > 0):
+        raise ShootingError(f"objective at the start is not a positive number ({Js!r})")
+    ls = prob.length_scale
+    vs = prob.length_scale * prob.insect.f_n  # velocity scale: a wing length per wingbeat
+    A, b = prob.linear_constraints()
+    m = n + 2
+    good = {"F": F0}
+
+    def F(z):
+        if deadline is not None and time.monotonic() > deadline:
+            raise Deadline()
+        try:
+            Fz = prob.residuals_full(z[:m])
+            good["F"] = Fz
+            return Fz
+        except ShootingError:
+            Fp = good["F"].copy()
+            Fp[0:2] = 10.0 * ls
+            Fp[5] = 1e3 * Js / W2
+            return Fp
+
+    def D(z):
+        if deadline is not None and time.monotonic() > deadline:
+            raise Deadline()
+        return prob.jacobian_full(z[:m])
+
+    def fun(z):
+        return z[m] + W2 * F(z)[5] / Js
+
+    def jac(z):
+        return np.concatenate([W2 * D(z)[5] / Js, [1.0]])
+
+    def ceq(z):
+        Fz = F(z)
+        return np.concatenate([Fz[0:2] / ls, Fz[2:4] / vs])
+
+    def dceq(z):
+        Dz = D(z)
+        return np.hstack([np.vstack([Dz[0:2] / ls, Dz[2:4] / vs]), np.zeros((4, 1))])
+
+    def cin(z):
+        e = W1 * F(z)[4] / Js
+        return np.concatenate([[z[m] - e, z[m] + e], A @ z[:n] + b])
+
+    def dcin(z):
+        de = W1 * D(z)[4] / Js
+        rows = np.vstack([np.concatenate([-de, [1.0]]), np.concatenate([de, [1.0]]),
+                          np.hstack([A, np.zeros((A.shape[0], 3))])])
+        return rows
+
+    history: list[dict[str, Any]] = []
+    best: dict[str, Any] = {}
+    last: dict[str, Any] = {}
+
+    def record(z) -> None:
+        Fz = prob.residuals_full(z[:m])
+        J = float(W1 * abs(Fz[4]) + W2 * abs(Fz[5]))
+        viol = max(0.0, float(np.max(-(A @ z[:n] + b))))
+        h = {"it": len(history), "J": J, "dx": float(np.max(np.abs(Fz[0:2]))),
+             "dv": float(np.max(np.abs(Fz[2:4]))), "viol": viol, "n_sim": prob.n_sim}
+        history.append(h)
+        last["y"] = np.array(z[:m], dtype=float)
+        if h["dx"] <= 1e-5 and h["dv"] <= 1e-5 and viol <= 1e-9 and (not best or J < best["J"]):
+            best.update(J=J, y=np.array(z[:m], dtype=float))
+        if callback:
+            callback(h)
+
+    z0 = np.concatenate([y0, [abs(W1 * F0[4] / Js)]])
+    record(z0)
+    status, nit = 0, 0
+    try:
+        res = minimize(fun, z0, jac=jac, method="SLSQP", bounds=[(0.0, 1.0)] * m + [(0.0, None)],
+                       constraints=[{"type": "eq", "fun": ceq, "jac": dceq},
+                                    {"type": "ineq", "fun": cin, "jac": dcin}],
+                       options={"maxiter": maxiter, "ftol": ftol}, callback=record)
+        stop, status, nit = f"SLSQP: {res.message}", int(res.status), int(res.nit)
+        y = np.clip(res.x[:m], 0.0, 1.0)
+        try:
+            Fy = prob.residuals_full(y)
+            J = W1 * abs(Fy[4]) + W2 * abs(Fy[5])
+            if best and (max(np.max(np.abs(Fy[0:4])), 0) > 1e-5 or J > best["J"]):
+                y = best["y"]
+        except ShootingError:
+            y = best["y"] if best else last["y"]
+    except Deadline:
+        stop, status, nit = "time budget exhausted", -2, len(history) - 1
+        y = best["y"] if best else last["y"]
+    except ShootingError as e:
+        stop, status, nit = f"stopped at the best iterate: {e}", -3, len(history) - 1
+        y = best["y"] if best else last["y"]
+    Fy = prob.residuals_full(y)
+    return {"u": y[:n].copy(), "v0": prob.v_of_w(y[n:]), "J": float(W1 * abs(Fy[4]) + W2 * abs(Fy[5])),
+            "X": Fy[0:2].copy(), "status": status, "message": stop, "nit": nit, "n_sim": prob.n_sim,
+            "history": history}
 
 
 def polish(prob: Problem, u: np.ndarray, v0: np.ndarray, *, rtol: float = 1e-10, tol: float = 2e-6,

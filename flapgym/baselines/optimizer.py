@@ -47,6 +47,7 @@ __all__ = [
 #: periodicity tolerance of a feasible gait at rel 1e-10 (m and m/s)
 FEAS_TOL = 1e-5
 BACKENDS = ("process", "ray")
+FORMULATIONS = ("full", "reduced")
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,7 @@ class OptimizerSettings:
     budget_s: float | None = None
     seed: int = 0
     backend: str = "process"
+    formulation: str = "full"
 
     def __post_init__(self) -> None:
         for k in ("starts", "n_design", "n_samples", "maxiter"):
@@ -91,6 +93,8 @@ class OptimizerSettings:
                 raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {b!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
             raise FlapgymValueError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if self.formulation not in FORMULATIONS:
+            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {self.formulation!r}")
         if self.backend not in BACKENDS:
             raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {self.backend!r}")
 
@@ -102,7 +106,7 @@ class OptimizerSettings:
 
     # settings that change which starts are run and what they find (checked on resume)
     def identity(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in ("n_design", "n_samples", "maxiter", "seed")}
+        return {k: getattr(self, k) for k in ("n_design", "n_samples", "maxiter", "seed", "formulation")}
 
 
 def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
@@ -233,9 +237,9 @@ def _screen(prob, pts: np.ndarray, recs: list[dict[str, Any]]) -> int:
 
 # -- local phase (runs in a worker) -------------------------------------------------------
 def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
-              deadline: float | None = None) -> dict[str, Any]:
+              deadline: float | None = None, formulation: str = "full") -> dict[str, Any]:
     """One start: SLSQP from u0, tight re-simulation. Never raises: a failure is a record."""
-    from flapgym.baselines.local import local_solve, polish
+    from flapgym.baselines.local import local_solve, local_solve_full, polish
     from flapgym.baselines.problem import ShootingError
 
     t0 = time.time()
@@ -251,7 +255,8 @@ def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
         blas.__enter__()
         prob = spec.build()
         mono_deadline = None if deadline is None else time.monotonic() + (deadline - time.time())
-        r = local_solve(prob, u0, maxiter=maxiter, deadline=mono_deadline)
+        solve = local_solve_full if formulation == "full" else local_solve
+        r = solve(prob, u0, maxiter=maxiter, deadline=mono_deadline)
         u, ver = polish(prob, r["u"], r["v0"])
         dx = [float(a) for a in ver["dx"]]
         dv = [float(a) for a in ver["dv"]]
@@ -377,7 +382,8 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
                     f"{ {k: old.get('settings', {}).get(k) for k in settings.identity()} }); "
                     f"this one is {case}, {settings.identity()}"
                 )
-            done = read_starts(sp)
+            # a start the budget cut short is redone (its new line supersedes the old one)
+            done = {k: r for k, r in read_starts(sp).items() if r.get("status") != "timeout"}
         elif not resume and sp.exists() and sp.stat().st_size > 0:
             raise FlapgymValueError(f"{sp} already holds finished starts: pass --resume to continue that run, or choose another --out")
         _atomic_write(cfg_path, json.dumps(config, indent=2))
@@ -495,7 +501,7 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
         for k, u in jobs:
             if deadline is not None and time.time() > deadline:
                 return True
-            finished(run_start(spec, k, u.tolist(), settings.maxiter, deadline))
+            finished(run_start(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation))
         return False
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -514,7 +520,8 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
                     pending_jobs.clear()
                     break
                 k, u = pending_jobs.pop(0)
-                running.add(ex.submit(run_start, spec, k, u.tolist(), settings.maxiter, deadline))
+                running.add(ex.submit(run_start, spec, k, u.tolist(), settings.maxiter, deadline,
+                                      settings.formulation))
             if not running:
                 break
             fin, running = wait(running, return_when=FIRST_COMPLETED)
@@ -549,7 +556,7 @@ def _run_ray(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: Op
         refs = {}
         timed_out = False
         for k, u in jobs:
-            refs[remote.remote(spec, k, u.tolist(), settings.maxiter, deadline)] = k
+            refs[remote.remote(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation)] = k
         left = list(refs)
         while left:
             ready, left = ray.wait(left, num_returns=1)

@@ -128,6 +128,7 @@ class Problem:
         self._Gv: np.ndarray | None = None
         self._cache: OrderedDict[bytes, Evaluation] = OrderedDict()
         self._gcache: OrderedDict[bytes, dict[str, np.ndarray]] = OrderedDict()
+        self._fcache: OrderedDict[bytes, np.ndarray] = OrderedDict()
         self.n_sim = 0
 
     # -- parameter maps ---------------------------------------------------------------
@@ -346,6 +347,69 @@ class Problem:
         if len(self._gcache) > 16:
             self._gcache.popitem(last=False)
         return g
+
+    # -- full-space formulation (v0 as variables) -------------------------------------
+    def v_of_w(self, w: np.ndarray) -> np.ndarray:
+        """v0 (3,) from its normalised x and z components w in [0, 1]^2 (bounds [-2, 2] m/s)."""
+        lo, hi = V0_BOUNDS
+        v = np.zeros(3)
+        v[list(_IV)] = lo + np.asarray(w, dtype=float) * (hi - lo)
+        return v
+
+    def w_of_v(self, v: np.ndarray) -> np.ndarray:
+        lo, hi = V0_BOUNDS
+        return (np.asarray(v, dtype=float)[list(_IV)] - lo) / (hi - lo)
+
+    def residuals_full(self, y: np.ndarray) -> np.ndarray:
+        """At y = (u, w): [X (2, m), G = v(T) - v0 (2, m/s), E_int, T_int] from one wingbeat
+        (no shooting). Cached by y."""
+        y = np.ascontiguousarray(y, dtype=float)
+        key = b"F" + y.tobytes()
+        F = self._fcache.get(key)
+        if F is None:
+            u, v = y[: self.n], self.v_of_w(y[self.n :])
+            out = self._flight(self.kin(u), v, True)
+            yT = out["y_T"]
+            F = np.array([yT[0] - self.x_f[0], yT[2] - self.x_f[2], yT[3] - v[0], yT[5] - v[2],
+                          out["energy_integral"], out["torque_integral"]])
+            if not np.all(np.isfinite(F)):
+                raise ShootingError("simulation failed: non-finite result")
+            self._fcache[key] = F
+            if len(self._fcache) > 64:
+                self._fcache.popitem(last=False)
+        return F
+
+    def jacobian_full(self, y: np.ndarray) -> np.ndarray:
+        """d residuals_full / dy (6, n + 2) by forward differences in one batched call."""
+        y = np.ascontiguousarray(y, dtype=float)
+        key = b"D" + y.tobytes()
+        D = self._fcache.get(key)
+        if D is not None:
+            return D
+        n, h = self.n, self.h_fd
+        u, v = y[:n], self.v_of_w(y[n:])
+        m = n + 2
+        kins = np.tile(self.kin(u), (m + 1, 1))
+        v0s = np.tile(v, (m + 1, 1))
+        steps = np.where(y + h > 1.0, -h, h)
+        for j in range(n):
+            kins[1 + j, self._kslot[j]] += steps[j] * (self.hi[j] - self.lo[j])
+        lo, hi = V0_BOUNDS
+        for j, c in enumerate(_IV):
+            v0s[1 + n + j, c] += steps[n + j] * (hi - lo)
+        br = simulate_batch(self.insect, kins, v0s, n_samples=self.n_samples, options=self.options)
+        self.n_sim += m + 1
+        if np.any(br.status != 0):
+            raise ShootingError("simulation failed while differencing: "
+                                + STATUS_MESSAGES.get(int(br.status[br.status != 0][0]), "unknown status"))
+        F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
+                             br.v_T[:, 0] - v0s[:, 0], br.v_T[:, 2] - v0s[:, 2],
+                             br.energy_integral, br.torque_integral])
+        if not np.all(np.isfinite(F)):
+            raise ShootingError("simulation failed while differencing: non-finite result")
+        D = (F[1:] - F[0]).T / steps
+        self._fcache[key] = D
+        return D
 
     # -- verification -----------------------------------------------------------------
     def verify(self, u: np.ndarray, v_guess: np.ndarray, *, rtol: float = 1e-10,

@@ -169,8 +169,8 @@ def test_diverging_start_is_recorded_as_failed(monkeypatch, tmp_path):
     real = opt_mod.run_start
     broken = opt_mod.ProblemSpec("hawkmoth", "hover", True, 201, ModelOptions(max_steps=5))
 
-    def run_start(spec, k, u0, maxiter, deadline=None):
-        return real(broken if k == 0 else spec, k, u0, maxiter, deadline)
+    def run_start(spec, k, u0, maxiter, deadline=None, formulation="full"):
+        return real(broken if k == 0 else spec, k, u0, maxiter, deadline, formulation)
 
     monkeypatch.setattr(opt_mod, "run_start", run_start)
     res = optimize("hawkmoth", "hover", settings=OptimizerSettings(**TINY), out=tmp_path)
