@@ -474,20 +474,9 @@ def _gait_from_record(rec: dict[str, Any], case: str, settings: OptimizerSetting
 
 
 def _jsonable(o: Any) -> Any:
-    if isinstance(o, dict):
-        return {str(k): _jsonable(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, np.ndarray):
-        return _jsonable(o.tolist())
-    if isinstance(o, (np.floating, float)):
-        f = float(o)
-        return f if math.isfinite(f) else None
-    if isinstance(o, np.integer):
-        return int(o)
-    if isinstance(o, np.bool_):
-        return bool(o)
-    return o
+    from flapgym._json import jsonable
+
+    return jsonable(o)
 
 
 def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: OptimizerSettings,

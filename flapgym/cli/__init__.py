@@ -26,24 +26,9 @@ def print_json(obj: Any) -> None:
 
 
 def _clean(o: Any) -> Any:
-    import math
+    from flapgym._json import jsonable
 
-    import numpy as np
-
-    if isinstance(o, dict):
-        return {str(k): _clean(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_clean(v) for v in o]
-    if isinstance(o, np.ndarray):
-        return _clean(o.tolist())
-    if isinstance(o, (np.floating, float)):
-        f = float(o)
-        return f if math.isfinite(f) else None
-    if isinstance(o, np.integer):
-        return int(o)
-    if isinstance(o, np.bool_):
-        return bool(o)
-    return o
+    return jsonable(o)
 
 
 def build_parser() -> argparse.ArgumentParser:
