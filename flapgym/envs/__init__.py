@@ -4,13 +4,16 @@ Importing this module registers the ids below (string entry points, so nothing h
 is imported until an env is made)::
 
     import gymnasium as gym
-    import flapgym.envs  # or gym.make("flapgym.envs:flapgym/MonarchHover-v0")
+    import flapgym.envs  # or gym.make("flapgym:flapgym/MonarchHover-v0")
     env = gym.make("flapgym/MonarchHover-v0")
     venv = gym.make_vec("flapgym/MonarchHover-v0", num_envs=64)  # one batched call per step
 
 See :class:`flapgym.envs.flight.FlightEnv` for the spaces, rewards and arguments,
 and ``docs/envs.md``. Gymnasium >= 1.0 does not load the ``gymnasium.envs`` entry point
-that pyproject declares, so something must import this module before ``gym.make``.
+that pyproject declares, so something must import this module before ``gym.make``:
+``import flapgym`` does it when Gymnasium is already loaded (which the
+``"flapgym:..."`` form of ``gym.make`` ensures); if flapgym was imported first, import
+``flapgym.envs`` explicitly.
 """
 
 from __future__ import annotations

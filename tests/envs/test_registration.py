@@ -36,6 +36,9 @@ def test_import_is_cheap():
 def test_make_with_module_prefix():
     env = gym.make("flapgym.envs:flapgym/MonarchHover-v0")
     env.reset(seed=0)
+    code = ("import gymnasium as gym; env = gym.make('flapgym:flapgym/MonarchHover-v0'); "
+            "env.reset(seed=0); env.step(env.action_space.sample())")
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
 def test_task_configs_mirror_task_table():
