@@ -6,7 +6,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from conftest import FLIGHT_IDS
 
 
 def _rollout(env_id, seed, actions, **kw):
