@@ -48,7 +48,8 @@ def run_case(case: str, settings, runs: Path, rerun: bool) -> dict:
     res_path = out / "result.json"
     if res_path.exists() and not rerun:
         d = json.loads(res_path.read_text())
-        keep = {k: d["settings"].get(k) for k in ("starts", "n_design", "n_samples", "maxiter", "seed")}
+        keep = {k: d["settings"].get(k, "reduced" if k == "formulation" else None)
+                for k in ("starts", "n_design", "n_samples", "maxiter", "seed", "formulation")}
         want = {k: getattr(settings, k) for k in keep}
         if keep == want and d["starts_done"] == settings.starts:
             print(f"{case}: reusing {res_path}", file=sys.stderr)

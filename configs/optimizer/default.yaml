@@ -8,5 +8,6 @@ settings:
   maxiter: 200       # SLSQP iterations per start
   seed: 0
   backend: process   # or ray (pip install 'flapgym[distributed]')
+  formulation: full  # or reduced (v0 shot inside every evaluation), see docs/optimizer.md
   # workers: 2       # default: the machine's cores
   # budget_s: 900    # default: no wall-clock budget (needed for determinism)

@@ -1,24 +1,25 @@
-# Found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s; load with `flapgym simulate --gait FILE`.
+# bumblebee gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.
+# Fly it with `flapgym simulate --insect bumblebee --gait best_gait.yaml`.
 f: 133.39999999999998
-beta: 0.5226508291585825
-phi_m: 1.117808252125004
-phi_K: 0.031130509471440804
-phi_0: 0.08726643007901602
-theta_m: 0.6981317007977318
-theta_C: 2.5130161421924333
-theta_0: 0.00025492403664750807
-theta_a: 0.053123681976048776
-psi_m: 0.0872664079057823
+beta: 0.5144417167661316
+phi_m: 1.1178150453341265
+phi_K: 0.001000000000005431
+phi_0: 0.0872664625996773
+theta_m: 0.6981317007977317
+theta_C: 2.489479063877753
+theta_0: 0.00486446896101822
+theta_a: 0.04344669810391011
+psi_m: 0.08726646259871639
 psi_N: 2
-psi_a: -1.535424385730535
-psi_0: 5.469293416771048e-08
-theta_Bm: 0.002245836613910449
-theta_B0: 1.0471975511965976
-theta_Ba: -1.3107714933992993
-theta_Am: 6.641249177963434e-07
-theta_A0: 0.49767289937328946
-theta_Aa: -3.5913652061696455
-v0: [-0.029197873561814, 0.0, -3.462739701790714e-05]
+psi_a: -1.5037251208985731
+psi_0: -8.326672684688674e-17
+theta_Bm: 0.002243878989767159
+theta_B0: 1.047197551196597
+theta_Ba: -1.3089969389957488
+theta_Am: 1.4214905924987186e-17
+theta_A0: 0.522583688335795
+theta_Aa: -3.5917203130857756
+v0: [-0.029200431456387753, 0.0, -1.3770004967097228e-05]
 name: bumblebee-hover-optimized
-notes: 'flapgym optimize: bumblebee-hover, seed 0, start 5; J = 0.000252989 re-simulated
+notes: 'flapgym optimize: bumblebee-hover, seed 0, start 5; J = 0.000252801 re-simulated
   at rel 1e-10 on 1001 samples'

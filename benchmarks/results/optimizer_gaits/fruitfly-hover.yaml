@@ -1,24 +1,25 @@
-# Found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s; load with `flapgym simulate --gait FILE`.
-f: 292.09999999999565
-beta: 0.6283185307179529
-phi_m: 1.231050439082224
-phi_K: 0.02185982322377924
-phi_0: 0.07794649991252323
-theta_m: 0.6981317007977283
-theta_C: 2.9999999999999942
-theta_0: 0.26526686266974786
-theta_a: 0.07892333402791918
-psi_m: 0.007737144607619512
+# fruitfly gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.
+# Fly it with `flapgym simulate --insect fruitfly --gait best_gait.yaml`.
+f: 292.0999999999998
+beta: 0.6283185307179533
+phi_m: 1.226697821369671
+phi_K: 0.001
+phi_0: 0.08229911762507602
+theta_m: 0.6981317007977318
+theta_C: 3.0
+theta_0: 0.2674886265555474
+theta_a: 0.08375588983014826
+psi_m: 0.02006499490946348
 psi_N: 2
-psi_a: -0.7022546798862064
-psi_0: 0.07952931799109696
-theta_Bm: 0.001078303818153951
-theta_B0: 0.546276009224153
-theta_Ba: -1.3169177283287155
-theta_Am: 1.278582071859541e-16
-theta_A0: -0.261799387799145
-theta_Aa: -3.51619215219211
-v0: [-0.008553974791942262, 0.0, -0.0036738773487699464]
+psi_a: -0.635276714203235
+psi_0: 0.06720146768925299
+theta_Bm: 0.0010711410133625967
+theta_B0: 0.5445387937187177
+theta_Ba: -1.3089969389957472
+theta_Am: 9.005484590375442e-18
+theta_A0: -0.2617993877991494
+theta_Aa: -3.295762481105543
+v0: [-0.00854669084880215, 0.0, -0.0035847530892190267]
 name: fruitfly-hover-optimized
-notes: 'flapgym optimize: fruitfly-hover, seed 0, start 4; J = 4.21203e-08 re-simulated
+notes: 'flapgym optimize: fruitfly-hover, seed 0, start 1; J = 4.21081e-08 re-simulated
   at rel 1e-10 on 1001 samples'

@@ -1,25 +1,26 @@
-# Found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s; load with `flapgym simulate --gait FILE`.
-f: 8.691003614924666
-beta: -0.10772032850730306
-phi_m: 1.005099902029273
-phi_K: 0.001
-phi_0: 0.08726635780730807
-theta_m: 0.33601843749984744
-theta_C: 0.001
-theta_0: -0.08775532638047623
-theta_a: 0.39180692337086387
-psi_m: 0.0045051853753878485
+# monarch gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.
+# Fly it with `flapgym simulate --insect monarch --gait best_gait.yaml`.
+f: 8.690995000000001
+beta: -0.10288363477388862
+phi_m: 1.0056248865299324
+phi_K: 0.0010000000000022307
+phi_0: 0.08726646259971638
+theta_m: 0.3393392539896998
+theta_C: 0.06862963584930662
+theta_0: -0.08480849581342015
+theta_a: 0.38882540102681795
+psi_m: 0.005544862868801487
 psi_N: 2
-psi_a: 1.0665007051800872
-psi_0: -0.08276126057880737
-theta_Bm: 0.2617992829196782
-theta_B0: 0.8434983974147505
-theta_Ba: -1.5707963267948966
+psi_a: 1.017673878033678
+psi_0: -0.08172159972991498
+theta_Bm: 0.2617993877991494
+theta_B0: 0.8361720337260468
+theta_Ba: -1.5707963267948961
 theta_Am: 0.0
-theta_A0: 0.7175960052902275
+theta_A0: 0.7250617776000696
 theta_Aa: -3.141592653589793
-v0: [1.18433439938343, 0.0, -0.8867340320785142]
+v0: [1.186045647659031, 0.0, -0.8863708811979141]
 x_f: [0.1654, 0.0, -0.0626]
 name: monarch-climb-fixed-abdomen-optimized
-notes: 'flapgym optimize: monarch-climb-fixed-abdomen, seed 0, start 5; J = 0.583124
+notes: 'flapgym optimize: monarch-climb-fixed-abdomen, seed 0, start 1; J = 0.583118
   re-simulated at rel 1e-10 on 1001 samples'
