@@ -20,14 +20,16 @@ from flapgym.physics.so3 import add, cross, mtv, mv
 
 __all__ = ["wing_velocity_terms", "wing_force", "station_force", "classify_wing", "coefficients", "atan2_series"]
 
-_JIT = dict(cache=True, nogil=True)
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
+# the station loop: reassociation lets LLVM vectorise the sums over stations
+_JIT_LOOP = dict(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract", "nsz", "arcp"})
 DEG = np.pi / 180.0
 
 
 _TAN_PI8 = 0.41421356237309503
 
 
-@njit(**_JIT)
+@njit(**_JIT_LOOP)
 def atan2_series(y, x):
     """atan2(y, x) to within 5e-16 rad, in plain arithmetic (no libm call).
 
@@ -70,7 +72,7 @@ def atan2_series(y, x):
     return -a if y < 0.0 else a
 
 
-@njit(**_JIT)
+@njit(**_JIT_LOOP)
 def _sincos_small(x):
     """(sin x, cos x) by Taylor series; exact to rounding for |x| < 0.6."""
     x2 = x * x
@@ -151,6 +153,54 @@ def station_force(ins, U1, U3, s1, s3, w):
     return k0 * (CL * sg * U3 - CD * U1), k0 * (-CL * sg * U1 - CD * U3)
 
 
+@njit(**_JIT_LOOP)
+def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
+    """The blade-element sum, written branch-free so that LLVM vectorises it."""
+    n = int(ins[I_NST])
+    half_rho = 0.5 * ins[I_RHO]
+    monarch = ins[I_AERO] == AERO_MONARCH
+    CT, CD0, CDP = ins[I_CT], ins[I_CD0], ins[I_CDPI2]
+    F1 = 0.0
+    F3 = 0.0
+    M1 = 0.0
+    M3 = 0.0
+    for k in range(n):
+        r = ins[I_ST + k]
+        w = ins[I_ST + n + k]
+        U1 = a1 + sign * r * b1
+        U3 = a3 + sign * r * b3
+        if live:
+            s1 = np.float64(U1 > 0.0) - np.float64(U1 < 0.0)
+            s3 = np.float64(U3 > 0.0) - np.float64(U3 < 0.0)
+        else:
+            s1 = s1a[k]
+            s3 = s3a[k]
+        UU = np.sqrt(U1 * U1 + U3 * U3)
+        iu = 1.0 / UU if UU > 0.0 else 0.0
+        cu = s1 * U1 * iu
+        su = s3 * U3 * iu
+        if monarch:
+            al = atan2_series(su, cu)
+            s2 = 2.0 * su * cu
+            c2 = cu * cu - su * su
+            sx, cx = _sincos_small(0.13 * al - 7.2 * DEG)
+            sz, cz = _sincos_small(0.04 * al - 9.82 * DEG)
+            CL = 0.225 + 1.58 * (s2 * cx + c2 * sx)
+            CD = 1.92 - 1.55 * (c2 * cz - s2 * sz)
+        else:
+            CL = CT * 2.0 * su * cu
+            CD = CD0 * cu * cu + CDP * su * su
+        k0 = half_rho * UU * w
+        sg = s1 * s3
+        dF1 = k0 * (CL * sg * U3 - CD * U1)
+        dF3 = k0 * (-CL * sg * U1 - CD * U3)
+        F1 += dF1
+        F3 += dF3
+        M1 += r * dF3
+        M3 -= r * dF1
+    return F1, F3, sign * M1, sign * M3
+
+
 @njit(**_JIT)
 def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
     """Aerodynamic force and moment about the root of one wing, wing frame.
@@ -162,28 +212,9 @@ def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
     Returns (F1, F3, M1, M3); the e2 components vanish identically.
     """
     n = int(ins[I_NST])
-    live = aux[0] == 0.0
-    F1 = 0.0
-    F3 = 0.0
-    M1 = 0.0
-    M3 = 0.0
-    for k in range(n):
-        r = ins[I_ST + k]
-        U1 = a1 + sign * r * b1
-        U3 = a3 + sign * r * b3
-        if live:
-            s1 = _sgn(U1)
-            s3 = _sgn(U3)
-        else:
-            s1 = aux[1 + off + k]
-            s3 = aux[1 + off + n + k]
-        dF1, dF3 = station_force(ins, U1, U3, s1, s3, ins[I_ST + n + k])
-        F1 += dF1
-        F3 += dF3
-        # r e2 x dF = r (dF3, 0, -dF1)
-        M1 += r * dF3
-        M3 -= r * dF1
-    return F1, F3, sign * M1, sign * M3
+    if aux[0] == 0.0:
+        return _station_sum(ins, a1, a3, b1, b3, sign, aux, aux, True)
+    return _station_sum(ins, a1, a3, b1, b3, sign, aux[1 + off : 1 + off + n], aux[1 + off + n : 1 + off + 2 * n], False)
 
 
 @njit(**_JIT)
