@@ -175,6 +175,8 @@ class OptimizeResult:
     history: list[dict[str, Any]]
     settings: dict[str, Any]
     problem: dict[str, Any]
+    #: the global phase: every design point with its J, position residual, merit (rank order)
+    screening: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
@@ -441,6 +443,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     hist = [records[k] for k in sorted(records)]
     n_eval = n_screen + sum(int(r.get("n_sim", 0)) for r in hist)
     n_fail = sum(1 for r in hist if r.get("status") == "failed")
+    timed_out = timed_out or any(r.get("status") == "timeout" for r in hist)
     if best is None:
         status, msg = 2, (f"no feasible gait in {len(hist)} finished start(s) ({n_fail} failed)"
                           + ("; the time budget ran out" if timed_out else ""))
@@ -459,7 +462,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         best_start=best["start"] if best else None, history=hist,
         settings=settings.to_dict() | {"workers": settings.resolved_workers()}, problem=problem_info,
     )
-    res.history_screening = screening  # type: ignore[attr-defined]
+    res.screening = screening
     if outdir is not None:
         _atomic_write(outdir / "result.json", json.dumps(_jsonable(res.to_dict()), indent=2))
     return res
