@@ -1,10 +1,17 @@
-"""Local constrained phase: SLSQP on the reduced problem, then a tight-tolerance check.
+"""Local constrained phase: SLSQP from one start, then a tight-tolerance check.
 
-Variables ``z = (u, sigma)``: the normalised free parameters and an epigraph variable for
-the energy term, so the objective ``sigma + w2 T_int / J_s`` is smooth although eq 19 takes
-``|int E dt|`` (``sigma >= +-w1 E_int / J_s``). The position residual (scaled by the wing
-length) is the equality constraint; v* within [-2, 2] m/s and the two nonlinear
-constraints of Table 1 (linear in u) are inequalities. Gradients: :meth:`Problem.gradient`.
+Two formulations (docs/optimizer.md has the measurements that chose the default):
+
+- :func:`local_solve_full` (default): variables ``(u, w, sigma)``: the normalised free
+  parameters, the normalised initial velocity (x and z) and an epigraph variable for the
+  energy term; position and velocity periodicity are four equality constraints.
+- :func:`local_solve` (reduced): variables ``(u, sigma)``; v0 = v*(u) is shot inside every
+  evaluation and only the position residual is a constraint (gradients by the implicit
+  function theorem, :meth:`Problem.gradient`); v* within [-2, 2] m/s is an inequality.
+
+In both, the objective ``sigma + w2 T_int / J_s`` is smooth although eq 19 takes
+``|int E dt|`` (``sigma >= +-w1 E_int / J_s``); the two nonlinear constraints of Table 1 are
+linear in u. :func:`polish` re-shoots v0 at rel 1e-10 and corrects the position residual.
 """
 
 from __future__ import annotations

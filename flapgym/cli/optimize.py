@@ -45,6 +45,8 @@ def register(subparsers: Any) -> None:
                    help="settings YAML (configs/optimizer/*.yaml); command-line options override it")
     p.add_argument("--backend", default=None, choices=["process", "ray"],
                    help="run the starts in worker processes (default) or as Ray tasks (extra 'distributed')")
+    p.add_argument("--formulation", default=None, choices=["full", "reduced"],
+                   help="local phase: v0 as variables (full, default) or shot inside every evaluation (reduced)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="run directory (default runs/optimize/<case>-seed<S>)")
     p.add_argument("--resume", action="store_true", help="skip the starts already in DIR/starts.jsonl")
@@ -72,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
     if args.seed is not None and args.seed < 0:
         raise FlapgymValueError(f"--seed must be a non-negative integer, got {args.seed}")
     over = dict(starts=args.starts, workers=args.workers, budget_s=args.budget_s, seed=args.seed,
-                n_design=args.design, maxiter=args.maxiter, backend=args.backend)
+                n_design=args.design, maxiter=args.maxiter, backend=args.backend,
+                formulation=args.formulation)
     if args.config:
         settings = load_settings(args.config, **over)
     else:
