@@ -239,8 +239,12 @@ def _screen(prob, pts: np.ndarray, recs: list[dict[str, Any]]) -> int:
 
 # -- local phase (runs in a worker) -------------------------------------------------------
 def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
-              deadline: float | None = None, formulation: str = "full") -> dict[str, Any]:
-    """One start: SLSQP from u0, tight re-simulation. Never raises: a failure is a record."""
+              deadline: float | None = None, formulation: str = "full",
+              progress: Any = None) -> dict[str, Any]:
+    """One start: SLSQP from u0, tight re-simulation. Never raises: a failure is a record.
+
+    ``progress``: None, or something with ``put((k, iteration, J))`` (a queue, or the
+    parent's bars when run in-process) told about every SLSQP iterate."""
     from flapgym.baselines.local import local_solve, local_solve_full, polish
     from flapgym.baselines.problem import ShootingError
 
@@ -258,7 +262,14 @@ def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
         prob = spec.build()
         mono_deadline = None if deadline is None else time.monotonic() + (deadline - time.time())
         solve = local_solve_full if formulation == "full" else local_solve
-        r = solve(prob, u0, maxiter=maxiter, deadline=mono_deadline)
+        cb = None
+        if progress is not None:
+            def cb(h, _k=int(k)):
+                try:
+                    progress.put((_k, int(h["it"]), float(h["J"])))
+                except Exception:  # noqa: BLE001 - progress is cosmetic
+                    pass
+        r = solve(prob, u0, maxiter=maxiter, deadline=mono_deadline, callback=cb)
         u, ver = polish(prob, r["u"], r["v0"])
         dx = [float(a) for a in ver["dx"]]
         dv = [float(a) for a in ver["dv"]]
@@ -398,11 +409,15 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     records: dict[int, dict[str, Any]] = {k: v for k, v in done.items() if k < len(starts_u)}
 
     bar = None
+    start_bars = None
     if progress:
         from tqdm.auto import tqdm
 
+        tty = sys.stderr.isatty()
         bar = tqdm(total=len(starts_u), initial=len(records), desc=case, unit="start",
-                   disable=not sys.stderr.isatty(), file=sys.stderr)
+                   disable=not tty, file=sys.stderr, position=0)
+        if tty and settings.backend != "ray":
+            start_bars = _StartBars(settings.maxiter)
 
     best_holder: dict[str, Any] = {}
 
@@ -411,6 +426,8 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         return min(feas, key=lambda r: (r["J"], r["start"])) if feas else None
 
     def finished(rec: dict[str, Any]) -> None:
+        if start_bars is not None:
+            start_bars.done(rec["start"])
         if rec.get("status") == "skipped":  # not begun: a resumed run will do it
             return
         records[rec["start"]] = rec
@@ -433,8 +450,11 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     timed_out = False
     try:
         if todo:
-            timed_out = _run_starts(spec, [(k, starts_u[k]) for k in todo], settings, deadline, finished)
+            timed_out = _run_starts(spec, [(k, starts_u[k]) for k in todo], settings, deadline, finished,
+                                    start_bars)
     finally:
+        if start_bars is not None:
+            start_bars.close()
         if bar is not None:
             bar.close()
 
@@ -482,8 +502,58 @@ def _jsonable(o: Any) -> Any:
     return jsonable(o)
 
 
+class _StartBars:
+    """One tqdm bar per running start (SLSQP iterations, current J), below the run's bar."""
+
+    def __init__(self, maxiter: int):
+        from tqdm.auto import tqdm
+
+        self._tqdm = tqdm
+        self.maxiter = maxiter
+        self.bars: dict[int, Any] = {}
+        self.slots: dict[int, int] = {}
+        self.queue: Any = None
+
+    def put(self, msg: tuple[int, int, float]) -> None:
+        k, it, J = msg
+        bar = self.bars.get(k)
+        if bar is None:
+            used = set(self.slots.values())
+            slot = next(i for i in range(1, len(used) + 2) if i not in used)
+            self.slots[k] = slot
+            bar = self.bars[k] = self._tqdm(
+                total=self.maxiter, desc=f"start {k}", position=slot, leave=False, file=sys.stderr,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} SLSQP iterations{postfix}")
+        bar.n = min(it, self.maxiter)
+        bar.set_postfix_str(f"J={J:.6g}", refresh=False)
+        bar.refresh()
+
+    def poll(self) -> None:
+        if self.queue is None:
+            return
+        import queue as _queue
+
+        while True:
+            try:
+                self.put(self.queue.get_nowait())
+            except (_queue.Empty, EOFError, OSError):
+                return
+
+    def done(self, k: int) -> None:
+        self.poll()
+        bar = self.bars.pop(k, None)
+        self.slots.pop(k, None)
+        if bar is not None:
+            bar.close()
+
+    def close(self) -> None:
+        for k in list(self.bars):
+            self.done(k)
+
+
 def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: OptimizerSettings,
-                deadline: float | None, finished: Callable[[dict[str, Any]], None]) -> bool:
+                deadline: float | None, finished: Callable[[dict[str, Any]], None],
+                bars: _StartBars | None = None) -> bool:
     """Run the jobs; call ``finished`` in the parent as each completes. Returns True if the
     budget stopped the run before every job had begun."""
     workers = min(settings.resolved_workers(), len(jobs))
@@ -493,7 +563,7 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
         for k, u in jobs:
             if deadline is not None and time.time() > deadline:
                 return True
-            finished(run_start(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation))
+            finished(run_start(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation, bars))
         return False
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -502,6 +572,10 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
     ctx = mp.get_context("spawn")
     pending_jobs = list(jobs)
     timed_out = False
+    manager = None
+    if bars is not None:
+        manager = ctx.Manager()
+        bars.queue = manager.Queue()
     ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker, initargs=(threads,))
     try:
         running = set()
@@ -513,10 +587,12 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
                     break
                 k, u = pending_jobs.pop(0)
                 running.add(ex.submit(run_start, spec, k, u.tolist(), settings.maxiter, deadline,
-                                      settings.formulation))
+                                      settings.formulation, None if bars is None else bars.queue))
             if not running:
                 break
-            fin, running = wait(running, return_when=FIRST_COMPLETED)
+            fin, running = wait(running, timeout=None if bars is None else 0.25, return_when=FIRST_COMPLETED)
+            if bars is not None:
+                bars.poll()
             for f in sorted(fin, key=lambda f: f.result()["start"]):
                 finished(f.result())
     except BaseException:
@@ -524,8 +600,14 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
         for p in list(getattr(ex, "_processes", {}).values()):
             p.terminate()
         ex.shutdown(wait=False, cancel_futures=True)
+        if manager is not None:
+            manager.shutdown()
         raise
     ex.shutdown(wait=True)
+    if manager is not None:
+        bars.poll()
+        bars.queue = None
+        manager.shutdown()
     return timed_out
 
 

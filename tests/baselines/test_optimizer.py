@@ -169,8 +169,8 @@ def test_diverging_start_is_recorded_as_failed(monkeypatch, tmp_path):
     real = opt_mod.run_start
     broken = opt_mod.ProblemSpec("hawkmoth", "hover", True, 201, ModelOptions(max_steps=5))
 
-    def run_start(spec, k, u0, maxiter, deadline=None, formulation="full"):
-        return real(broken if k == 0 else spec, k, u0, maxiter, deadline, formulation)
+    def run_start(spec, k, *args):
+        return real(broken if k == 0 else spec, k, *args)
 
     monkeypatch.setattr(opt_mod, "run_start", run_start)
     res = optimize("hawkmoth", "hover", settings=OptimizerSettings(**TINY), out=tmp_path)
@@ -273,3 +273,26 @@ def test_cli_killed_and_resumed(tmp_path, tiny_run):
     d = json.loads(r.stdout)
     assert sp.read_text().splitlines()[0] == kept[0]
     assert d["starts_done"] == 2 and d["J"] == full.J and d["gait"] == full.gait.to_dict()
+
+
+def test_per_start_progress_messages_and_bars():
+    msgs = []
+
+    class Sink:
+        put = msgs.append
+
+    spec = opt_mod.ProblemSpec("hawkmoth", "hover", True, 201)
+    prob = spec.build()
+    starts, _, _ = opt_mod.design_starts(prob, OptimizerSettings(**TINY))
+    rec = opt_mod.run_start(spec, 0, starts[0].tolist(), 5, None, "full", Sink())
+    assert rec["status"] == "ok" and [m[1] for m in msgs] == list(range(len(msgs))) and len(msgs) >= 2
+    assert all(m[0] == 0 and m[2] > 0 for m in msgs)
+    bars = opt_mod._StartBars(5)
+    for m in msgs:
+        bars.put(m)
+    assert bars.bars[0].n == min(msgs[-1][1], 5)
+    bars.put((3, 1, 0.5))
+    assert bars.slots == {0: 1, 3: 2}
+    bars.done(0)
+    bars.close()
+    assert not bars.bars and not bars.slots
