@@ -24,10 +24,10 @@ from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
     "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
-    "switch_value", "classify", "jump_accel", "outputs_from",
+    "switch_value", "switch_values", "classify", "jump_accel", "outputs_from",
 ]
 
-_JIT = dict(cache=True, nogil=True)
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 _LIVE = np.zeros(1)  # aux for true-sign evaluation
 
 
@@ -95,6 +95,25 @@ def switch_value(ins, basis, j):
     if wing == 0:
         return basis[comp] + r * basis[2 + comp]
     return basis[4 + comp] - r * basis[6 + comp]
+
+
+@njit(**_JIT)
+def switch_values(ins, basis, nq, out):
+    """All switching functions 0..nq-1 (see :func:`switch_value`) into ``out``, without
+    the per-index integer arithmetic (this runs at four nodes of every step)."""
+    n = int(ins[I_NST])
+    q = 0
+    for wing in range(2):
+        o = 4 * wing
+        sgn = 1.0 if wing == 0 else -1.0
+        for comp in range(2):
+            a = basis[o + comp]
+            b = sgn * basis[o + 2 + comp]
+            for k in range(n):
+                if q >= nq:
+                    return
+                out[q] = a + ins[I_ST + k] * b
+                q += 1
 
 
 @njit(**_JIT)

@@ -21,7 +21,7 @@ from flapgym.physics.so3 import mirror_y, mm, rot_x, rot_y, rot_z
 
 __all__ = ["angles", "frames", "wing_rates"]
 
-_JIT = dict(cache=True, nogil=True)
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 TWO_PI = 2.0 * np.pi
 
 

@@ -33,7 +33,7 @@ __all__ = [
     "sample_outputs_passive", "passive_jump",
 ]
 
-_JIT = dict(cache=True, nogil=True)
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @njit(**_JIT)

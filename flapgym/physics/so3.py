@@ -17,7 +17,7 @@ __all__ = [
     "scale", "mirror_y", "hat_np", "vee_np", "expm_so3", "logm_so3",
 ]
 
-_JIT = dict(cache=True, nogil=True, fastmath=False, inline="always")
+_JIT = dict(cache=True, nogil=True, fastmath=False, inline="always", error_model="numpy")
 
 
 @njit(**_JIT)

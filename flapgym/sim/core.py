@@ -31,7 +31,7 @@ S_MEANP, S_MEANE = 7, 8
 S_LEN = 9
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
     """Simulate ``periods`` wingbeats of period T from y0 (x0 is taken as the origin for E).
@@ -87,7 +87,7 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
     scal[S_MEANE] = em / (periods * T)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
               w1, w2, want_outputs, y_ends, scals):
     """N gaits at once (rows of ``kins``, ``y0s``), in parallel threads.

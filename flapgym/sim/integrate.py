@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.dynamics import switch_value
+from flapgym.physics.dynamics import switch_values
 from flapgym.sim.models import (
     classify_state, is_variational, derivative_after_switches, jacobian, jacobian_max_age, jump_at, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
     saltation_apply, saltation_terms,
@@ -60,7 +60,7 @@ STATUS_MESSAGES = {
 }
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _dense(y, K, h, th, out):
     """out = y(t + th h) from the step's stages (4th-order continuous extension)."""
     th2 = th * th
@@ -75,7 +75,7 @@ def _dense(y, K, h, th, out):
         out[i] = y[i] + h * acc
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _dense_accel(K, th):
     """d/dt of the dense output's velocity components (3..5) at step fraction th."""
     d0 = 1.0
@@ -96,12 +96,12 @@ _V = np.array([[1.0, sv, sv * sv, sv**3] for sv in (0.0, 1 / 3, 2 / 3, 1.0)])
 VINV = np.linalg.inv(_V)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _poly(c0, c1, c2, c3, x):
     return c0 + x * (c1 + x * (c2 + x * c3))
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _cubic_roots(u0, u1, u2, u3, roots):
     """Roots in (0, 1] of the cubic through (0, u0), (1/3, u1), (2/3, u2), (1, u3),
     in increasing order, written to ``roots``; returns their number (<= 3).
@@ -177,7 +177,7 @@ def _cubic_roots(u0, u1, u2, u3, roots):
     return nr
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
     """Integrate ``model`` from t0 to t1 (t1 > t0).
 
@@ -221,6 +221,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     y13 = np.empty(n)
     y23 = np.empty(n)
     roots = np.empty(3)
+    sv = np.empty((4, ns))
     corr = np.zeros(n)
     cerr = np.zeros(n)
     Ajac = np.zeros((4, 4))
@@ -311,12 +312,16 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
         _dense(y, K, h, 2.0 / 3.0, y23)
         nd2 = node_at(model, t + 2.0 * h / 3.0, y23, kin, ins)
         nq = n_active_switch(model, ns, y)
+        switch_values(ins, nd0[1], nq, sv[0])
+        switch_values(ins, nd1[1], nq, sv[1])
+        switch_values(ins, nd2[1], nq, sv[2])
+        switch_values(ins, nd3[1], nq, sv[3])
         nf = 0
         for q in range(nq):
-            u0 = switch_value(ins, nd0[1], q)
-            u1 = switch_value(ins, nd1[1], q)
-            u2 = switch_value(ins, nd2[1], q)
-            u3 = switch_value(ins, nd3[1], q)
+            u0 = sv[0, q]
+            u1 = sv[1, q]
+            u2 = sv[2, q]
+            u3 = sv[3, q]
             # cheap exclusion: four values of one sign, far from zero compared with
             # their variation, leave no room for a crossing within the step
             if u0 > 0.0 and u1 > 0.0 and u2 > 0.0 and u3 > 0.0 or u0 < 0.0 and u1 < 0.0 and u2 < 0.0 and u3 < 0.0:

@@ -45,7 +45,7 @@ MODEL_VARIATIONAL_PLAIN = 2
 #: (``flapgym.physics.passive``); wings and body prescribed.
 MODEL_PASSIVE = 3
 MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8}
-_JIT = dict(cache=True, nogil=True)
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @njit(**_JIT)
