@@ -181,7 +181,7 @@ def main(argv=None) -> int:
         env.save(str(out / "vecnormalize.pkl"))
     summary = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "timesteps": int(model.num_timesteps),
                "budget_min": args.budget_min,
-               "wall_s": wall, "steps_per_s": remaining / wall if wall > 0 else None,
+               "wall_s": wall, "steps_per_s": (model.num_timesteps - done_steps) / wall if wall > 0 else None,
                "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
     ev = out / "evaluations.npz"
     if ev.exists():
