@@ -210,7 +210,10 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
         f"| closed loop: J per wingbeat (last 10) | {s['J_mean']:.5g} | - |",
         f"| closed loop: max abs(dv) per wingbeat (last 10, m/s) | {s['dv_max']:.2e} | - |",
         f"| closed loop: max position drift per wingbeat (m) | {s['position_drift_per_wingbeat_max']:.2e} | - |",
-        f"| closed-loop multipliers, spectral radius | {_fmt((ev.get('closed_loop') or {}).get('spectral_radius'))} | - |",
+        f"| closed loop: final position error (m) | {s['position_error_final']:.3g} | - |",
+        f"| closed-loop multipliers: spectral radius apart from the lateral position (exactly 1) | "
+        f"{_fmt((ev.get('closed_loop') or {}).get('spectral_radius_excluding_lateral_position'))} | - |",
+        f"| abdomen undulation amplitude theta_Am (deg) | {np.degrees(L['gait']['theta_Am']):.2f} | {np.degrees(O['gait']['theta_Am']):.2f} |",
         "",
         f"Recovery from a velocity kick of {KICK.tolist()} m/s, |v - v*| (m/s) per wingbeat:",
         "",

@@ -126,9 +126,16 @@ def closed_loop_jacobian(model, env, rows: list[dict[str, Any]], eps_v: float = 
         Jac[:, i] = (F(zp)[0] - F(zm)[0]) / (2 * steps[i])
     w = np.linalg.eigvals(Jac)
     w = w[np.argsort(-np.abs(w))]
+    # the lateral position error has multiplier exactly 1: symmetric wing motion cannot steer
+    # sideways (and the policy's lateral inputs are at their symmetric values); set it apart
+    i1 = int(np.argmin(np.abs(w - 1.0)))
+    rest = np.delete(w, i1) if abs(w[i1] - 1.0) < 1e-6 else w
     return {"state": "velocity (3), position error (3), previous action (%d)" % nA,
             "multipliers": [[float(x.real), float(x.imag)] for x in w],
-            "spectral_radius": float(np.max(np.abs(w))), "stable": bool(np.max(np.abs(w)) < 1)}
+            "spectral_radius": float(np.max(np.abs(w))),
+            "lateral_position_multiplier": [float(w[i1].real), float(w[i1].imag)],
+            "spectral_radius_excluding_lateral_position": float(np.max(np.abs(rest))),
+            "stable_apart_from_lateral_position": bool(np.max(np.abs(rest)) < 1)}
 
 
 def open_loop_floquet(insect: str, gait) -> dict[str, Any]:
