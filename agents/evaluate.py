@@ -81,12 +81,13 @@ def steady_figures(rows: list[dict[str, Any]], last: int = 10) -> dict[str, Any]
     }
 
 
-def learned_gait(rows: list[dict[str, Any]], name: str = "learned"):
-    """The gait of the last wingbeat, with v0 the velocity it started from."""
+def learned_gait(rows: list[dict[str, Any]], name: str = "learned", x_f=None):
+    """The gait of the last wingbeat, with v0 the velocity it started from and the task's x_f."""
     from flapgym.model.gait import Gait
 
     r = rows[-1]
-    return Gait.from_params(np.asarray(r["gait_params"])[:19], v0=r["v_start"], name=name,
+    xf = None if x_f is None or not np.any(np.asarray(x_f)) else tuple(float(v) for v in x_f)
+    return Gait.from_params(np.asarray(r["gait_params"])[:19], v0=r["v_start"], name=name, x_f=xf,
                             notes="steady gait of a trained policy (agents/evaluate.py)")
 
 
@@ -155,7 +156,7 @@ def evaluate(run: Path, wingbeats: int = 60, seed: int = 0, out: Path | None = N
     res: dict[str, Any] = {"run": str(run), "env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"],
                            "steady": steady_figures(rows), "per_wingbeat": rows}
     insect = env.unwrapped.engine.insect.name
-    g = learned_gait(rows, name=f"learned-{cfg['algo']}-{Path(run).name}")
+    g = learned_gait(rows, name=f"learned-{cfg['algo']}-{Path(run).name}", x_f=env.unwrapped.engine.x_f)
     res["learned_gait"] = g.to_dict()
     res["learned_gait_violations"] = g.violations(env.unwrapped.engine.f_n)
     if floquet and not rows[-1]["terminated"]:
