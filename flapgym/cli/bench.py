@@ -62,12 +62,13 @@ def measure(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4,
     prev = numba.get_num_threads()
     try:
         numba.set_num_threads(1)
-        out["trajectory_per_s"] = _rate(lambda: sim.wingbeat(kin, y0, outputs=False, copy=False), 1, repeats, seconds)
+        # trajectory only: x(T), v(T) (no sample grid); trajectory + objective: the 1001-sample grid
+        out["trajectory_per_s"] = _rate(lambda: sim.wingbeat(kin, y0, outputs=False, n_samples=2, copy=False), 1, repeats, seconds)
         out["trajectory_objective_per_s"] = _rate(lambda: sim.wingbeat(kin, y0, outputs=True, copy=False), 1, repeats, seconds)
         out["batch_objective_per_s_1thread"] = _rate(
             lambda: simulate_batch(insect, kins, v0s, objective=True), batch, repeats, seconds)
         out["batch_trajectory_per_s_1thread"] = _rate(
-            lambda: simulate_batch(insect, kins, v0s, objective=False), batch, repeats, seconds)
+            lambda: simulate_batch(insect, kins, v0s, objective=False, n_samples=2), batch, repeats, seconds)
         numba.set_num_threads(prev)
         out["batch_objective_per_s_all_cores"] = _rate(
             lambda: simulate_batch(insect, kins, v0s, objective=True), batch, repeats, seconds)
