@@ -24,7 +24,7 @@ from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
     "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
-    "switch_value", "switch_values", "classify", "jump_accel", "outputs_from",
+    "switch_value", "switch_values", "classify", "position_rhs", "jump_accel", "outputs_from",
 ]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
@@ -181,12 +181,8 @@ def accel(ins, fr, FR, FL):
 
 
 @njit(**_JIT)
-def rhs_prescribed(t, y, kin, ins, aux, dy):
-    """Right-hand side of the 6-state position ODE (x, xdot): writes dy.
-
-    ``aux`` carries the sign mode and frozen signs of the blade elements.
-    """
-    fr = frames(kin, t)
+def position_rhs(ins, fr, y, aux, dy):
+    """dy[0:6] of the position ODE (eq 18) with the frames ``fr`` already evaluated."""
     v = (y[3], y[4], y[5])
     FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
     a = accel(ins, fr, FR, FL)
@@ -196,6 +192,15 @@ def rhs_prescribed(t, y, kin, ins, aux, dy):
     dy[3] = a[0]
     dy[4] = a[1]
     dy[5] = a[2]
+
+
+@njit(**_JIT)
+def rhs_prescribed(t, y, kin, ins, aux, dy):
+    """Right-hand side of the 6-state position ODE (x, xdot): writes dy.
+
+    ``aux`` carries the sign mode and frozen signs of the blade elements.
+    """
+    position_rhs(ins, frames(kin, t), y, aux, dy)
 
 
 @njit(**_JIT)

@@ -19,7 +19,9 @@ import numpy as np
 from numba import njit
 
 from flapgym.physics.aero import coefficients, station_force, wing_velocity_terms
-from flapgym.physics.dynamics import accel, classify, jump_accel, rhs_prescribed, switch_basis, wing_forces
+from flapgym.physics.dynamics import (
+    accel, classify, jump_accel, position_rhs, rhs_prescribed, switch_basis, wing_forces,
+)
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive
 from flapgym.physics.layout import (
@@ -402,18 +404,10 @@ def velocity_jacobian(ins, fr, v, aux):
 
 @njit(**_JIT)
 def rhs_variational(t, y, kin, ins, aux, dy):
-    """(x, xdot) as :func:`rhs_prescribed` (same expressions), plus dPsi/dt = [[0, I], [0, A]] Psi."""
+    """(x, xdot) as :func:`rhs_prescribed`, plus dPsi/dt = [[0, I], [0, A]] Psi."""
     fr = frames(kin, t)
-    v = (y[3], y[4], y[5])
-    FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
-    a = accel(ins, fr, FR, FL)
-    dy[0] = y[3]
-    dy[1] = y[4]
-    dy[2] = y[5]
-    dy[3] = a[0]
-    dy[4] = a[1]
-    dy[5] = a[2]
-    A = velocity_jacobian(ins, fr, v, aux)
+    position_rhs(ins, fr, y, aux, dy)
+    A = velocity_jacobian(ins, fr, (y[3], y[4], y[5]), aux)
     for c in range(6):
         p3 = y[6 + 18 + c]
         p4 = y[6 + 24 + c]

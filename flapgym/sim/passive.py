@@ -199,6 +199,21 @@ def passive_orbit(insect: Any, gait: Any, law: SpringDamperLaw, z0: Sequence[flo
     z = np.asarray(z0, float).copy()
     idx = [0, 2, 3, 4]
     steps = np.array([1e-5, 1e-5, 1e-5, 1e-5, 1e-3])
+
+    def monodromy(z):
+        """5x5 derivative of the wingbeat map in (v1, v2, v3, theta_A, theta_A'), central differences."""
+        M = np.empty((5, 5))
+        for i in range(5):
+            zp, zm = z.copy(), z.copy()
+            zp[i] += steps[i]
+            zm[i] -= steps[i]
+            fp, _ = _map(ins_obj, g, law, zp, opts)
+            fm, _ = _map(ins_obj, g, law, zm, opts)
+            if fp is None or fm is None:
+                return None
+            M[:, i] = (fp - fm) / (2 * steps[i])
+        return M
+
     hist = []
     status, msg = 1, "did not converge"
     for it in range(max_iter):
@@ -210,29 +225,14 @@ def passive_orbit(insect: Any, gait: Any, law: SpringDamperLaw, z0: Sequence[flo
         if hist[-1] < tol:
             status, msg = 0, f"converged in {it} iterations"
             break
-        Jm = np.empty((4, 4))
-        for c, i in enumerate(idx):
-            zp, zm = z.copy(), z.copy()
-            zp[i] += steps[i]
-            zm[i] -= steps[i]
-            fp, _ = _map(ins_obj, g, law, zp, opts)
-            fm, _ = _map(ins_obj, g, law, zm, opts)
-            if fp is None or fm is None:
-                return {"status": -2, "message": "the passive flight diverged while differencing", "iterations": it}
-            Jm[:, c] = ((fp - zp) - (fm - zm))[idx] / (2 * steps[i])
-        dz = np.linalg.solve(Jm, -r)
-        z[idx] += dz
+        M = monodromy(z)
+        if M is None:
+            return {"status": -2, "message": "the passive flight diverged while differencing", "iterations": it}
+        z[idx] += np.linalg.solve(M[np.ix_(idx, idx)] - np.eye(4), -r)
     # monodromy of the velocity-and-abdomen block (5x5: v1, v2, v3, theta_A, theta_A')
-    M = np.empty((5, 5))
-    for i in range(5):
-        zp, zm = z.copy(), z.copy()
-        zp[i] += steps[i]
-        zm[i] -= steps[i]
-        fp, _ = _map(ins_obj, g, law, zp, opts)
-        fm, _ = _map(ins_obj, g, law, zm, opts)
-        if fp is None or fm is None:
-            return {"status": -2, "message": "the passive flight diverged while differencing", "z": z.tolist()}
-        M[:, i] = (fp - fm) / (2 * steps[i])
+    M = monodromy(z)
+    if M is None:
+        return {"status": -2, "message": "the passive flight diverged while differencing", "z": z.tolist()}
     w = np.linalg.eigvals(M)
     w = w[np.argsort(-np.abs(w))]
     T = 1.0 / g.f
