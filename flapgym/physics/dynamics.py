@@ -24,7 +24,7 @@ from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
     "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
-    "switch_value", "switch_values", "classify", "position_rhs", "jump_accel", "outputs_from",
+    "switch_values", "classify", "position_rhs", "jump_accel", "outputs_from",
 ]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
@@ -85,22 +85,10 @@ def switch_basis(ins, fr, v):
 
 
 @njit(**_JIT)
-def switch_value(ins, basis, j):
-    """Switching function j in [0, 4n): U1 or U3 of one station of one wing."""
-    n = int(ins[I_NST])
-    wing = j // (2 * n)
-    comp = (j // n) % 2
-    k = j % n
-    r = ins[I_ST + k]
-    if wing == 0:
-        return basis[comp] + r * basis[2 + comp]
-    return basis[4 + comp] - r * basis[6 + comp]
-
-
-@njit(**_JIT)
 def switch_values(ins, basis, nq, out):
-    """All switching functions 0..nq-1 (see :func:`switch_value`) into ``out``, without
-    the per-index integer arithmetic (this runs at four nodes of every step)."""
+    """Switching functions 0..nq-1 into ``out``: index j = (2 wing + component) n + station,
+    wing 0 right, 1 left; component 0 is U1, 1 is U3; U = a + r_k b on the right wing and
+    a - r_k b on the left (the basis of :func:`switch_basis`). Runs at four nodes of every step."""
     n = int(ins[I_NST])
     q = 0
     for wing in range(2):

@@ -13,7 +13,6 @@ when given (``rl``).
 from __future__ import annotations
 
 import json
-import math
 import os
 import time
 from pathlib import Path

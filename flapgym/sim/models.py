@@ -110,7 +110,7 @@ def classify_state(model, t, y, kin, ins, aux):
 
 @njit(**_JIT)
 def node_at(model, t, y, kin, ins):
-    """(frames, switching basis) at (t, y): what :func:`switch_value` and :func:`jump_at` read."""
+    """(frames, switching basis) at (t, y): what :func:`flapgym.physics.dynamics.switch_values` and :func:`jump_at` read."""
     if model == MODEL_PASSIVE:
         fr = passive_frames(kin, t, y[6], y[7])
     else:
