@@ -83,15 +83,12 @@ def _sincos_small(x):
     return sn, cs
 
 
-@njit(**_JIT)
-def coefficients(ins, cu, su):
-    """(C_L, C_D) at the angle of attack with cos(alpha) = cu, sin(alpha) = su.
-
-    alpha = atan2(su, cu): in [0, pi/2] for the true signs (it equals eq 15's
-    acos(|U1|/|U|)); with frozen signs (see :func:`wing_force`) it continues smoothly
-    past 0 and pi/2.
-    """
-    if ins[I_AERO] == AERO_MONARCH:
+@njit(**_JIT_LOOP, inline="always")
+def _coefficients(monarch, CT, CD0, CDP, cu, su):
+    """(C_L, C_D) for the model chosen by ``monarch`` (else C_T, C_D(0), C_D(pi/2) of the
+    sinusoidal model); see :func:`coefficients`. Scalars rather than ``ins``, so that the
+    station loop can decide the model once, outside the loop."""
+    if monarch:
         # eq 9-10 with alpha in degrees: C_L = 0.225 + 1.58 sin(2.13 alpha - 7.2 deg),
         # C_D = 1.92 - 1.55 cos(2.04 alpha - 9.82 deg). Split 2.13 alpha = 2 alpha + 0.13 alpha:
         # sin/cos of 2 alpha are exact polynomials of (cu, su), and the small remainders
@@ -99,15 +96,21 @@ def coefficients(ins, cu, su):
         a = atan2_series(su, cu)
         s2 = 2.0 * su * cu
         c2 = cu * cu - su * su
-        x = 0.13 * a - 7.2 * DEG
-        sx, cx = _sincos_small(x)
+        sx, cx = _sincos_small(0.13 * a - 7.2 * DEG)
         sz, cz = _sincos_small(0.04 * a - 9.82 * DEG)
-        CL = 0.225 + 1.58 * (s2 * cx + c2 * sx)
-        CD = 1.92 - 1.55 * (c2 * cz - s2 * sz)
-        return CL, CD
-    CL = ins[I_CT] * 2.0 * su * cu
-    CD = ins[I_CD0] * cu * cu + ins[I_CDPI2] * su * su
-    return CL, CD
+        return 0.225 + 1.58 * (s2 * cx + c2 * sx), 1.92 - 1.55 * (c2 * cz - s2 * sz)
+    return CT * 2.0 * su * cu, CD0 * cu * cu + CDP * su * su
+
+
+@njit(**_JIT_LOOP, inline="always")
+def coefficients(ins, cu, su):
+    """(C_L, C_D) at the angle of attack with cos(alpha) = cu, sin(alpha) = su.
+
+    alpha = atan2(su, cu): in [0, pi/2] for the true signs (it equals eq 15's
+    acos(|U1|/|U|)); with frozen signs (see :func:`wing_force`) it continues smoothly
+    past 0 and pi/2.
+    """
+    return _coefficients(ins[I_AERO] == AERO_MONARCH, ins[I_CT], ins[I_CD0], ins[I_CDPI2], cu, su)
 
 
 @njit(**_JIT)
@@ -134,23 +137,29 @@ def _sgn(x):
     return 0.0
 
 
-@njit(**_JIT)
+@njit(**_JIT_LOOP, inline="always")
+def _station_force(monarch, CT, CD0, CDP, half_rho, U1, U3, s1, s3, w):
+    """:func:`station_force` with the model's constants as scalars (for the station loop)."""
+    UU = np.sqrt(U1 * U1 + U3 * U3)
+    iu = 1.0 / UU if UU > 0.0 else 0.0
+    CL, CD = _coefficients(monarch, CT, CD0, CDP, s1 * U1 * iu, s3 * U3 * iu)
+    k0 = half_rho * UU * w
+    sg = s1 * s3
+    # e2 x U = (U3, 0, -U1)
+    return k0 * (CL * sg * U3 - CD * U1), k0 * (-CL * sg * U1 - CD * U3)
+
+
+@njit(**_JIT_LOOP, inline="always")
 def station_force(ins, U1, U3, s1, s3, w):
     """Force (dF1, dF3) of one blade element with weight ``w = c dr`` (wing frame).
 
     ``s1``, ``s3`` are the signs used for U1 and U3: the true signs reproduce eqs 11-12
     (|U1| = s1 U1, sgn(U1 U3) = s1 s3); frozen signs give the smooth continuation of
-    one side of a sign change, which the integrator uses within a step.
+    one side of a sign change, which the integrator uses within a step. A still element
+    (U = 0) gives zero.
     """
-    UU = np.sqrt(U1 * U1 + U3 * U3)
-    if UU == 0.0:
-        return 0.0, 0.0
-    iu = 1.0 / UU
-    CL, CD = coefficients(ins, s1 * U1 * iu, s3 * U3 * iu)
-    k0 = 0.5 * ins[I_RHO] * UU * w
-    sg = s1 * s3
-    # e2 x U = (U3, 0, -U1)
-    return k0 * (CL * sg * U3 - CD * U1), k0 * (-CL * sg * U1 - CD * U3)
+    return _station_force(ins[I_AERO] == AERO_MONARCH, ins[I_CT], ins[I_CD0], ins[I_CDPI2],
+                          0.5 * ins[I_RHO], U1, U3, s1, s3, w)
 
 
 @njit(**_JIT_LOOP)
@@ -175,25 +184,7 @@ def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
         else:
             s1 = s1a[k]
             s3 = s3a[k]
-        UU = np.sqrt(U1 * U1 + U3 * U3)
-        iu = 1.0 / UU if UU > 0.0 else 0.0
-        cu = s1 * U1 * iu
-        su = s3 * U3 * iu
-        if monarch:
-            al = atan2_series(su, cu)
-            s2 = 2.0 * su * cu
-            c2 = cu * cu - su * su
-            sx, cx = _sincos_small(0.13 * al - 7.2 * DEG)
-            sz, cz = _sincos_small(0.04 * al - 9.82 * DEG)
-            CL = 0.225 + 1.58 * (s2 * cx + c2 * sx)
-            CD = 1.92 - 1.55 * (c2 * cz - s2 * sz)
-        else:
-            CL = CT * 2.0 * su * cu
-            CD = CD0 * cu * cu + CDP * su * su
-        k0 = half_rho * UU * w
-        sg = s1 * s3
-        dF1 = k0 * (CL * sg * U3 - CD * U1)
-        dF3 = k0 * (-CL * sg * U1 - CD * U3)
+        dF1, dF3 = _station_force(monarch, CT, CD0, CDP, half_rho, U1, U3, s1, s3, w)
         F1 += dF1
         F3 += dF3
         M1 += r * dF3
