@@ -78,6 +78,7 @@ class RewardConfig:
     termination_penalty: float = 0.0
     velocity_scale: float | None = None  # m/s; None: 0.05 l f_n (monarch 0.031 m/s)
     position_scale: float | None = None  # m; None: 0.25 l (monarch 0.015 m)
+    position_far_scale: float | None = None  # m; None: 2.5 l (monarch 0.15 m)
     angle_scale: float = 0.05  # rad; rates are scaled by 2 pi f_n angle_scale
 
     def __post_init__(self) -> None:
@@ -86,7 +87,7 @@ class RewardConfig:
             v = getattr(self, k)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise FlapgymValueError(f"{k} must be a finite number >= 0, got {v!r}")
-        for k in ("velocity_scale", "position_scale"):
+        for k in ("velocity_scale", "position_scale", "position_far_scale"):
             v = getattr(self, k)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise FlapgymValueError(f"{k} must be > 0 (or None for the default), got {v!r}")
@@ -168,6 +169,7 @@ class FlightEngine:
         self.x_f = np.asarray(self.task.x_f, dtype=float)
         self.velocity_scale = reward.velocity_scale or 0.05 * self.v_ref
         self.position_scale = reward.position_scale or 0.25 * self.l
+        self.position_far_scale = reward.position_far_scale or 2.5 * self.l
         self.rate_scale = 2.0 * math.pi * self.f_n * reward.angle_scale
         self.max_speed = envelope.max_speed or 6.0 * self.v_ref
         self.max_position_error = envelope.max_position_error or 5.0 * self.l
@@ -352,7 +354,10 @@ class FlightEngine:
                 "reward_energy": -cfg.energy_weight * _sat(W1 * np.abs(eint) / self.J_scale),
                 "reward_torque": -cfg.torque_weight * _sat(W2 * np.abs(tint) / self.J_scale),
                 "reward_velocity": -cfg.velocity_weight * _sat(_norm(dv) / self.velocity_scale),
-                "reward_position": -cfg.position_weight * _sat(pos_err / self.position_scale),
+                # two scales: the near one rewards holding the target precisely, the far one
+                # keeps a gradient back to it from anywhere in the flight envelope
+                "reward_position": -0.5 * cfg.position_weight * (_sat(pos_err / self.position_scale)
+                                                                 + _sat(pos_err / self.position_far_scale)),
                 "reward_continuity": -cfg.continuity_weight * _sat(c_cont),
             }
         all_ok = bool(ok.all())

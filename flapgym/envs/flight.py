@@ -119,7 +119,7 @@ class FlightEnv(gym.Env):
     | reward_energy | -energy_weight s(1e4 abs(int E dt) / J_ref) | 0.2 |
     | reward_torque | -torque_weight s(1e3 abs(int norm(tau) dt) / J_ref) | 0.2 |
     | reward_velocity | -velocity_weight s(norm(xdot(T) - xdot(0)) / velocity_scale) | 0.2 |
-    | reward_position | -position_weight s(norm(position error) / position_scale) | 0.2 |
+    | reward_position | -position_weight (s(e / position_scale) + s(e / position_far_scale)) / 2, e = norm(position error) | 0.2 |
     | reward_continuity | -continuity_weight s(jump) | 0.2 |
     | reward_termination | -termination_penalty when the episode terminates | 0.0 |
 
@@ -131,7 +131,10 @@ class FlightEnv(gym.Env):
     and position_scale = 0.25 l (0.015 m), constructor arguments, chosen so the
     saturation still has a slope over most of the flight envelope (with much smaller
     scales the terms sit at their limit for any but a near-periodic gait and give a
-    learner no gradient). `jump` measures the discontinuity a change of gait
+    learner no gradient). The position term has a second, far scale,
+    position_far_scale = 2.5 l (0.15 m): with the near scale alone the term is flat
+    beyond a few centimetres, and agents trained with it settled about 0.29 m from the
+    target and stayed there. `jump` measures the discontinuity a change of gait
     makes at the wingbeat boundary:
     sqrt(sum(dangle^2) / angle_scale^2 + sum(drate^2) / (2 pi f_n angle_scale)^2) over the
     angles (beta, phi, theta, psi, theta_B, theta_A) and rates (phi', theta', psi',
@@ -163,7 +166,7 @@ class FlightEnv(gym.Env):
     from the reference gait), the reward weights and scales of the table above
     (`alive_bonus`, `energy_weight`, `torque_weight`, `velocity_weight`,
     `position_weight`, `continuity_weight`, `termination_penalty`, `velocity_scale`,
-    `position_scale`, `angle_scale`), `max_speed`, `max_position_error`,
+    `position_scale`, `position_far_scale`, `angle_scale`), `max_speed`, `max_position_error`,
     `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", SPEC 5),
     `wing_centroid` ("paper" or "physical"), `wind` (constant wind velocity added to
     the air velocity, m/s NED, default (0, 0, 0)), `gust_std` (m/s; gusts as a
@@ -173,7 +176,8 @@ class FlightEnv(gym.Env):
     ("rgb_array" or "human").
 
     ## Version History
-    - v0: initial release.
+    - v0: initial release (the position term's far scale was added before the first
+      release, after the first agents settled far from the target).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": RENDER_FPS}

@@ -47,6 +47,26 @@ def test_energy_and_torque_terms_are_eq19():
     assert info["reward_energy"] == pytest.approx(-0.2 * cE / (1 + cE), rel=1e-12)
 
 
+def test_position_term_has_two_scales():
+    """reward_position = -w (s(e/0.25 l) + s(e/2.5 l))/2: still a slope far from the target."""
+    env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
+    eng = env.unwrapped.engine
+    assert eng.position_scale == pytest.approx(0.25 * eng.l) and eng.position_far_scale == pytest.approx(2.5 * eng.l)
+    env.reset(seed=0)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        _, _, term, _, info = env.step(rng.uniform(-1, 1, 18))
+        e = float(np.linalg.norm(info["position_error"]))
+        c1, c2 = e / (0.25 * eng.l), e / (2.5 * eng.l)
+        assert info["reward_position"] == pytest.approx(-0.1 * (c1 / (1 + c1) + c2 / (1 + c2)), rel=1e-12)
+        if term:
+            env.reset()
+    # at 0.29 m (where agents trained with the near scale alone settled) the far term's
+    # slope is more than 4 times the near term's
+    c1, c2 = 0.29 / (0.25 * eng.l), 0.29 / (2.5 * eng.l)
+    assert (1 / (2.5 * eng.l) / (1 + c2) ** 2) > 4 * (1 / (0.25 * eng.l) / (1 + c1) ** 2)
+
+
 def test_rewards_bounded_and_nonnegative_with_defaults():
     env = gym.make("flapgym/MonarchHover-v0")
     env.reset(seed=1)
