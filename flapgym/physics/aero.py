@@ -29,7 +29,7 @@ DEG = np.pi / 180.0
 _TAN_PI8 = 0.41421356237309503
 
 
-@njit(**_JIT_LOOP)
+@njit(**_JIT_LOOP, inline="always")
 def atan2_series(y, x):
     """atan2(y, x) to within 5e-16 rad, in plain arithmetic (no libm call).
 
@@ -72,7 +72,7 @@ def atan2_series(y, x):
     return -a if y < 0.0 else a
 
 
-@njit(**_JIT_LOOP)
+@njit(**_JIT_LOOP, inline="always")
 def _sincos_small(x):
     """(sin x, cos x) by Taylor series; exact to rounding for |x| < 0.6."""
     x2 = x * x
