@@ -18,7 +18,7 @@ from flapgym.physics.layout import (
 )
 from flapgym.physics.so3 import add, cross, mtv, mv
 
-__all__ = ["wing_velocity_terms", "wing_force", "station_force", "classify_wing", "coefficients", "atan2_series"]
+__all__ = ["wing_velocity_terms", "wing_force", "station_force", "station_force_changes", "classify_wing", "coefficients", "atan2_series"]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 # the station loop: reassociation lets LLVM vectorise the sums over stations
@@ -160,6 +160,21 @@ def station_force(ins, U1, U3, s1, s3, w):
     """
     return _station_force(ins[I_AERO] == AERO_MONARCH, ins[I_CT], ins[I_CD0], ins[I_CDPI2],
                           0.5 * ins[I_RHO], U1, U3, s1, s3, w)
+
+
+@njit(**_JIT_LOOP)
+def station_force_changes(ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3):
+    """:func:`station_force` at the signs (s1a, s3a) minus at (s1b, s3b), elementwise over
+    the first ``m`` entries of the arrays, into ``dF1``, ``dF3``: the force jumps of many
+    sign flips at once (branch-free, so the loop vectorises like the station sum)."""
+    half_rho = 0.5 * ins[I_RHO]
+    monarch = ins[I_AERO] == AERO_MONARCH
+    CT, CD0, CDP = ins[I_CT], ins[I_CD0], ins[I_CDPI2]
+    for i in range(m):
+        a1, a3 = _station_force(monarch, CT, CD0, CDP, half_rho, U1[i], U3[i], s1a[i], s3a[i], w[i])
+        b1, b3 = _station_force(monarch, CT, CD0, CDP, half_rho, U1[i], U3[i], s1b[i], s3b[i], w[i])
+        dF1[i] = a1 - b1
+        dF3[i] = a3 - b3
 
 
 @njit(**_JIT_LOOP)

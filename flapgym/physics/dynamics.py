@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.aero import classify_wing, station_force, wing_force, wing_velocity_terms
+from flapgym.physics.aero import classify_wing, wing_force, wing_velocity_terms
 from flapgym.physics.kinematics import frames
 from flapgym.physics.layout import (
     I_G, I_JA, I_JB, I_JL, I_JR, I_M, I_MA, I_MB, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA,
@@ -24,7 +24,7 @@ from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
     "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
-    "switch_values", "classify", "position_rhs", "jump_accel", "outputs_from",
+    "switch_values", "classify", "position_rhs", "outputs_from",
 ]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
@@ -111,47 +111,6 @@ def classify(ins, fr, v, aux):
     b = switch_basis(ins, fr, v)
     classify_wing(ins, b[0], b[1], b[2], b[3], 1.0, aux, 0)
     classify_wing(ins, b[4], b[5], b[6], b[7], -1.0, aux, 2 * n)
-
-
-@njit(**_JIT)
-def jump_accel(ins, fr, b, sym, j, s_old, s_new, s_other):
-    """Change of xddot (inertial) when switching function j changes sign from s_old to s_new.
-
-    ``fr`` are the frames and ``b`` the :func:`switch_basis` at the evaluation point.
-    Only station k of one wing changes (its lift flips direction, its alpha reflects);
-    the station's other airflow component has the sign ``s_other`` (its sign at the
-    switching time, so that two switches of one station in one step compose exactly). With ``sym`` (zero lateral
-    velocity) the left wing mirrors the right and the right-wing index accounts for
-    both (left indices return zero).
-    """
-    R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
-    n = int(ins[I_NST])
-    wing = j // (2 * n)
-    comp = (j // n) % 2
-    k = j % n
-    if sym and wing == 1:
-        return (0.0, 0.0, 0.0)
-    sign = 1.0 if wing == 0 else -1.0
-    o = 4 * wing
-    r = ins[I_ST + k]
-    w = ins[I_ST + n + k]
-    U1 = b[o] + sign * r * b[o + 2]
-    U3 = b[o + 1] + sign * r * b[o + 3]
-    if comp == 0:
-        d1a, d3a = station_force(ins, U1, U3, s_new, s_other, w)
-        d1b, d3b = station_force(ins, U1, U3, s_old, s_other, w)
-    else:
-        d1a, d3a = station_force(ins, U1, U3, s_other, s_new, w)
-        d1b, d3b = station_force(ins, U1, U3, s_other, s_old, w)
-    dF = (d1a - d1b, 0.0, d3a - d3b)
-    if sym:
-        g = mv(R, add(mv(QR, dF), mv(QL, dF)))
-    elif wing == 0:
-        g = mv(R, mv(QR, dF))
-    else:
-        g = mv(R, mv(QL, dF))
-    m = ins[I_M]
-    return (g[0] / m, g[1] / m, g[2] / m)
 
 
 @njit(**_JIT)

@@ -17,7 +17,7 @@ from numba import njit
 
 from flapgym.physics.dynamics import switch_values
 from flapgym.sim.models import (
-    classify_state, is_variational, derivative_after_switches, jacobian, jacobian_max_age, jump_at, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
+    classify_state, is_variational, derivative_after_switches, jacobian, jacobian_max_age, jumps, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
     saltation_apply, saltation_terms,
 )
 
@@ -217,6 +217,9 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     sfrom = np.empty(cap)
     sto = np.empty(cap)
     sstar = np.empty(cap)
+    sother = np.empty(cap)
+    jwk = np.empty((9, 4 * cap))
+    jmap = np.empty((4, 2, 2, n))
     Dn = np.empty((cap, 4, n))
     y13 = np.empty(n)
     y23 = np.empty(n)
@@ -353,25 +356,23 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 nfev += jacobian(model, tn, ynew, kin, ins, aux, K[6], Ajac, tmp2, dtmp)
                 tjac = tn
             for f in range(nf):
-                q = flips[f]
                 # the partner's sign at this switch: its start sign, updated by its own
                 # earlier switches in this step
-                qp = partner(model, ins, q)
+                qp = partner(model, ins, flips[f])
                 so = aux[1 + qp]
                 tbest = -1.0
                 for g in range(nf):
                     if flips[g] == qp and sstar[g] < sstar[f] and sstar[g] > tbest:
                         tbest = sstar[g]
                         so = sto[g]
-                jump_at(model, ins, nd0, y, q, sfrom[f], sto[f], so, Dn[f, 0])
-                jump_at(model, ins, nd1, y13, q, sfrom[f], sto[f], so, Dn[f, 1])
-                jump_at(model, ins, nd2, y23, q, sfrom[f], sto[f], so, Dn[f, 2])
-                jump_at(model, ins, nd3, ynew, q, sfrom[f], sto[f], so, Dn[f, 3])
+                sother[f] = so
+            jumps(model, ins, (nd0, nd1, nd2, nd3), (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
+            for f in range(nf):
                 jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr)
                 if variational:
                     _dense(y, K, h, sstar[f], ystar)
                     acc = _dense_accel(K, sstar[f])
-                    saltation_terms(model, kin, ins, t + sstar[f] * h, ystar, acc, q, sfrom[f], sto[f], so,
+                    saltation_terms(model, kin, ins, t + sstar[f] * h, ystar, acc, flips[f], sfrom[f], sto[f], sother[f],
                                     y[4] == 0.0, Zs[f], dAs[f])
                     saltation_apply(model, Zs[f], dAs[f], Ajac, (1.0 - sstar[f]) * h, ynew, corr)
             # the switch corrections' neglected terms count as step error

@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from flapgym.physics.aero import coefficients, station_force, wing_velocity_terms
+from flapgym.physics.aero import coefficients, station_force, station_force_changes, wing_velocity_terms
 from flapgym.physics.dynamics import (
-    accel, classify, jump_accel, position_rhs, rhs_prescribed, switch_basis, wing_forces,
+    accel, classify, position_rhs, rhs_prescribed, switch_basis, wing_forces,
 )
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive
@@ -30,7 +30,7 @@ from flapgym.physics.layout import (
 from flapgym.physics.so3 import add, cross, mm, mtv, mv
 
 __all__ = [
-    "rhs", "n_switch", "classify_state", "node_at", "jump_at", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
+    "rhs", "n_switch", "classify_state", "node_at", "jumps", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
     "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply",
     "is_variational", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
@@ -110,7 +110,7 @@ def classify_state(model, t, y, kin, ins, aux):
 
 @njit(**_JIT)
 def node_at(model, t, y, kin, ins):
-    """(frames, switching basis) at (t, y): what :func:`flapgym.physics.dynamics.switch_values` and :func:`jump_at` read."""
+    """(frames, switching basis) at (t, y): what :func:`flapgym.physics.dynamics.switch_values` and :func:`jumps` read."""
     if model == MODEL_PASSIVE:
         fr = passive_frames(kin, t, y[6], y[7])
     else:
@@ -128,23 +128,96 @@ def partner(model, ins, j):
 
 
 @njit(**_JIT)
-def jump_at(model, ins, node, y, j, s_old, s_new, s_other, out):
-    """Jump of dy/dt at a node (see :func:`node_at`) when switching function j goes from
-    s_old to s_new, its partner (the same station's other airflow component) having
-    the sign s_other; writes ``out``."""
-    d = jump_accel(ins, node[0], node[1], y[4] == 0.0, j, s_old, s_new, s_other)
-    for i in range(out.shape[0]):
-        out[i] = 0.0
-    if model == MODEL_PASSIVE:
-        dx, dth = passive_jump(ins, node[0], d)
-        out[3] = dx[0]
-        out[4] = dx[1]
-        out[5] = dx[2]
-        out[7] = dth
-        return
-    out[3] = d[0]
-    out[4] = d[1]
-    out[5] = d[2]
+def _jump_map(model, ins, fr, sym, M):
+    """The jump of dy/dt per unit change of one station's force, at frames ``fr``:
+    ``M[w, c]`` (n,) for a station of the right (w = 0) or left (w = 1) wing and a change
+    of its force component c (0: dF1, 1: dF3, wing frame). The force enters through
+    xddot (eq 18: R Q dF / m), and for the passive model through its mass matrix
+    (:func:`flapgym.physics.passive.passive_jump`, linear in the force). With ``sym``
+    (zero lateral velocity) a right-wing station stands for its mirror image on the left
+    wing too, and M[1] is zero (the left wing's switches are not watched)."""
+    R = fr[0]
+    QR = fr[3]
+    QL = fr[6]
+    im = 1.0 / ins[I_M]
+    for w in range(2):
+        for c in range(2):
+            for i in range(M.shape[2]):
+                M[w, c, i] = 0.0
+            if sym and w == 1:
+                continue
+            col = 2 * c
+            if w == 0:
+                q = (QR[col], QR[3 + col], QR[6 + col])
+                if sym:
+                    q = (q[0] + QL[col], q[1] + QL[3 + col], q[2] + QL[6 + col])
+            else:
+                q = (QL[col], QL[3 + col], QL[6 + col])
+            g = mv(R, q)
+            da = (g[0] * im, g[1] * im, g[2] * im)
+            if model == MODEL_PASSIVE:
+                dx, dth = passive_jump(ins, fr, da)
+                M[w, c, 3] = dx[0]
+                M[w, c, 4] = dx[1]
+                M[w, c, 5] = dx[2]
+                M[w, c, 7] = dth
+            else:
+                M[w, c, 3] = da[0]
+                M[w, c, 4] = da[1]
+                M[w, c, 5] = da[2]
+
+
+@njit(**_JIT)
+def jumps(model, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
+    """Jumps of dy/dt at the step's four nodes for the sign flips ``0..nf-1``: ``Dn[f, p]``
+    (n,) at node p (``nodes[p]`` from :func:`node_at` at state ``ys[p]``) when switching
+    function ``flips[f]`` goes from ``s_old[f]`` to ``s_new[f]``, the same station's other
+    airflow component having the sign ``s_other[f]`` (its sign at the switching time, so
+    that two switches of one station in one step compose exactly).
+
+    Only the flipping station's force changes (its lift reverses, its alpha reflects).
+    The force changes of all flips at all nodes go through one vectorised loop
+    (:func:`flapgym.physics.aero.station_force_changes`); each node's frames map them to
+    dy/dt once (:func:`_jump_map`). ``wk`` (9, >= 4 nf) and ``M`` (4, 2, 2, n) are work arrays.
+    """
+    n = int(ins[I_NST])
+    nst = Dn.shape[2]
+    m = 4 * nf
+    for p in range(4):
+        _jump_map(model, ins, nodes[p][0], ys[p][4] == 0.0, M[p])
+    for f in range(nf):
+        j = flips[f]
+        wing = j // (2 * n)
+        comp = (j // n) % 2
+        k = j % n
+        sign = 1.0 if wing == 0 else -1.0
+        o = 4 * wing
+        r = ins[I_ST + k]
+        w = ins[I_ST + n + k]
+        for p in range(4):
+            b = nodes[p][1]
+            i = p * nf + f
+            wk[0, i] = b[o] + sign * r * b[o + 2]
+            wk[1, i] = b[o + 1] + sign * r * b[o + 3]
+            if comp == 0:
+                wk[2, i] = s_new[f]
+                wk[3, i] = s_other[f]
+                wk[4, i] = s_old[f]
+                wk[5, i] = s_other[f]
+            else:
+                wk[2, i] = s_other[f]
+                wk[3, i] = s_new[f]
+                wk[4, i] = s_other[f]
+                wk[5, i] = s_old[f]
+            wk[6, i] = w
+    station_force_changes(ins, wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6], m, wk[7], wk[8])
+    for f in range(nf):
+        wing = flips[f] // (2 * n)
+        for p in range(4):
+            d1 = wk[7, p * nf + f]
+            d3 = wk[8, p * nf + f]
+            for i in range(nst):
+                Dn[f, p, i] = M[p, wing, 0, i] * d1 + M[p, wing, 1, i] * d3
 
 
 @njit(**_JIT)
