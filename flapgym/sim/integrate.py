@@ -220,6 +220,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     sother = np.empty(cap)
     jwk = np.empty((9, 4 * cap))
     jmap = np.empty((4, 2, 2, n))
+    cwk = np.empty((4, 4))
     Dn = np.empty((cap, 4, n))
     y13 = np.empty(n)
     y23 = np.empty(n)
@@ -368,7 +369,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 sother[f] = so
             jumps(model, ins, (nd0, nd1, nd2, nd3), (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
             for f in range(nf):
-                jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr)
+                jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr, cwk)
                 if variational:
                     _dense(y, K, h, sstar[f], ystar)
                     acc = _dense_accel(K, sstar[f])
@@ -393,7 +394,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
             sp = (t_eval[j] - t) / h
             for f in range(nf):
                 if sp > sstar[f]:
-                    jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2)
+                    jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2, cwk)
             if variational:
                 for i in range(n):
                     ystar[i] = tmp[i]

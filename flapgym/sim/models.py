@@ -294,7 +294,7 @@ _VNINV = np.linalg.inv(_VN)
 
 
 @njit(**_JIT)
-def jump_correction(model, Dn, s0, sp, h, A, out, err):
+def jump_correction(model, Dn, s0, sp, h, A, out, err, wk):
     """Add to ``out`` the state change at step fraction ``sp`` caused by a switch at ``s0``.
 
     ``Dn`` (4, n) holds the jump of dy/dt (new minus old signs) at the step's nodes
@@ -303,16 +303,22 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err):
     velocities take ``I1 + A I2 + A^2 I3`` with ``I_k`` the k-fold time integrals of
     Delta from the switch (Gauss-Legendre, exact for the cubic), positions
     ``I2 + A I3``. ``err`` gains a bound on what is neglected (the A^2 term and an
-    |A| tau fraction of I1); the integrator holds it to the tolerance.
+    |A| tau fraction of I1); the integrator holds it to the tolerance. ``wk`` (>= 4, 4) is
+    work space (this runs ~10^3 times per wingbeat: no allocation here).
     """
     if sp <= s0:
         return
     nv = n_vel(model)
     L = sp - s0
     tau = L * h
-    I1 = np.zeros(4)
-    I2 = np.zeros(4)
-    I3 = np.zeros(4)
+    I1 = wk[0]
+    I2 = wk[1]
+    I3 = wk[2]
+    AI3 = wk[3]
+    for i in range(4):
+        I1[i] = 0.0
+        I2[i] = 0.0
+        I3[i] = 0.0
     for g in range(4):
         s = s0 + L * _GL_X[g]
         wgt = _GL_W[g] * tau
@@ -328,7 +334,6 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err):
             I2[i] += wgt * rem * D
             I3[i] += wgt * 0.5 * rem * rem * D
     an = 0.0
-    AI3 = np.empty(4)
     for i in range(nv):
         sa = abs(A[i, 0])
         acc = A[i, 0] * I3[0]
