@@ -45,27 +45,28 @@ def atan2_series(y, x):
     big = t > _TAN_PI8
     z = (t - 1.0) / (t + 1.0) if big else t
     w = z * z
-    p = 1.0 / 41
-    p = 1.0 / 39 - w * p
-    p = 1.0 / 37 - w * p
-    p = 1.0 / 35 - w * p
-    p = 1.0 / 33 - w * p
-    p = 1.0 / 31 - w * p
-    p = 1.0 / 29 - w * p
-    p = 1.0 / 27 - w * p
-    p = 1.0 / 25 - w * p
-    p = 1.0 / 23 - w * p
-    p = 1.0 / 21 - w * p
-    p = 1.0 / 19 - w * p
-    p = 1.0 / 17 - w * p
-    p = 1.0 / 15 - w * p
-    p = 1.0 / 13 - w * p
-    p = 1.0 / 11 - w * p
-    p = 1.0 / 9 - w * p
-    p = 1.0 / 7 - w * p
-    p = 1.0 / 5 - w * p
-    p = 1.0 / 3 - w * p
-    p = 1.0 - w * p
+    # the series in w by Estrin's scheme (independent pairs, then powers of w): the
+    # vectorised station loop is latency-bound, and Horner's 21 dependent steps are its
+    # longest chain
+    w2 = w * w
+    w4 = w2 * w2
+    w8 = w4 * w4
+    q0 = 1.0 - w * (1.0 / 3)
+    q1 = 1.0 / 5 - w * (1.0 / 7)
+    q2 = 1.0 / 9 - w * (1.0 / 11)
+    q3 = 1.0 / 13 - w * (1.0 / 15)
+    q4 = 1.0 / 17 - w * (1.0 / 19)
+    q5 = 1.0 / 21 - w * (1.0 / 23)
+    q6 = 1.0 / 25 - w * (1.0 / 27)
+    q7 = 1.0 / 29 - w * (1.0 / 31)
+    q8 = 1.0 / 33 - w * (1.0 / 35)
+    q9 = 1.0 / 37 - w * (1.0 / 39)
+    r0 = q0 + w2 * q1
+    r1 = q2 + w2 * q3
+    r2 = q4 + w2 * q5
+    r3 = q6 + w2 * q7
+    r4 = q8 + w2 * (q9 + w2 * (1.0 / 41))
+    p = (r0 + w4 * r1) + w8 * ((r2 + w4 * r3) + w8 * r4)
     a = z * p + (0.25 * np.pi if big else 0.0)
     a = 0.5 * np.pi - a if ay > ax else a
     a = np.pi - a if x < 0.0 else a
@@ -76,10 +77,19 @@ def atan2_series(y, x):
 def _sincos_small(x):
     """(sin x, cos x) by Taylor series; exact to rounding for |x| < 0.6."""
     x2 = x * x
-    sn = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (
-        -1.0 / 39916800 + x2 * (1.0 / 6227020800 + x2 * (-1.0 / 1307674368000))))))))
-    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (
-        -1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200 + x2 / 20922789888000)))))))
+    x4 = x2 * x2
+    x8 = x4 * x4
+    # Estrin's scheme, as in atan2_series
+    s0 = 1.0 - x2 * (1.0 / 6)
+    s1 = 1.0 / 120 - x2 * (1.0 / 5040)
+    s2 = 1.0 / 362880 - x2 * (1.0 / 39916800)
+    s3 = 1.0 / 6227020800 - x2 * (1.0 / 1307674368000)
+    sn = x * ((s0 + x4 * s1) + x8 * (s2 + x4 * s3))
+    c0 = 1.0 - x2 * 0.5
+    c1 = 1.0 / 24 - x2 * (1.0 / 720)
+    c2 = 1.0 / 40320 - x2 * (1.0 / 3628800)
+    c3 = 1.0 / 479001600 - x2 * (1.0 / 87178291200)
+    cs = (c0 + x4 * c1) + x8 * ((c2 + x4 * c3) + x8 * (1.0 / 20922789888000))
     return sn, cs
 
 
