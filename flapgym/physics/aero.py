@@ -172,13 +172,9 @@ def station_force(ins, U1, U3, s1, s3, w):
                           0.5 * ins[I_RHO], U1, U3, s1, s3, w)
 
 
-@njit(**_JIT_LOOP)
-def station_force_changes(ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3):
-    """:func:`station_force` at the signs (s1a, s3a) minus at (s1b, s3b), elementwise over
-    the first ``m`` entries of the arrays, into ``dF1``, ``dF3``: the force jumps of many
-    sign flips at once (branch-free, so the loop vectorises like the station sum)."""
+@njit(**_JIT_LOOP, inline="always")
+def _force_changes(monarch, ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3):
     half_rho = 0.5 * ins[I_RHO]
-    monarch = ins[I_AERO] == AERO_MONARCH
     CT, CD0, CDP = ins[I_CT], ins[I_CD0], ins[I_CDPI2]
     for i in range(m):
         a1, a3 = _station_force(monarch, CT, CD0, CDP, half_rho, U1[i], U3[i], s1a[i], s3a[i], w[i])
@@ -188,11 +184,20 @@ def station_force_changes(ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3):
 
 
 @njit(**_JIT_LOOP)
-def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
-    """The blade-element sum, written branch-free so that LLVM vectorises it."""
+def station_force_changes(ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3):
+    """:func:`station_force` at the signs (s1a, s3a) minus at (s1b, s3b), elementwise over
+    the first ``m`` entries of the arrays, into ``dF1``, ``dF3``: the force jumps of many
+    sign flips at once (branch-free, so the loop vectorises like the station sum)."""
+    if ins[I_AERO] == AERO_MONARCH:
+        _force_changes(True, ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3)
+    else:
+        _force_changes(False, ins, U1, U3, s1a, s3a, s1b, s3b, w, m, dF1, dF3)
+
+
+@njit(**_JIT_LOOP, inline="always")
+def _station_loop(monarch, live, ins, a1, a3, b1, b3, sign, s1a, s3a):
     n = int(ins[I_NST])
     half_rho = 0.5 * ins[I_RHO]
-    monarch = ins[I_AERO] == AERO_MONARCH
     CT, CD0, CDP = ins[I_CT], ins[I_CD0], ins[I_CDPI2]
     F1 = 0.0
     F3 = 0.0
@@ -215,6 +220,21 @@ def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
         M1 += r * dF3
         M3 -= r * dF1
     return F1, F3, sign * M1, sign * M3
+
+
+@njit(**_JIT_LOOP)
+def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
+    """The blade-element sum, written branch-free so that LLVM vectorises it. One loop per
+    aerodynamic model and sign mode, each with its choice fixed at compile time (a
+    vectorised loop computes both sides of a branch left inside it: the sinusoidal
+    model would pay for the monarch's angle of attack)."""
+    if ins[I_AERO] == AERO_MONARCH:
+        if live:
+            return _station_loop(True, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
+        return _station_loop(True, False, ins, a1, a3, b1, b3, sign, s1a, s3a)
+    if live:
+        return _station_loop(False, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
+    return _station_loop(False, False, ins, a1, a3, b1, b3, sign, s1a, s3a)
 
 
 @njit(**_JIT)
