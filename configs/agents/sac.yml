@@ -14,6 +14,9 @@ default: &sac_default
   train_freq: 1
   gradient_steps: 1
   ent_coef: auto
+  # -2 per action dimension (SB3's default is -1): less exploration noise at the end, so the
+  # deterministic gait sits closer to the energy optimum
+  target_entropy: -36.0
   normalize: false
   policy_kwargs: {net_arch: [256, 256]}
 

@@ -70,11 +70,13 @@ class RewardConfig:
     """
 
     alive_bonus: float = 1.0
-    energy_weight: float = 0.2
-    torque_weight: float = 0.2
-    velocity_weight: float = 0.2
-    position_weight: float = 0.2
-    continuity_weight: float = 0.2
+    # J carries 0.6 of the weight: with 0.2 each, a gait 15% above the optimum lost only
+    # ~0.013 per wingbeat and SAC agents stalled 13-22% above it
+    energy_weight: float = 0.3
+    torque_weight: float = 0.3
+    velocity_weight: float = 0.15
+    position_weight: float = 0.15
+    continuity_weight: float = 0.1
     termination_penalty: float = 0.0
     velocity_scale: float | None = None  # m/s; None: 0.05 l f_n (monarch 0.031 m/s)
     position_scale: float | None = None  # m; None: 0.25 l (monarch 0.015 m)

@@ -44,11 +44,11 @@ def test_energy_and_torque_terms_are_eq19():
     assert info["J"] == pytest.approx(J, rel=1e-14)
     assert info["J"] == pytest.approx(0.0298, rel=0.01)
     cE = 1e4 * abs(info["energy_integral"]) / 0.0298
-    assert info["reward_energy"] == pytest.approx(-0.2 * cE / (1 + cE), rel=1e-12)
+    assert info["reward_energy"] == pytest.approx(-0.3 * cE / (1 + cE), rel=1e-12)
 
 
 def test_position_term_has_two_scales():
-    """reward_position = -w (s(e/0.25 l) + s(e/2.5 l))/2: still a slope far from the target."""
+    """reward_position = -0.15 (s(e/0.25 l) + s(e/2.5 l))/2: still a slope far from the target."""
     env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
     eng = env.unwrapped.engine
     assert eng.position_scale == pytest.approx(0.25 * eng.l) and eng.position_far_scale == pytest.approx(2.5 * eng.l)
@@ -58,7 +58,7 @@ def test_position_term_has_two_scales():
         _, _, term, _, info = env.step(rng.uniform(-1, 1, 18))
         e = float(np.linalg.norm(info["position_error"]))
         c1, c2 = e / (0.25 * eng.l), e / (2.5 * eng.l)
-        assert info["reward_position"] == pytest.approx(-0.1 * (c1 / (1 + c1) + c2 / (1 + c2)), rel=1e-12)
+        assert info["reward_position"] == pytest.approx(-0.075 * (c1 / (1 + c1) + c2 / (1 + c2)), rel=1e-12)
         if term:
             env.reset()
     # at 0.29 m (where agents trained with the near scale alone settled) the far term's
