@@ -6,7 +6,8 @@ For each gait, on its exact periodic orbit: J (eq 19, 1001 samples), mean power,
 energy, periodicity residuals, Floquet multipliers and slowest exponent; for the agent
 also its steady closed-loop figures and the closed-loop multipliers with the policy in
 the loop; and a disturbance scenario (a velocity kick) in which the closed-loop agent and
-the open-loop gait recover. Writes ``compare.md``, ``compare.json`` and PNG figures into
+the open-loop gait recover; and the optimizer's local search started from the learned
+gait (how far it is from a local optimum). Writes ``compare.md``, ``compare.json`` and PNG figures into
 ``--out`` (only there). Without ``--optimizer`` the task's published gait (paper Table 1)
 is the yardstick, and the report says so.
 """
@@ -43,6 +44,26 @@ def orbit_figures(insect: str, gait, label: str) -> dict[str, Any]:
         "velocity_multipliers": fl.get("velocity_multipliers"), "slowest_exponent": fl.get("slowest_exponent"),
         "floquet_status": fl.get("status"), "floquet_message": fl.get("message"),
     }
+
+
+def polish(insect: str, x_f, abdomen: bool, learned, maxiter: int = 150) -> dict[str, Any]:
+    """The optimizer's local search (flapgym.baselines, SLSQP) started from the learned gait:
+    how far the learned gait is from a local optimum, and what RL is worth as a warm start."""
+    import time
+
+    from flapgym.baselines.optimizer import ProblemSpec, run_start
+    from flapgym.baselines.problem import TASKS
+
+    task = next((k for k, v in TASKS.items() if np.allclose(v, x_f, atol=1e-12)), None)
+    if task is None:
+        return {"status": "skipped", "reason": f"no optimizer task with x_f = {list(x_f)}"}
+    spec = ProblemSpec(insect, task, bool(abdomen), 201)
+    u0 = np.clip(spec.build().u_of(learned), 1e-3, 1 - 1e-3)
+    t0 = time.time()
+    rec = run_start(spec, 0, u0, maxiter=maxiter)
+    return {"status": rec.get("status"), "feasible": rec.get("feasible"), "J": rec.get("J"),
+            "iterations": rec.get("nit"), "wall_s": time.time() - t0, "gait": rec.get("gait"),
+            "reason": rec.get("reason")}
 
 
 def recovery(model, cfg, learned, learned_orbit_v0, opt_gait, opt_v0, insect: str, wingbeats: int = 20):
@@ -165,7 +186,8 @@ def _mult(ms):
     return ", ".join(f"{abs(complex(a, b)):.4f}" for a, b in ms)
 
 
-def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int = 60) -> dict[str, Any]:
+def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int = 60,
+            polish_maxiter: int = 150) -> dict[str, Any]:
     import flapgym
     from flapgym.model.gait import load_gait
 
@@ -185,10 +207,12 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     L = orbit_figures(insect, learned, "learned")
     O = orbit_figures(insect, opt, opt_label)
     rec = recovery(model, cfg, learned, L["v0_orbit"], opt, O["v0_orbit"], insect)
+    pol = (polish(insect, eng.x_f, eng.abdomen, learned, polish_maxiter) if polish_maxiter > 0
+           else {"status": "skipped", "reason": "--polish-maxiter 0"})
     files = plots(out, insect, [("learned", learned, L["v0_orbit"]), (opt_label, opt, O["v0_orbit"])],
                   ev["per_wingbeat"], rec)
     res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "learned": L, "yardstick": O, "steady": ev["steady"],
-           "closed_loop": ev.get("closed_loop"), "recovery": rec, "figures": files,
+           "closed_loop": ev.get("closed_loop"), "recovery": rec, "polish_from_learned": pol, "figures": files,
            "J_ratio_learned_to_yardstick": L["J"] / O["J"], "flapgym_version": flapgym.__version__}
     (out / "compare.json").write_text(json.dumps(res, indent=2))
     s = ev["steady"]
@@ -215,6 +239,11 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
         f"{_fmt((ev.get('closed_loop') or {}).get('spectral_radius_excluding_lateral_position'))} | - |",
         f"| abdomen undulation amplitude theta_Am (deg) | {np.degrees(L['gait']['theta_Am']):.2f} | {np.degrees(O['gait']['theta_Am']):.2f} |",
         "",
+        "The optimizer's local search (SLSQP, flapgym.baselines) started from the learned gait: "
+        + (f"J {pol['J']:.5g} ({pol['J'] / O['J']:.4f} x the yardstick), feasible {pol['feasible']}, "
+           f"{pol['iterations']} iterations, {pol['wall_s']:.1f} s."
+           if pol.get("J") else f"{pol.get('status')}: {pol.get('reason')}"),
+        "",
         f"Recovery from a velocity kick of {KICK.tolist()} m/s, |v - v*| (m/s) per wingbeat:",
         "",
         "| wingbeat | agent (closed loop) | yardstick gait (open loop) |",
@@ -233,8 +262,10 @@ def main(argv=None) -> int:
     p.add_argument("--optimizer", type=Path, default=None, help="gait YAML from flapgym optimize (default: published gait)")
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--wingbeats", type=int, default=60)
+    p.add_argument("--polish-maxiter", type=int, default=150,
+                   help="SLSQP iterations of the optimizer's local search from the learned gait (0: skip)")
     a = p.parse_args(argv)
-    res = compare(a.rl, a.out, a.optimizer, a.wingbeats)
+    res = compare(a.rl, a.out, a.optimizer, a.wingbeats, a.polish_maxiter)
     print(f"wrote {a.out / 'compare.md'}; J learned/yardstick = {res['J_ratio_learned_to_yardstick']:.4f}")
     return 0
 

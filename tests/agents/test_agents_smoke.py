@@ -38,9 +38,11 @@ def test_train_writes_everything_inside_out(run):
 def test_evaluate_and_compare_end_to_end(run, tmp_path):
     import compare as C
 
-    res = C.compare(run, tmp_path / "cmp", wingbeats=8)
+    res = C.compare(run, tmp_path / "cmp", wingbeats=8, polish_maxiter=10)
     md = (tmp_path / "cmp" / "compare.md").read_text()
     assert "J (eq 19, 1001 samples)" in md and "closed-loop multipliers" in md
+    assert "local search (SLSQP, flapgym.baselines) started from the learned gait" in md
+    assert res["polish_from_learned"]["status"] in ("ok", "timeout", "failed")
     for f in res["figures"]:
         assert (tmp_path / "cmp" / f).stat().st_size > 5000
     assert np.isfinite(res["learned"]["J"]) and np.isfinite(res["yardstick"]["J"])
