@@ -218,10 +218,12 @@ def test_cli_json(tmp_path, capsys):
 
 
 def test_budget_stops_the_run(tmp_path):
-    res = optimize("hawkmoth", "hover", settings=OptimizerSettings(starts=4, n_design=8, maxiter=200, workers=1,
-                                                                  budget_s=3.0), out=tmp_path)
+    # 8 hawkmoth starts take ~10 s on this machine: a 1 s budget must stop the run (with the
+    # session-1 simulator, 4 starts and 3 s did; the faster one finished them within 3 s)
+    res = optimize("hawkmoth", "hover", settings=OptimizerSettings(starts=8, n_design=8, maxiter=200, workers=1,
+                                                                  budget_s=1.0), out=tmp_path)
     assert res.status in (1, 2) and res.wall_s < 60
-    assert res.starts_done < 4 or any(r["status"] == "timeout" for r in res.history)
+    assert res.starts_done < 8 or any(r["status"] == "timeout" for r in res.history)
 
 
 def test_ray_backend_matches_processes(tiny_run):
