@@ -76,7 +76,7 @@ def test_rl_zoo3_reads_the_shipped_config(tmp_path):
 
 
 def test_shipped_sac_configs_differ_only_where_documented():
-    """sac_hold.yml is sac.yml with gamma 0.9 (docs/agents.md); both build an SB3 SAC."""
+    """sac_hold.yml is sac.yml with gamma 0.9 (docs/agents.md)."""
     import train as T
 
     shipped = T.load_hyperparams("sac", "flapgym/MonarchHover-v0")
