@@ -207,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
     if out is not None:
         if out.exists() and not out.is_dir():
             raise FlapgymValueError(f"--out {str(out)!r} exists and is not a directory")
-        from flapgym.experiment.plots import require_matplotlib
+        from flapgym.report.plots import require_matplotlib
 
         require_matplotlib()  # fail before the work, not after
     summary, objs = run_experiment(args.data)

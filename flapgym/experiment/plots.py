@@ -13,23 +13,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym.errors import FlapgymValueError
+from flapgym.report.plots import require_matplotlib
 
 __all__ = ["require_matplotlib", "plot_fig4", "plot_fig5"]
-
-
-def require_matplotlib() -> Any:
-    """The pyplot module with the non-interactive Agg backend, or a clear error."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg", force=True)
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise FlapgymValueError(
-            "plots need matplotlib, which is not installed: pip install 'flapgym[plot]' (or run without --out)"
-        ) from None
-    return plt
 
 
 _LABELS = {

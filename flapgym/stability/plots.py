@@ -11,21 +11,11 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
+from flapgym.report.plots import require_matplotlib
 
 __all__ = ["plot_modes", "plot_compare_insects"]
 
 _COMP = ("x1 (m)", "x2 (m)", "x3 (m)", "v1 (m/s)", "v2 (m/s)", "v3 (m/s)")
-
-
-def _plt():
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise FlapgymValueError("plots need matplotlib: pip install matplotlib") from None
-    return plt
 
 
 def _folder(d: str | Path) -> Path:
@@ -38,7 +28,7 @@ def plot_modes(res: Any, folder: str | Path, name: str | None = None) -> list[st
     """Figs 10/11/13: characteristic modes delta x_i(t) and periodic parts p_i(t), i = 4, 5, 6."""
     if res.modes is None:
         raise FlapgymValueError("the result has no sampled modes (evaluate with n_samples >= 2)")
-    plt = _plt()
+    plt = require_matplotlib()
     out = _folder(folder)
     tag = name or (res.settings.get("gait") or "gait")
     if not res.settings.get("abdomen", True):
@@ -64,7 +54,7 @@ def plot_modes(res: Any, folder: str | Path, name: str | None = None) -> list[st
 
 def plot_compare_insects(rows: list[dict[str, Any]], folder: str | Path) -> list[str]:
     """Fig 14: slowest exponent (1/s) and velocity multipliers per wingbeat of each insect."""
-    plt = _plt()
+    plt = require_matplotlib()
     out = _folder(folder)
     names = [r["insect"] for r in rows]
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
