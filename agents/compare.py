@@ -95,7 +95,7 @@ def recovery(model, cfg, learned, learned_orbit_v0, opt_gait, opt_v0, insect: st
 
 def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec) -> list[str]:
     from flapgym.physics.kinematics import angle_series
-    from flapgym.report.plots import require_matplotlib, shade_downstrokes
+    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
 
     import flapgym
 
@@ -115,10 +115,8 @@ def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec)
         ax.set_ylabel("deg")
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=8)
-    fig.tight_layout()
     p = out / "gait_waveforms.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p)
     files.append(p.name)
     # energy and power over the wingbeat
     fig, axs = plt.subplots(1, 2, figsize=(11, 3.5))
@@ -133,10 +131,8 @@ def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec)
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
     p = out / "energy_power.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p)
     files.append(p.name)
     # closed-loop trajectory (per wingbeat)
     fig, axs = plt.subplots(1, 3, figsize=(14, 3.5))
@@ -151,10 +147,8 @@ def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec)
         ax.set_xlabel("wingbeat")
         ax.grid(alpha=0.3)
     fig.suptitle("agent, deterministic rollout")
-    fig.tight_layout()
     p = out / "rollout.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p)
     files.append(p.name)
     # recovery
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -164,10 +158,8 @@ def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec)
     ax.set_ylabel("|v - v*| (m/s)")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
     p = out / "recovery.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p)
     files.append(p.name)
     return files
 

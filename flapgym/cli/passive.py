@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         import flapgym
         from flapgym.physics.kinematics import angle_series
-        from flapgym.report.plots import require_matplotlib
+        from flapgym.report.plots import require_matplotlib, save_figure
 
         plt = require_matplotlib()
         g = flapgym.load_gait(args.gait)
@@ -51,10 +51,8 @@ def run(args: argparse.Namespace) -> int:
         ax.set_ylabel("theta_A (deg)")
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
         args.plot.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(args.plot, dpi=110)
-        plt.close(fig)
+        save_figure(fig, args.plot)
     if args.json:
         print_json(s)
         return 0

@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym.report.plots import require_matplotlib
+from flapgym.report.plots import require_matplotlib, save_figure
 
 __all__ = ["require_matplotlib", "plot_fig4", "plot_fig5"]
 
@@ -59,10 +59,8 @@ def plot_fig4(rec: Any, published: Any, path: str | Path) -> str:
         ax.set_xlabel("t (s)")
     axes[1, 1].set_xlabel("t (s)")
     fig.suptitle("Monarch wing, body and abdomen kinematics from motion capture (paper Fig 4)")
-    fig.tight_layout()
     p = str(path)
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
+    save_figure(fig, p, dpi=120)
     return p
 
 
@@ -93,8 +91,6 @@ def plot_fig5(flights: Mapping[str, Any], path: str | Path) -> str:
         f"mean velocity: model [{vm[0]:.3f}, {vm[1]:.3f}, {vm[2]:.3f}], "
         f"experiment [{ve[0]:.3f}, {ve[1]:.3f}, {ve[2]:.3f}] m/s"
     )
-    fig.tight_layout()
     p = str(path)
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
+    save_figure(fig, p, dpi=120)
     return p

@@ -8,7 +8,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["require_matplotlib", "plot_wingbeat", "shade_downstrokes"]
+__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes"]
 
 
 def require_matplotlib():
@@ -21,6 +21,16 @@ def require_matplotlib():
     except ImportError:  # pragma: no cover - depends on the environment
         raise FlapgymValueError("plotting needs matplotlib: pip install 'flapgym[plot]'") from None
     return plt
+
+
+def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
+    """Lay out, write and close a figure; returns the path written."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return Path(path)
 
 
 def shade_downstrokes(ax, t: np.ndarray, T: float) -> None:
@@ -56,7 +66,5 @@ def plot_wingbeat(r, path: str | Path) -> Path:
         ax.set_xlabel("t (s)")
     s = r.settings
     fig.suptitle(f"{s.get('insect')} / {s.get('gait')}: J = {r.J:.4g}; shaded: downstroke")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return path

@@ -79,7 +79,7 @@ def sec_table1(ctx) -> dict[str, Any]:
 
 
 def _plot_flight(ctx, name: str, fig_name: str, title: str):
-    from flapgym.report.plots import require_matplotlib, shade_downstrokes
+    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
@@ -109,9 +109,7 @@ def _plot_flight(ctx, name: str, fig_name: str, title: str):
     for ax in axs[1]:
         ax.set_xlabel("t (s), shaded: downstroke")
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(ctx["out"] / fig_name, dpi=110)
-    plt.close(fig)
+    save_figure(fig, ctx["out"] / fig_name)
     return r
 
 
@@ -141,7 +139,7 @@ def _fmt3(v):
 
 
 def sec_energy_power(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, shade_downstrokes
+    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
     from flapgym.sim.analysis import undulation_benefit
 
     plt = require_matplotlib()
@@ -163,9 +161,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
         fig.suptitle(f"{case}: energy and power with and without abdomen undulation (paper Fig {lab})")
-        fig.tight_layout()
-        fig.savefig(ctx["out"] / figname, dpi=110)
-        plt.close(fig)
+        save_figure(fig, ctx["out"] / figname)
         figs.append(figname)
     h, c = data["hover"], data["climb"]
     md = ["## Energy and power with and without undulation (Figs 6e-f, 8e-f)", "",
@@ -182,7 +178,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
 
 
 def sec_spring_damper(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib
+    from flapgym.report.plots import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     data, figs, rows = {}, [], []
@@ -202,9 +198,7 @@ def sec_spring_damper(ctx) -> dict[str, Any]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         ax.set_title(f"{case}: abdomen torque and spring-damper fit (paper Fig {lab})")
-        fig.tight_layout()
-        fig.savefig(ctx["out"] / fig_name, dpi=110)
-        plt.close(fig)
+        save_figure(fig, ctx["out"] / fig_name)
         figs.append(fig_name)
     md = ["## Spring-damper fit of the abdomen torque (Figs 6g, 8g)", "",
           "tau_A2 = -k theta_A - c theta_A' + tau_0 fitted by least squares over 3 wingbeats.", "",

@@ -14,7 +14,7 @@ def plot_snapshots(gait: str, path: str | Path, n: int = 8, title: str | None = 
     instants of one wingbeat of a shipped gait, with the total aerodynamic force arrow."""
     import flapgym
     from flapgym.physics.kinematics import frames
-    from flapgym.report.plots import require_matplotlib
+    from flapgym.report.plots import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     g = flapgym.load_gait(gait)
@@ -67,8 +67,6 @@ def plot_snapshots(gait: str, path: str | Path, n: int = 8, title: str | None = 
     for ax in axs[:: (n + rows - 1) // rows]:
         ax.set_ylabel("-z (cm, up)")
     fig.suptitle(title or f"{gait}: wingbeat snapshots; red: aerodynamic force")
-    fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return path

@@ -334,7 +334,7 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
 def passive_report(out: Path) -> dict[str, Any]:
     """The report section "Is the abdomen passive?" (used by ``flapgym reproduce``)."""
-    from flapgym.report.plots import require_matplotlib
+    from flapgym.report.plots import require_matplotlib, save_figure
 
     import flapgym
 
@@ -363,10 +363,8 @@ def passive_report(out: Path) -> dict[str, Any]:
         axs[1].legend(fontsize=8)
         axs[1].grid(alpha=0.3)
         fig.suptitle(f"{case}: abdomen pitch with the fitted spring-damper (k, c, tau_0 = {law.k:.4g}, {law.c:.4g}, {law.tau_0:.4g})")
-        fig.tight_layout()
         fn = f"passive_{case}.png"
-        fig.savefig(out / fn, dpi=110)
-        plt.close(fig)
+        save_figure(fig, out / fn)
         figs.append(fn)
         rows.append((case, s, s.get("comparison"), s.get("passive_theta_A"), s["prescribed_theta_A"]
                      if "prescribed_theta_A" in s else None))

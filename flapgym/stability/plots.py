@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.report.plots import require_matplotlib
+from flapgym.report.plots import require_matplotlib, save_figure
 
 __all__ = ["plot_modes", "plot_compare_insects"]
 
@@ -45,10 +45,8 @@ def plot_modes(res: Any, folder: str | Path, name: str | None = None) -> list[st
     ax[0, 0].set_ylabel("delta x_i(t)")
     ax[1, 0].set_ylabel("p_i(t)")
     ax[0, 0].legend(fontsize=7)
-    fig.tight_layout()
     path = out / f"floquet_modes_{tag}.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return [str(path)]
 
 
@@ -68,8 +66,6 @@ def plot_compare_insects(rows: list[dict[str, Any]], folder: str | Path) -> list
     ax[1].set_ylabel("|rho| per wingbeat")
     ax[1].set_ylim(0, 1.05)
     ax[1].legend(fontsize=7)
-    fig.tight_layout()
     path = out / "fig14_compare_insects.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return [str(path)]
