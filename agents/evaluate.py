@@ -18,10 +18,6 @@ from typing import Any
 import numpy as np
 import yaml
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from train import ALGOS  # noqa: E402
-
 
 def load_run(run: Path, which: str = "best"):
     """(model, resolved config) of a training run folder."""

@@ -49,7 +49,6 @@ def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[s
 def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None):
     import gymnasium as gym
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
-    from stable_baselines3.common.monitor import Monitor  # noqa: F401 (make_vec_env wraps in Monitor)
 
     import flapgym.envs  # noqa: F401  (registers the ids)
 

@@ -14,7 +14,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 BASELINE = r"""
 import json, time, numpy as np

@@ -39,7 +39,7 @@ from flapgym.model.gait import CLIMB_X_F, PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUN
 from flapgym.model.insect import load_insect
 from flapgym.physics import layout as L
 from flapgym.sim.integrate import STATUS_MESSAGES
-from flapgym.sim.simulate import W1, W2, ModelOptions, Simulator, simulate_batch
+from flapgym.sim.simulate import ModelOptions, Simulator, simulate_batch
 
 __all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
 

@@ -8,7 +8,6 @@ finishes), ``DIR/best_gait.yaml`` (a gait file for ``flapgym simulate``) and
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from flapgym.errors import FlapgymValueError

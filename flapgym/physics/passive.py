@@ -17,7 +17,6 @@ as in :mod:`flapgym.physics.dynamics`). The state is (x, xdot, theta_A, theta_A'
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from flapgym.physics.dynamics import _LIVE, _v3, outputs_from, part_accel, wing_forces

@@ -19,9 +19,7 @@ import numpy as np
 from numba import njit
 
 from flapgym.physics.aero import coefficients, station_force, station_force_changes, wing_velocity_terms
-from flapgym.physics.dynamics import (
-    accel, classify, position_rhs, rhs_prescribed, switch_basis, wing_forces,
-)
+from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, switch_basis
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive
 from flapgym.physics.layout import (

@@ -8,7 +8,6 @@ J for all seven cases is checked by the slow tests in ``test_paper_cases.py``.
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
 
@@ -16,7 +15,7 @@ import numpy as np
 import pytest
 
 import flapgym
-from flapgym.baselines import OptimizerSettings, Problem, ShootingError, optimize
+from flapgym.baselines import OptimizerSettings, Problem, optimize
 from flapgym.baselines import optimizer as opt_mod
 from flapgym.baselines.local import local_solve
 from flapgym.cli import main
