@@ -70,6 +70,32 @@ def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str 
     return cls(policy, env, seed=seed, tensorboard_log=tensorboard, device=device, verbose=0, **kw)
 
 
+def config_callbacks(hp: dict[str, Any]) -> list:
+    """The callbacks of the config's ``callback`` key, read as rl-zoo3 reads it: a dotted
+    class name, a ``{name: kwargs}`` mapping, or a list of them."""
+    import importlib
+
+    spec = hp.get("callback")
+    if spec is None:
+        return []
+    out = []
+    for item in spec if isinstance(spec, list) else [spec]:
+        name, kwargs = (next(iter(item.items())) if isinstance(item, dict) and len(item) == 1 else (item, {}))
+        if not isinstance(name, str) or "." not in name or not isinstance(kwargs, dict):
+            raise SystemExit(f"train.py: error: callback entries are 'module.Class' or {{'module.Class': {{kwargs}}}}, "
+                             f"got {item!r}")
+        mod, _, cls = name.rpartition(".")
+        try:
+            klass = getattr(importlib.import_module(mod), cls)
+        except (ImportError, AttributeError) as e:
+            raise SystemExit(f"train.py: error: callback {name!r} cannot be imported ({e})") from None
+        try:
+            out.append(klass(**kwargs))
+        except (TypeError, ValueError) as e:
+            raise SystemExit(f"train.py: error: callback {name}: {e}") from None
+    return out
+
+
 def latest_checkpoint(out: Path) -> tuple[Path | None, int]:
     ck = out / "checkpoints"
     best, steps = None, -1
@@ -161,7 +187,7 @@ def main(argv=None) -> int:
         def _on_step(self) -> bool:
             return self.seconds is None or time.time() - self.t0 < self.seconds
 
-    callbacks = CallbackList([
+    callbacks = CallbackList(config_callbacks(hp) + [
         WallBudget(None if args.budget_min is None else 60.0 * args.budget_min),
         CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
                            name_prefix="model", save_replay_buffer=args.algo != "ppo",
