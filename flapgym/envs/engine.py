@@ -82,6 +82,10 @@ class RewardConfig:
     position_scale: float | None = None  # m; None: 0.25 l (monarch 0.015 m)
     position_far_scale: float | None = None  # m; None: 2.5 l (monarch 0.15 m)
     angle_scale: float = 0.05  # rad; rates are scaled by 2 pi f_n angle_scale
+    # the energy term sees int E dt + m g (dz - x_f,z) T / 2: the potential energy's linear trend
+    # over a wingbeat that misses the task's vertical displacement is taken out, so sinking
+    # does not lower the energy cost (see the env docstring, Rewards)
+    detrend_energy: bool = True
 
     def __post_init__(self) -> None:
         for k in ("alive_bonus", "energy_weight", "torque_weight", "velocity_weight", "position_weight",
@@ -95,6 +99,8 @@ class RewardConfig:
                 raise FlapgymValueError(f"{k} must be > 0 (or None for the default), got {v!r}")
         if self.angle_scale <= 0:
             raise FlapgymValueError(f"angle_scale must be > 0, got {self.angle_scale!r}")
+        if not isinstance(self.detrend_energy, bool):
+            raise FlapgymValueError(f"detrend_energy must be True or False, got {self.detrend_energy!r}")
 
 
 @dataclass(frozen=True)
@@ -338,6 +344,10 @@ class FlightEngine:
             J = W1 * np.abs(eint) + W2 * np.abs(tint)
             dx = x_T - x_start - self.x_f
             dv = v_T - v_start
+            # the energy the reward charges: eq 20's integral with the linear trend of the
+            # potential -m g z taken out over a wingbeat whose vertical displacement misses the
+            # task's (dx[:, 2] = 0 for a periodic gait, so then it is the eq-19 energy exactly)
+            eint_reward = eint + self.mass * G * dx[:, 2] * T / 2 if cfg.detrend_energy else eint
             if self.mode == "gait":
                 e = dx
                 boundary = np.zeros((n, self.ref_boundary.size))
@@ -353,7 +363,7 @@ class FlightEngine:
             out_of_envelope = ok & ((speed > self.max_speed) | (pos_err > self.max_position_error))
             terms = {
                 "reward_alive": np.full(n, cfg.alive_bonus),
-                "reward_energy": -cfg.energy_weight * _sat(W1 * np.abs(eint) / self.J_scale),
+                "reward_energy": -cfg.energy_weight * _sat(W1 * np.abs(eint_reward) / self.J_scale),
                 "reward_torque": -cfg.torque_weight * _sat(W2 * np.abs(tint) / self.J_scale),
                 "reward_velocity": -cfg.velocity_weight * _sat(_norm(dv) / self.velocity_scale),
                 # two scales: the near one rewards holding the target precisely, the far one
@@ -385,7 +395,8 @@ class FlightEngine:
                 self.prev_boundary[rows] = np.where(okc, boundary, self.prev_boundary[rows])
                 self.prev_action[rows] = np.where(okc, actions, self.prev_action[rows])
         obs, clipped = self.observe(rows)
-        raw = dict(J=J, energy_integral=eint, torque_integral=tint, mean_power=scal[:, S_MEANP],
+        raw = dict(J=J, energy_integral=eint, energy_integral_reward=eint_reward, torque_integral=tint,
+                   mean_power=scal[:, S_MEANP],
                    dx=dx, dv=dv, position_error=e, speed=speed, x=x_T, v=v_T)
         if not all_ok:  # a failed simulation has no physical quantities
             raw = {k: np.where(ok if val.ndim == 1 else okc, val, np.nan) for k, val in raw.items()}

@@ -116,7 +116,7 @@ class FlightEnv(gym.Env):
     | term | value | default weight |
     |------|-------|----------------|
     | reward_alive | alive_bonus | 1.0 |
-    | reward_energy | -energy_weight s(1e4 abs(int E dt) / J_ref) | 0.3 |
+    | reward_energy | -energy_weight s(1e4 abs(int E dt + m g dz T / 2) / J_ref) | 0.3 |
     | reward_torque | -torque_weight s(1e3 abs(int norm(tau) dt) / J_ref) | 0.3 |
     | reward_velocity | -velocity_weight s(norm(xdot(T) - xdot(0)) / velocity_scale) | 0.15 |
     | reward_position | -position_weight (s(e / position_scale) + s(e / position_far_scale)) / 2, e = norm(position error) | 0.15 |
@@ -124,7 +124,14 @@ class FlightEnv(gym.Env):
     | reward_termination | -termination_penalty when the episode terminates | 0.0 |
 
     Energy and torque are the two terms of the paper's objective J (eq 19) over the
-    wingbeat, E from eq 20 with positions measured from the wingbeat's start; J_ref
+    wingbeat, E from eq 20 with positions measured from the wingbeat's start, except
+    that the energy term takes out the linear trend of the potential energy over a
+    wingbeat that misses the task's vertical displacement: dz = z(T) - z(0) - x_f,z
+    (NED, so dz > 0 is sinking), m the insect's mass. For a periodic gait dz = 0 and the
+    term is eq 19's exactly; without it, sinking lowered the energy cost (0.3% of J per
+    0.07 mm of sink per wingbeat) and SAC agents sank to the edge of the flight envelope
+    and held there (`detrend_energy=False` restores the plain eq-20 integral;
+    `info["energy_integral_reward"]` is the integral the term charges). J_ref
     is the paper's J of the task's gait (monarch hover 0.0298, fixed abdomen 0.0313,
     climb 0.5870 / 0.5899, hawkmoth 0.1282, bumblebee 9.436e-4, fruit fly 1.018e-6), so
     the paper's gait costs 1 in total. velocity_scale = 0.05 v_ref (monarch 0.031 m/s)
@@ -143,7 +150,7 @@ class FlightEnv(gym.Env):
     With the default weights every reward lies in [0, 1], positive near a good
     periodic gait; a terminated episode earns nothing more, so ending an episode
     never pays better than flying on. Every term, and the raw quantities (`J`,
-    `energy_integral`, `torque_integral`, `dx`, `dv`, `position_error`, `mean_power`,
+    `energy_integral`, `energy_integral_reward`, `torque_integral`, `dx`, `dv`, `position_error`, `mean_power`,
     `gait_params` (the 19 parameters applied, `flapgym.model.gait.PARAM_NAMES`
     order), `angle_jump`, `rate_jump`, `continuity_jump`, `wind`, `sim_status`), are
     in `info`.
@@ -166,7 +173,7 @@ class FlightEnv(gym.Env):
     from the reference gait), the reward weights and scales of the table above
     (`alive_bonus`, `energy_weight`, `torque_weight`, `velocity_weight`,
     `position_weight`, `continuity_weight`, `termination_penalty`, `velocity_scale`,
-    `position_scale`, `position_far_scale`, `angle_scale`), `max_speed`, `max_position_error`,
+    `position_scale`, `position_far_scale`, `angle_scale`, `detrend_energy`), `max_speed`, `max_position_error`,
     `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", SPEC 5),
     `wing_centroid` ("paper" or "physical"), `wind` (constant wind velocity added to
     the air velocity, m/s NED, default (0, 0, 0)), `gust_std` (m/s; gusts as a
@@ -178,7 +185,8 @@ class FlightEnv(gym.Env):
     ## Version History
     - v0: initial release (before it, the position term got its far scale and the
       weights moved from 0.2 each to 0.3 / 0.3 / 0.15 / 0.15 / 0.1, after the first SAC
-      agents settled far from the target and 13-22% above the optimizer's J).
+      agents settled far from the target and 13-22% above the optimizer's J; later the
+      energy term's sinking trend was taken out, `detrend_energy`).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": RENDER_FPS}

@@ -43,8 +43,42 @@ def test_energy_and_torque_terms_are_eq19():
     J = 1e4 * abs(info["energy_integral"]) + 1e3 * abs(info["torque_integral"])
     assert info["J"] == pytest.approx(J, rel=1e-14)
     assert info["J"] == pytest.approx(0.0298, rel=0.01)
-    cE = 1e4 * abs(info["energy_integral"]) / 0.0298
+    # the energy term charges eq 20's integral with the potential's linear trend taken out
+    eng = env.unwrapped.engine
+    T = 1.0 / info["gait_params"][0]
+    e_rew = info["energy_integral"] + eng.mass * 9.81 * info["dx"][2] * T / 2
+    assert info["energy_integral_reward"] == pytest.approx(e_rew, rel=1e-14)
+    cE = 1e4 * abs(e_rew) / 0.0298
     assert info["reward_energy"] == pytest.approx(-0.3 * cE / (1 + cE), rel=1e-12)
+    # the Table 1 gait from its published v0 is periodic to the paper's rounding: the
+    # correction is a small fraction of the energy term
+    assert abs(e_rew / info["energy_integral"] - 1) < 0.02
+    env2 = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0, detrend_energy=False)
+    env2.reset(seed=0)
+    _, _, _, _, info2 = env2.step(env2.unwrapped.gait_to_action("monarch-hover"))
+    cE = 1e4 * abs(info2["energy_integral"]) / 0.0298
+    assert info2["energy_integral_reward"] == info2["energy_integral"]
+    assert info2["reward_energy"] == pytest.approx(-0.3 * cE / (1 + cE), rel=1e-12)
+
+
+def test_sinking_does_not_lower_the_energy_cost():
+    """Starting a wingbeat with a small extra downward velocity sinks the flight; eq 20's
+    energy integral drops with it (the potential -m g z falls), which made agents sink to the
+    edge of the flight envelope. The detrended integral the reward charges is at least 5
+    times less sensitive (about 14 times at the optimizer's hover gait, flapgym 0.3)."""
+    env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
+    eng = env.unwrapped.engine
+    a = env.unwrapped.gait_to_action("monarch-hover")
+    out = {}
+    for s in (+1, -1):
+        env.reset(seed=0)
+        eng.v[0] = eng.v[0] + s * np.array([0.0, 0.0, 1e-3])
+        _, _, _, _, info = env.step(a)
+        out[s] = info
+    assert out[1]["dx"][2] - out[-1]["dx"][2] > 1e-4  # the flight sinks
+    d_raw = out[1]["energy_integral"] - out[-1]["energy_integral"]
+    d_rew = out[1]["energy_integral_reward"] - out[-1]["energy_integral_reward"]
+    assert d_raw < 0 and abs(d_rew) < abs(d_raw) / 5
 
 
 def test_position_term_has_two_scales():
