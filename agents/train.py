@@ -5,9 +5,18 @@
 Hyperparameters come from ``configs/agents/<algo>.yml`` (rl-zoo3 format, keyed by env
 id); command-line flags override. The output folder receives the resolved config
 (``config.yml``), periodic checkpoints (``checkpoints/``, with the replay buffer for
-off-policy algorithms), the best model by deterministic evaluation
-(``best_model.zip``), the final model (``final_model.zip``), the evaluation log
-(``evaluations.npz``) and a ``train_summary.json``. ``--resume`` continues from the
+off-policy algorithms), the best model (``best_model.zip``), the final model
+(``final_model.zip``), the evaluation logs and a ``train_summary.json``.
+
+Best model. Every ``--eval-freq`` steps the policy flies a deterministic
+``--steady-wingbeats`` rollout from the task's start (no reset noise) and its steady
+state (the last 10 wingbeats, as in ``agents/evaluate.py``) is logged to
+``steady_evals.jsonl``. ``best_model.zip`` is the policy with the lowest steady J among
+those whose steady state is periodic (|dv| <= ``--select-dv``, position drift per wingbeat
+<= ``--select-drift``, not terminated): the task's objective, where the env reward is a
+proxy for it. SB3's EvalCallback still runs (mean episode reward over
+``--eval-episodes`` episodes with reset noise, ``evaluations.npz``) and keeps its best
+model in ``best_by_reward/best_model.zip``. ``--resume`` continues from the
 newest checkpoint. Nothing is written outside ``--out``.
 """
 
@@ -96,6 +105,46 @@ def config_callbacks(hp: dict[str, Any]) -> list:
     return out
 
 
+def steady_eval_callback(env_id: str, env_kwargs: dict[str, Any], out: Path, freq: int, wingbeats: int,
+                         dv_tol: float, drift_tol: float):
+    """The best-model callback described in the module docstring."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from evaluate import make_env, rollout, steady_figures
+
+    class SteadyEval(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.log = out / "steady_evals.jsonl"
+            self.best = float("inf")
+
+        def _init_callback(self) -> None:
+            self.env = make_env({"env_id": env_id, "env_kwargs": env_kwargs}, wingbeats)
+            if self.log.exists():  # a resumed run keeps the best found before
+                for line in self.log.read_text().splitlines():
+                    rec = json.loads(line)
+                    if rec.get("periodic"):
+                        self.best = min(self.best, rec["J_mean"])
+
+        def _on_step(self) -> bool:
+            if self.n_calls % freq:
+                return True
+            s = steady_figures(rollout(self.model, self.env, seed=0))
+            periodic = bool(not s["terminated"] and s["dv_max"] <= dv_tol
+                            and s["position_drift_per_wingbeat_max"] <= drift_tol)
+            rec = {"timesteps": int(self.num_timesteps), "periodic": periodic, **s}
+            rec["best"] = periodic and s["J_mean"] < self.best
+            if rec["best"]:
+                self.best = s["J_mean"]
+                self.model.save(out / "best_model.zip")
+            with open(self.log, "a") as fh:
+                fh.write(json.dumps(rec) + "\n")
+            return True
+
+    return SteadyEval()
+
+
 def latest_checkpoint(out: Path) -> tuple[Path | None, int]:
     ck = out / "checkpoints"
     best, steps = None, -1
@@ -118,6 +167,12 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--env-kwargs", type=str, default="{}", help="JSON dict passed to gymnasium.make")
     p.add_argument("--eval-freq", type=int, default=5000, help="evaluate every N steps (per env)")
     p.add_argument("--eval-episodes", type=int, default=3)
+    p.add_argument("--steady-wingbeats", type=int, default=60,
+                   help="wingbeats of the deterministic rollout that selects the best model")
+    p.add_argument("--select-dv", type=float, default=1e-3,
+                   help="periodic if the steady |dv| is at most this (m/s)")
+    p.add_argument("--select-drift", type=float, default=1e-4,
+                   help="periodic if the steady position drift per wingbeat is at most this (m)")
     p.add_argument("--checkpoint-freq", type=int, default=10000, help="checkpoint every N steps (per env)")
     p.add_argument("--budget-min", type=float, default=None, help="stop after this many minutes of training (wall)")
     p.add_argument("--tensorboard", action="store_true", help="log to OUT/tb")
@@ -131,6 +186,12 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     if args.timesteps is not None and args.timesteps <= 0:
         raise SystemExit("train.py: error: --timesteps must be > 0")
+    if args.steady_wingbeats < 11:
+        raise SystemExit(f"train.py: error: --steady-wingbeats must be >= 11 (10 steady ones after a transient), "
+                         f"got {args.steady_wingbeats}")
+    for k in ("select_dv", "select_drift"):
+        if not getattr(args, k) > 0:
+            raise SystemExit(f"train.py: error: --{k.replace('_', '-')} must be > 0, got {getattr(args, k)}")
     try:
         env_kwargs = json.loads(args.env_kwargs)
         assert isinstance(env_kwargs, dict)
@@ -192,9 +253,11 @@ def main(argv=None) -> int:
         CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
                            name_prefix="model", save_replay_buffer=args.algo != "ppo",
                            save_vecnormalize=bool(norm)),
-        EvalCallback(eval_env, best_model_save_path=str(out), log_path=str(out),
+        EvalCallback(eval_env, best_model_save_path=str(out / "best_by_reward"), log_path=str(out),
                      eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
                      deterministic=True, verbose=0),
+        steady_eval_callback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
+                             args.select_dv, args.select_drift),
     ])
     remaining = max(0, total - done_steps)
     t0 = time.time()
@@ -208,6 +271,13 @@ def main(argv=None) -> int:
                "budget_min": args.budget_min,
                "wall_s": wall, "steps_per_s": (model.num_timesteps - done_steps) / wall if wall > 0 else None,
                "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
+    steady = out / "steady_evals.jsonl"
+    if steady.exists():
+        recs = [json.loads(x) for x in steady.read_text().splitlines()]
+        best = [r for r in recs if r["best"]]
+        summary["best_model"] = ({k: best[-1][k] for k in ("timesteps", "J_mean", "dv_max",
+                                                          "position_drift_per_wingbeat_max")}
+                                 if best else None)
     ev = out / "evaluations.npz"
     if ev.exists():
         z = np.load(ev)

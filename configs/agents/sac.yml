@@ -19,6 +19,15 @@ default: &sac_default
   target_entropy: -36.0
   normalize: false
   policy_kwargs: {net_arch: [256, 256]}
+  # lower the exploration noise and the learning rate over the first 60k wingbeats
+  # (~17 minutes on one core): the deterministic gait moves closer to the energy optimum
+  callback:
+    - flapgym.envs.sb3.SACAnneal:
+        target_entropy_start: -36.0
+        target_entropy_end: -90.0
+        learning_rate_start: 0.0005
+        learning_rate_end: 0.0001
+        steps: 60000
 
 flapgym/MonarchHover-v0:
   <<: *sac_default

@@ -30,9 +30,40 @@ def run(tmp_path_factory):
 
 
 def test_train_writes_everything_inside_out(run):
-    for f in ("config.yml", "final_model.zip", "best_model.zip", "train_summary.json", "evaluations.npz"):
+    for f in ("config.yml", "final_model.zip", "best_by_reward/best_model.zip", "train_summary.json",
+              "evaluations.npz", "steady_evals.jsonl"):
         assert (run / f).exists(), f
     assert list((run / "checkpoints").glob("model_*_steps.zip"))
+
+
+def test_best_model_is_the_lowest_steady_J_among_periodic_evaluations(tmp_path):
+    """With tolerances that pass every evaluation, best_model.zip is the evaluation with the
+    lowest steady J, and evaluating it again gives that J (the rollout is deterministic)."""
+    import evaluate as E
+
+    out = tmp_path / "sel"
+    train(out, steps=400, extra=("--select-dv", "1e9", "--select-drift", "1e9", "--steady-wingbeats", "12",
+                                 "--env-kwargs", '{"max_speed": 1e3, "max_position_error": 1e3}'))
+    recs = [json.loads(x) for x in (out / "steady_evals.jsonl").read_text().splitlines()]
+    assert [r["timesteps"] for r in recs] == [200, 400]
+    ok = [r for r in recs if r["periodic"]]
+    assert ok, recs
+    best = min(ok, key=lambda r: r["J_mean"])
+    assert [r["best"] for r in recs].count(True) >= 1 and best["best"]
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["best_model"]["J_mean"] == best["J_mean"] and s["best_model"]["timesteps"] == best["timesteps"]
+    model, cfg = E.load_run(out)
+    again = E.steady_figures(E.rollout(model, E.make_env(cfg, 12), seed=0))
+    assert again["J_mean"] == pytest.approx(best["J_mean"], rel=1e-12)
+
+
+def test_no_best_model_until_an_evaluation_is_periodic(tmp_path):
+    out = tmp_path / "strict"
+    train(out, steps=200, extra=("--select-dv", "1e-12", "--select-drift", "1e-12", "--steady-wingbeats", "12"))
+    recs = [json.loads(x) for x in (out / "steady_evals.jsonl").read_text().splitlines()]
+    assert len(recs) == 1 and not recs[0]["periodic"] and not recs[0]["best"]
+    assert not (out / "best_model.zip").exists()
+    assert json.loads((out / "train_summary.json").read_text())["best_model"] is None
 
 
 def test_evaluate_and_compare_end_to_end(run, tmp_path):
@@ -76,10 +107,11 @@ def test_rl_zoo3_reads_the_shipped_config(tmp_path):
 
 
 def test_shipped_sac_configs_differ_only_where_documented():
-    """sac_hold.yml is sac.yml with gamma 0.9 (docs/agents.md)."""
+    """sac_hold.yml is sac.yml with gamma 0.9 and without the annealing (docs/agents.md)."""
     import train as T
 
     shipped = T.load_hyperparams("sac", "flapgym/MonarchHover-v0")
     hold = T.load_hyperparams("sac", "flapgym/MonarchHover-v0", ROOT / "configs" / "agents" / "sac_hold.yml")
     assert shipped["target_entropy"] == -36.0 and shipped["gamma"] == 0.8
-    assert {k for k in shipped if shipped[k] != hold.get(k)} == {"gamma"} and hold["gamma"] == 0.9
+    assert list(shipped["callback"][0]) == ["flapgym.envs.sb3.SACAnneal"]
+    assert {k for k in shipped if shipped[k] != hold.get(k)} == {"gamma", "callback"} and hold["gamma"] == 0.9
