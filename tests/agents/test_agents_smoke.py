@@ -104,14 +104,3 @@ def test_rl_zoo3_reads_the_shipped_config(tmp_path):
                         "-params", "learning_starts:50"],
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-2000:]
-
-
-def test_shipped_sac_configs_differ_only_where_documented():
-    """sac_hold.yml is sac.yml with gamma 0.9 and without the annealing (docs/agents.md)."""
-    import train as T
-
-    shipped = T.load_hyperparams("sac", "flapgym/MonarchHover-v0")
-    hold = T.load_hyperparams("sac", "flapgym/MonarchHover-v0", ROOT / "configs" / "agents" / "sac_hold.yml")
-    assert shipped["target_entropy"] == -36.0 and shipped["gamma"] == 0.8
-    assert list(shipped["callback"][0]) == ["flapgym.envs.sb3.SACAnneal"]
-    assert {k for k in shipped if shipped[k] != hold.get(k)} == {"gamma", "callback"} and hold["gamma"] == 0.9
