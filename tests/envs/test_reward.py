@@ -65,7 +65,7 @@ def test_sinking_does_not_lower_the_energy_cost():
     """Starting a wingbeat with a small extra downward velocity sinks the flight; eq 20's
     energy integral drops with it (the potential -m g z falls), which made agents sink to the
     edge of the flight envelope. The detrended integral the reward charges is at least 5
-    times less sensitive (about 14 times at the optimizer's hover gait, flapgym 0.3)."""
+    times less sensitive (about 14 times at the optimizer's hover gait, docs/envs.md)."""
     env = gym.make("flapgym/MonarchHover-v0", reset_noise_scale=0.0)
     eng = env.unwrapped.engine
     a = env.unwrapped.gait_to_action("monarch-hover")
