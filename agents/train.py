@@ -272,6 +272,7 @@ def main(argv=None) -> int:
                "wall_s": wall, "steps_per_s": (model.num_timesteps - done_steps) / wall if wall > 0 else None,
                "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
     steady = out / "steady_evals.jsonl"
+    summary["best_model"] = None  # no periodic evaluation (yet)
     if steady.exists():
         recs = [json.loads(x) for x in steady.read_text().splitlines()]
         best = [r for r in recs if r["best"]]
