@@ -202,7 +202,11 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
            else {"status": "skipped", "reason": "--polish-maxiter 0"})
     files = plots(out, insect, [("learned", learned, L["v0_orbit"]), (opt_label, opt, O["v0_orbit"])],
                   ev["per_wingbeat"], rec)
-    res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "learned": L, "yardstick": O, "steady": ev["steady"],
+    summary_file = Path(rl) / "train_summary.json"
+    res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"], "abdomen": bool(eng.abdomen),
+           "env_kwargs": cfg.get("env_kwargs") or {}, "run": str(rl),
+           "train_summary": json.loads(summary_file.read_text()) if summary_file.exists() else None,
+           "learned": L, "yardstick": O, "steady": ev["steady"],
            "closed_loop": ev.get("closed_loop"), "recovery": rec, "polish_from_learned": pol, "figures": files,
            "J_ratio_learned_to_yardstick": L["J"] / O["J"], "flapgym_version": flapgym.__version__}
     (out / "compare.json").write_text(json.dumps(res, indent=2))

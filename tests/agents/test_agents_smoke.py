@@ -80,6 +80,29 @@ def test_evaluate_and_compare_end_to_end(run, tmp_path):
     assert abs(res["yardstick"]["J"] - 0.0298) < 0.003 * 0.0298 * 2
 
 
+def test_summarize_tables_the_runs_and_answers_the_abdomen_question(run, tmp_path):
+    """agents/summarize.py over a hover run with and one without the abdomen: one table per
+    group and the abdomen statement, its savings computed from the compare outputs."""
+    import compare as C
+    import summarize as S
+
+    noab = tmp_path / "noab"
+    assert train(noab, steps=300, extra=("--env-kwargs", '{"abdomen": false}')) == 0
+    a = C.compare(run, tmp_path / "cmp-a", wingbeats=8, polish_maxiter=0)
+    b = C.compare(noab, tmp_path / "cmp-b", wingbeats=8, polish_maxiter=0)
+    assert a["abdomen"] and not b["abdomen"] and a["seed"] == 0
+    res = S.summarize([tmp_path / "cmp-a", tmp_path / "cmp-b"], tmp_path / "sum")
+    md = (tmp_path / "sum" / "summary.md").read_text()
+    assert "abdomen undulating (1 run)" in md and "abdomen fixed (1 run)" in md
+    assert "Do the learned gaits show the abdomen's benefit?" in md
+    ab = res["abdomen"]
+    assert ab["J_saving"] == [pytest.approx(1 - a["learned"]["J"] / b["learned"]["J"], rel=1e-12)]
+    assert ab["optimizer_J_saving"] == pytest.approx(1 - 0.0298 / 0.0313, abs=0.003)  # the published pair
+    assert ab["shows_benefit"]["J"] == (a["learned"]["J"] < b["learned"]["J"])
+    with pytest.raises(SystemExit, match="no compare.json"):
+        S.summarize([tmp_path], tmp_path / "sum2")
+
+
 def test_training_is_reproducible_for_a_seed(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     train(a, steps=250, seed=3)
