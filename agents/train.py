@@ -118,14 +118,15 @@ def steady_eval_callback(env_id: str, env_kwargs: dict[str, Any], out: Path, fre
             super().__init__()
             self.log = out / "steady_evals.jsonl"
             self.best = float("inf")
+            self.best_record: dict[str, Any] | None = None  # the evaluation best_model.zip is
 
         def _init_callback(self) -> None:
             self.env = make_env({"env_id": env_id, "env_kwargs": env_kwargs}, wingbeats)
             if self.log.exists():  # a resumed run keeps the best found before
                 for line in self.log.read_text().splitlines():
                     rec = json.loads(line)
-                    if rec.get("periodic"):
-                        self.best = min(self.best, rec["J_mean"])
+                    if rec["best"]:
+                        self.best, self.best_record = rec["J_mean"], rec
 
         def _on_step(self) -> bool:
             if self.n_calls % freq:
@@ -136,7 +137,7 @@ def steady_eval_callback(env_id: str, env_kwargs: dict[str, Any], out: Path, fre
             rec = {"timesteps": int(self.num_timesteps), "periodic": periodic, **s}
             rec["best"] = periodic and s["J_mean"] < self.best
             if rec["best"]:
-                self.best = s["J_mean"]
+                self.best, self.best_record = s["J_mean"], rec
                 self.model.save(out / "best_model.zip")
             with open(self.log, "a") as fh:
                 fh.write(json.dumps(rec) + "\n")
@@ -248,6 +249,8 @@ def main(argv=None) -> int:
         def _on_step(self) -> bool:
             return self.seconds is None or time.time() - self.t0 < self.seconds
 
+    steady_eval = steady_eval_callback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs),
+                                       args.steady_wingbeats, args.select_dv, args.select_drift)
     callbacks = CallbackList(config_callbacks(hp) + [
         WallBudget(None if args.budget_min is None else 60.0 * args.budget_min),
         CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
@@ -256,8 +259,7 @@ def main(argv=None) -> int:
         EvalCallback(eval_env, best_model_save_path=str(out / "best_by_reward"), log_path=str(out),
                      eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
                      deterministic=True, verbose=0),
-        steady_eval_callback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
-                             args.select_dv, args.select_drift),
+        steady_eval,
     ])
     remaining = max(0, total - done_steps)
     t0 = time.time()
@@ -271,14 +273,9 @@ def main(argv=None) -> int:
                "budget_min": args.budget_min,
                "wall_s": wall, "steps_per_s": (model.num_timesteps - done_steps) / wall if wall > 0 else None,
                "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
-    steady = out / "steady_evals.jsonl"
-    summary["best_model"] = None  # no periodic evaluation (yet)
-    if steady.exists():
-        recs = [json.loads(x) for x in steady.read_text().splitlines()]
-        best = [r for r in recs if r["best"]]
-        summary["best_model"] = ({k: best[-1][k] for k in ("timesteps", "J_mean", "dv_max",
-                                                          "position_drift_per_wingbeat_max")}
-                                 if best else None)
+    best = steady_eval.best_record  # None before the first periodic evaluation
+    summary["best_model"] = (None if best is None else
+                             {k: best[k] for k in ("timesteps", "J_mean", "dv_max", "position_drift_per_wingbeat_max")})
     ev = out / "evaluations.npz"
     if ev.exists():
         z = np.load(ev)

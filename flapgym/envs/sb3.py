@@ -144,12 +144,12 @@ class SACAnneal(BaseCallback):
 
     def _apply(self) -> None:
         te, lr = self.values(self.model.num_timesteps)
-        if not hasattr(self.model, "target_entropy"):
-            raise TypeError(f"SACAnneal works with SAC, not {type(self.model).__name__}")
         self.model.target_entropy = te
         self.model.lr_schedule = _Constant(lr)
 
     def _on_training_start(self) -> None:
+        if not hasattr(self.model, "target_entropy"):
+            raise TypeError(f"SACAnneal works with SAC, not {type(self.model).__name__}")
         self._apply()
 
     def _on_step(self) -> bool:
