@@ -5,12 +5,20 @@ before the simulator-entry/task redesign (rel 1e-9). Every registered env id's s
 rollout (observations, rewards, flags, J and every reward term, single and batched), the
 shipped gaits' simulations and the Floquet figures must come out the same. The optimizer
 and report categories are slow and live under ``-m slow``.
+
+Each category is recorded in a fresh interpreter: numba reuses an already-loaded compiled
+specialisation for a compatible argument type (a read-only array passed where a writable
+one was compiled first, say), so inside one long pytest process the order of earlier tests
+could pick other machine code and move central-difference Floquet figures at 1e-7.
 """
 
 from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -29,23 +37,26 @@ def _goldens_module():
 G = _goldens_module()
 
 
-def _check(category: str) -> None:
+def _check(category: str, tmp_path: Path) -> None:
     path = GOLDENS / f"{category}.json"
     old = json.loads(path.read_text())
-    new = json.loads(json.dumps(G.record(category)))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "goldens.py"), "record", "--out", str(tmp_path),
+                    "--only", category], check=True, env=env, capture_output=True)
+    new = json.loads((tmp_path / f"{category}.json").read_text())
     d = G.diff(old, new)
     assert not d, f"{category}: {len(d)} numbers changed, first: " + "; ".join(d[:5])
 
 
 @pytest.mark.parametrize("category", G.FAST)
-def test_fast_goldens_unchanged(category):
-    _check(category)
+def test_fast_goldens_unchanged(category, tmp_path):
+    _check(category, tmp_path)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("category", G.SLOW)
-def test_slow_goldens_unchanged(category):
-    _check(category)
+def test_slow_goldens_unchanged(category, tmp_path):
+    _check(category, tmp_path)
 
 
 def test_diff_detects_a_change():
