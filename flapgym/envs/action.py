@@ -13,10 +13,16 @@ onto one gait parameter:
   ``|phi_m| + |phi_0| <= 5 pi/12`` and ``|psi_m| + |psi_0| <= pi/36`` hold by
   construction.
 
-There is no nominal-gait offset: a = 0 is the middle of every interval, not a shipped
-gait. Parameters the task does not let the agent set are taken from a fixed gait.
+By default there is no nominal-gait offset: a = 0 is the middle of every interval, not a
+shipped gait. Parameters the task does not let the agent set are taken from a fixed gait.
 The map is vectorised over a leading batch axis and has an exact inverse
 (:meth:`GaitMap.to_action`) on the admissible set.
+
+:class:`NominalGaitMap` (the ``nominal_gait=`` option of every task) makes the action a
+bounded correction around a nominal gait g: with u_g the point of g in the unit cube above
+and w = ``nominal_scale``, u = u_g + a min(w, 1 - u_g) for a >= 0 and u_g + a min(w, u_g)
+for a < 0. So a = 0 flies g exactly, each parameter moves at most w of its interval either
+way, and u stays in [0, 1]: every correction is an admissible gait by construction.
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ from flapgym.physics import layout as L
 
 __all__ = [
     "GaitMap",
+    "NominalGaitMap",
     "PHI_K_MARGIN",
     "THETA_C_MARGIN",
     "ACTION_PARAMS",
@@ -99,8 +106,11 @@ class GaitMap:
         """Actions (N, k) in [-1, 1] -> (params (N, 19), v0 (N, 3)); v0 is the fixed gait's
         unless the map sets it."""
         a = np.asarray(action, dtype=float)
-        n = a.shape[0]
-        u = 0.5 * (a + 1.0)
+        return self.from_unit(0.5 * (a + 1.0))
+
+    def from_unit(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Points u (N, k) of the unit cube -> (params (N, 19), v0 (N, 3))."""
+        n = u.shape[0]
         vals = self.lo + u * (self.hi - self.lo)
         P = np.tile(self.base_params, (n, 1))
         V = np.tile(self.base_v0, (n, 1))
@@ -117,6 +127,10 @@ class GaitMap:
     def to_action(self, gait: Gait) -> np.ndarray:
         """The action (k,) float64 that maps onto ``gait`` (its parameters must be admissible
         and inside the margins; values outside are clipped to [-1, 1])."""
+        return np.clip(2.0 * self.to_unit(gait) - 1.0, -1.0, 1.0)
+
+    def to_unit(self, gait: Gait) -> np.ndarray:
+        """The point u (k,) of the unit cube that maps onto ``gait`` (not clipped)."""
         p = gait.params()
         v0 = np.asarray(gait.v0, dtype=float)
         u = np.empty(self.dim)
@@ -131,11 +145,45 @@ class GaitMap:
                 u[j] = val / room if room > 0 else 0.0
             else:
                 u[j] = (val - self.lo[j]) / (self.hi[j] - self.lo[j])
-        return np.clip(2.0 * u - 1.0, -1.0, 1.0)
+        return u
 
     def gait(self, params: np.ndarray, v0: np.ndarray, **kw) -> Gait:
         """A :class:`Gait` object from one row of :meth:`__call__`'s output."""
         return Gait.from_params(np.asarray(params, dtype=float), v0=tuple(np.asarray(v0, dtype=float)), **kw)
+
+
+class NominalGaitMap(GaitMap):
+    """Actions in [-1, 1]^k as a bounded correction around ``nominal`` (module docstring):
+    a = 0 is the nominal gait, each parameter moves at most ``scale`` of its interval, and
+    every action is an admissible gait. The parameters the agent does not set are the
+    nominal gait's."""
+
+    def __init__(self, f_n: float, names: Sequence[str], nominal: Gait, *, scale: float = 0.1,
+                 abdomen: bool = True):
+        super().__init__(f_n, names, nominal, abdomen=abdomen)
+        if not 0 < scale <= 1:
+            raise FlapgymValueError(f"nominal_scale must be in (0, 1], got {scale!r}")
+        self.nominal = nominal
+        self.scale = float(scale)
+        u = self.to_unit(nominal)
+        if np.any(u < -1e-9) or np.any(u > 1 + 1e-9):
+            bad = [n for n, x in zip(self.names, u) if not -1e-9 <= x <= 1 + 1e-9]
+            raise FlapgymValueError(f"nominal_gait {nominal.name!r}: {bad} outside the admissible set "
+                                    f"(margins phi_K, theta_C >= {PHI_K_MARGIN})")
+        self.u_nominal = np.clip(u, 0.0, 1.0)
+        self.w_up = np.minimum(self.scale, 1.0 - self.u_nominal)
+        self.w_down = np.minimum(self.scale, self.u_nominal)
+
+    def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a = np.asarray(action, dtype=float)
+        return self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down))
+
+    def to_action(self, gait: Gait) -> np.ndarray:
+        d = self.to_unit(gait) - self.u_nominal
+        w = np.where(d >= 0, self.w_up, self.w_down)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            a = np.where(w > 0, d / np.where(w > 0, w, 1.0), 0.0)
+        return np.clip(a, -1.0, 1.0)
 
 
 def kin_rows(params: np.ndarray) -> np.ndarray:

@@ -1,15 +1,22 @@
-"""Gymnasium adapters: one step per wingbeat (:class:`FlightEnv`) and the one-shot gait bandit (:class:`GaitEnv`)."""
+"""Gymnasium adapters: one step per wingbeat (:class:`FlightEnv`) and the one-shot gait bandit (:class:`GaitEnv`).
+
+Both only adapt :class:`~flapgym.envs.engine.FlightEngine` (the loop; the task object owns
+reset, rewards and termination) to ``gymnasium.Env``: they validate the action, enforce
+reset after an episode ended and unpack row 0 of the engine's batch.
+"""
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import gymnasium as gym
 from gymnasium import spaces
 
-from flapgym.envs.engine import DEFAULT_N_SAMPLES, DEFAULT_SIM_RTOL, Envelope, FlightEngine, RewardConfig
-from flapgym.envs.tasks import Task
+from flapgym.envs import rewards as R
+from flapgym.envs.engine import FlightEngine
+from flapgym.envs.options import EnvOptions
+from flapgym.envs.task import FlightTask, GaitTask, Task
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["FlightEnv", "GaitEnv", "check_action", "RENDER_FPS"]
@@ -18,17 +25,19 @@ RENDER_FPS = 4
 
 
 def check_action(action: Any, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """Validate an action (batch): finite, right shape. Returns (float64 clipped to [-1, 1],
-    per-row flag whether clipping changed it). Raises ValueError on NaN/inf or bad shape."""
+    """Validate an action (batch): real numbers, exactly ``shape``, finite. Returns (float64
+    clipped to [-1, 1], per-row flag whether clipping changed it). Raises
+    :class:`~flapgym.errors.FlapgymValueError` (a ValueError) naming the expected shape."""
+    want = f"a real-valued array of shape {shape} (the action space's, entries in [-1, 1])"
     try:
-        a = np.asarray(action, dtype=np.float64)
+        raw = np.asarray(action)
     except (TypeError, ValueError):
-        raise FlapgymValueError(f"action must be an array of numbers with shape {shape}, got {action!r}") from None
-    if a.shape != shape:
-        if a.size == int(np.prod(shape)):
-            a = a.reshape(shape)
-        else:
-            raise FlapgymValueError(f"action must have shape {shape}, got {a.shape}")
+        raise FlapgymValueError(f"action must be {want}, got {action!r}") from None
+    if raw.dtype.kind not in "fiu":
+        raise FlapgymValueError(f"action must be {want}, got dtype {raw.dtype}")
+    if raw.shape != shape:
+        raise FlapgymValueError(f"action must have shape {shape} (the action space's), got {raw.shape}")
+    a = raw.astype(np.float64)
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a)).tolist()
         raise FlapgymValueError(
@@ -40,10 +49,10 @@ def check_action(action: Any, shape: tuple[int, ...]) -> tuple[np.ndarray, np.nd
     return c, flag
 
 
-def _engine_kwargs(kw: dict[str, Any]) -> dict[str, Any]:
-    reward = RewardConfig(**{k: kw.pop(k) for k in list(kw) if k in RewardConfig.__dataclass_fields__})
-    envelope = Envelope(**{k: kw.pop(k) for k in list(kw) if k in Envelope.__dataclass_fields__})
-    return dict(reward=reward, envelope=envelope, **kw)
+def _with_reward_table(doc: str) -> str:
+    """The class docstring with the reward table and sum generated from :data:`rewards.TERMS`."""
+    table = R.markdown_table().replace("\n", "\n    ")
+    return doc.replace("@REWARD_SUM@", R.sum_formula()).replace("@REWARD_TABLE@", table)
 
 
 class FlightEnv(gym.Env):
@@ -110,50 +119,43 @@ class FlightEnv(gym.Env):
     ## Rewards
     Per wingbeat, with s(c) = c / (1 + c) in [0, 1):
 
-    `reward = reward_alive + reward_energy + reward_torque + reward_velocity
-    + reward_position + reward_continuity + reward_termination`
+    `@REWARD_SUM@`
 
-    | term | value | default weight |
-    |------|-------|----------------|
-    | reward_alive | alive_bonus | 1.0 |
-    | reward_energy | -energy_weight s(1e4 abs(int E dt + m g dz T / 2) / J_ref) | 0.3 |
-    | reward_torque | -torque_weight s(1e3 abs(int norm(tau) dt) / J_ref) | 0.3 |
-    | reward_velocity | -velocity_weight s(norm(xdot(T) - xdot(0)) / velocity_scale) | 0.15 |
-    | reward_position | -position_weight (s(e / position_scale) + s(e / position_far_scale)) / 2, e = norm(position error) | 0.15 |
-    | reward_continuity | -continuity_weight s(jump) | 0.1 |
-    | reward_termination | -termination_penalty when the episode terminates | 0.0 |
+    @REWARD_TABLE@
 
     Energy and torque are the two terms of the paper's objective J (eq 19) over the
     wingbeat, E from eq 20 with positions measured from the wingbeat's start, except
     that the energy term takes out the linear trend of the potential energy over a
     wingbeat that misses the task's vertical displacement: dz = z(T) - z(0) - x_f,z
     (NED, so dz > 0 is sinking), m the insect's mass. For a periodic gait dz = 0 and the
-    term is eq 19's exactly; without it, sinking lowered the energy cost (0.3% of J per
-    0.07 mm of sink per wingbeat) and SAC agents sank to the edge of the flight envelope
-    and held there (`detrend_energy=False` restores the plain eq-20 integral;
+    term is eq 19's exactly (`detrend_energy=False` charges the plain eq-20 integral;
     `info["energy_integral_reward"]` is the integral the term charges). J_ref
     is the paper's J of the task's gait (monarch hover 0.0298, fixed abdomen 0.0313,
     climb 0.5870 / 0.5899, hawkmoth 0.1282, bumblebee 9.436e-4, fruit fly 1.018e-6), so
-    the paper's gait costs 1 in total. velocity_scale = 0.05 v_ref (monarch 0.031 m/s)
-    and position_scale = 0.25 l (0.015 m), constructor arguments, chosen so the
-    saturation still has a slope over most of the flight envelope (with much smaller
-    scales the terms sit at their limit for any but a near-periodic gait and give a
-    learner no gradient). The position term has a second, far scale,
-    position_far_scale = 2.5 l (0.15 m): with the near scale alone the term is flat
-    beyond a few centimetres, and agents trained with it settled about 0.29 m from the
-    target and stayed there. `jump` measures the discontinuity a change of gait
-    makes at the wingbeat boundary:
+    the paper's gait costs 1 in total. velocity_scale = 0.05 v_ref (monarch 0.031 m/s),
+    position_scale = 0.25 l (0.015 m) and position_far_scale = 2.5 l (0.15 m) are
+    arguments. `jump` measures the discontinuity a change of gait makes at the wingbeat
+    boundary:
     sqrt(sum(dangle^2) / angle_scale^2 + sum(drate^2) / (2 pi f_n angle_scale)^2) over the
     angles (beta, phi, theta, psi, theta_B, theta_A) and rates (phi', theta', psi',
     theta_B', theta_A') at the end of the previous wingbeat and the start of this one
     (angle_scale = 0.05 rad; the first wingbeat compares with the reference gait).
     With the default weights every reward lies in [0, 1], positive near a good
     periodic gait; a terminated episode earns nothing more, so ending an episode
-    never pays better than flying on. Every term, and the raw quantities (`J`,
-    `energy_integral`, `energy_integral_reward`, `torque_integral`, `dx`, `dv`, `position_error`, `mean_power`,
-    `gait_params` (the 19 parameters applied, `flapgym.model.gait.PARAM_NAMES`
-    order), `angle_jump`, `rate_jump`, `continuity_jump`, `wind`, `sim_status`), are
-    in `info`.
+    never pays better than flying on. Why the terms and weights are what they are:
+    docs/envs.md (Reward design). Every term, and the raw quantities (`J`,
+    `energy_integral`, `energy_integral_reward`, `torque_integral`, `dx`, `dv`,
+    `position_error`, `speed`, `mean_power`, `gait_params` (the 19 parameters applied,
+    `flapgym.model.gait.PARAM_NAMES` order), `v0`, `angle_jump`, `rate_jump`,
+    `continuity_jump`, `wind`, `sim_status`), are in `info`.
+
+    `info["is_success"]`: this wingbeat is periodic and on target, i.e. it was simulated,
+    ended inside the envelope, |xdot(T) - xdot(0)| <= `success_velocity_tol` (default
+    1.6e-3 v_ref, monarch 1.0 mm/s) and the position error <= `success_position_tol`
+    (default l / 6, monarch 1.0 cm). On an episode's last step it says whether the episode
+    ended in periodic flight at the target (what SB3 logs as the success rate). The
+    registry's `reward_threshold` is the return of the task's Table 1 / Table 3 gait flown
+    open loop from its v0 over a full episode, rounded down (docs/envs.md).
 
     ## Starting State
     x = 0 and xdot = v0 of the task's reference gait (paper Table 1 / Table 3) plus
@@ -165,53 +167,47 @@ class FlightEnv(gym.Env):
       3.74 m/s for the monarch) or a position error above `max_position_error`
       (default 5 l, 0.305 m for the monarch), or the simulation fails
       (`info["sim_failed"]`; reward 0 then).
-    - Truncation: `max_episode_steps` wingbeats (registry; 100 for every id).
+    - Truncation: `max_episode_steps` wingbeats (registry; 100 for every id), by
+      Gymnasium's `TimeLimit` wrapper.
+    - After termination `step()` raises `RuntimeError` until `reset()`. (Truncation is the
+      wrapper's, so the unwrapped env does not know of it.)
+    - Actions must have the action space's shape exactly and real dtype; others raise
+      `ValueError` naming the expected shape.
 
     ## Arguments
-    `gymnasium.make("flapgym/MonarchHover-v0", **kwargs)`:
+    `gymnasium.make("flapgym/MonarchHover-v0", **kwargs)` (every keyword is a field of
+    `flapgym.envs.options.EnvOptions`; `options=EnvOptions(...)` passes them whole):
     `abdomen` (True), `action_params` (names of the parameters the agent sets; others
-    from the reference gait), the reward weights and scales of the table above
+    from the reference gait), `nominal_gait` (None; a gait name or file: the action becomes
+    a correction of at most `nominal_scale` (0.1) of each interval around it, a = 0 its
+    gait, every action admissible), the reward weights and scales of the table above
     (`alive_bonus`, `energy_weight`, `torque_weight`, `velocity_weight`,
     `position_weight`, `continuity_weight`, `termination_penalty`, `velocity_scale`,
-    `position_scale`, `position_far_scale`, `angle_scale`, `detrend_energy`), `max_speed`, `max_position_error`,
-    `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", SPEC 5),
+    `position_scale`, `position_far_scale`, `angle_scale`, `detrend_energy`), `max_speed`,
+    `max_position_error`, `success_velocity_tol`, `success_position_tol`,
+    `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", docs/model.md),
     `wing_centroid` ("paper" or "physical"), `wind` (constant wind velocity added to
     the air velocity, m/s NED, default (0, 0, 0)), `gust_std` (m/s; gusts as a
     per-wingbeat AR(1) process on the x and z components, default 0) and
     `gust_correlation` (0.9 per wingbeat), `sim_rtol` (1e-6) and `n_samples` (101;
     J within 0.1% of the paper's 1001-sample reference), `render_mode`
-    ("rgb_array" or "human").
+    ("rgb_array" or "human"). `task`: a task object (`flapgym.envs.task.Task`) or task
+    data (a shipped name or a task YAML file).
 
     ## Version History
-    - v0: initial release (before it, the position term got its far scale and the
-      weights moved from 0.2 each to 0.3 / 0.3 / 0.15 / 0.15 / 0.1, after the first SAC
-      agents settled far from the target and 13-22% above the optimizer's J; later the
-      energy term's sinking trend was taken out, `detrend_energy`).
+    - v0: initial release (the reward's far position scale, weights and energy detrending
+      were settled before it; docs/envs.md, Reward design).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": RENDER_FPS}
+    #: the task class built from task data
+    task_class: type[Task] = FlightTask
 
-    def __init__(self, task: Task | str = "monarch-hover", *, render_mode: str | None = None,
-                 abdomen: bool = True, action_params: Sequence[str] | None = None,
-                 reset_noise_scale: float = 0.05, body_rate_frame: str = "paper",
-                 wing_centroid: str = "paper", wind: Sequence[float] = (0.0, 0.0, 0.0),
-                 gust_std: float | Sequence[float] = 0.0, gust_correlation: float = 0.9,
-                 sim_rtol: float = DEFAULT_SIM_RTOL, n_samples: int = DEFAULT_N_SAMPLES,
-                 **reward_and_envelope: Any):
+    def __init__(self, task: Task | Any = "monarch-hover", *, render_mode: str | None = None,
+                 options: EnvOptions | None = None, **kwargs: Any):
         super().__init__()
-        kw = _engine_kwargs(dict(reward_and_envelope))
-        unknown = set(kw) - {"reward", "envelope"}
-        if unknown:
-            raise FlapgymValueError(f"unknown argument(s) {sorted(unknown)}")
-        self._mode = getattr(self, "_mode", "flight")
-        self.engine = FlightEngine(
-            task, 1, mode=self._mode, abdomen=abdomen, action_params=action_params,
-            reset_noise_scale=reset_noise_scale, body_rate_frame=body_rate_frame,
-            wing_centroid=wing_centroid, wind=wind, gust_std=gust_std,
-            gust_correlation=gust_correlation, sim_rtol=sim_rtol, n_samples=n_samples, **kw,
-        )
-        k = self.engine.action_dim
-        self.action_space = spaces.Box(-1.0, 1.0, (k,), np.float32)
+        self.engine = FlightEngine(task, 1, options=options, kind=self.task_class, **kwargs)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.engine.action_dim,), np.float32)
         lo, hi = self.engine.obs_bounds()
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -222,6 +218,7 @@ class FlightEnv(gym.Env):
 
     @property
     def task(self) -> Task:
+        """The task object (its data: ``task.spec``)."""
         return self.engine.task
 
     @property
@@ -241,17 +238,18 @@ class FlightEnv(gym.Env):
         self._needs_reset = False
         if self.render_mode == "human":
             self.render()
-        return obs[0], {"v0": self.engine.v[0].copy(), "wind": self.engine.wind_mean + self.engine.gust[0]}
+        return obs[0], {"v0": self.engine.v[0].copy(), "wind": self.engine.wind([0])[0]}
 
     def step(self, action: Any):
         if self._needs_reset:
-            raise RuntimeError("call reset() before step() (and after an episode ended)")
-        a, clipped = check_action(action, (1, self.engine.action_dim))
-        out = self.engine.step(a, None, [self.np_random])
+            raise RuntimeError("call reset() before step(): the episode has not started or has terminated")
+        a, clipped = check_action(action, self.action_space.shape)
+        out = self.engine.step(a[None, :], None, [self.np_random])
         # row 0 of freshly computed arrays: numpy scalars and (views of) small vectors
         info = {k: v[0] for k, v in out["info"].items()}
         info["action_clipped"] = bool(clipped[0])
         terminated = bool(out["terminated"][0])
+        self._needs_reset = terminated
         if self.render_mode == "human":
             self.render()
         return out["obs"][0], float(out["reward"][0]), terminated, False, info
@@ -272,6 +270,9 @@ class FlightEnv(gym.Env):
             self._renderer = None
 
 
+FlightEnv.__doc__ = _with_reward_table(FlightEnv.__doc__)
+
+
 class GaitEnv(FlightEnv):
     """
     ## Description
@@ -289,12 +290,18 @@ class GaitEnv(FlightEnv):
     `Box(0, 1, (1,), float32)`, always 0 (the problem has no state).
 
     ## Rewards
-    As `FlightEnv`: `reward_alive + reward_energy + reward_torque + reward_velocity +
-    reward_position (+ reward_termination)`, with the position error x(T) - x(0) - x_f
-    and the velocity change xdot(T) - v0 of the wingbeat. In [0, 1] with the defaults.
+    As `FlightEnv`, `@REWARD_SUM@`:
+
+    @REWARD_TABLE@
+
+    with the position error x(T) - x(0) - x_f and the velocity change xdot(T) - v0 of the
+    wingbeat; reward_continuity is 0 (no previous wingbeat). In [0, 1] with the defaults.
+    `info["is_success"]`: the gait is periodic to `success_velocity_tol` and
+    `success_position_tol` (as `FlightEnv`).
 
     ## Episode End
-    After the one step (terminated = True, never truncated; no `max_episode_steps`).
+    After the one step (terminated = True, never truncated; no `max_episode_steps`); a
+    further step raises until `reset()`.
 
     ## Arguments
     As `FlightEnv` (reset noise and gusts have no effect on v0, which the action sets).
@@ -303,4 +310,7 @@ class GaitEnv(FlightEnv):
     - v0: initial release.
     """
 
-    _mode = "gait"
+    task_class = GaitTask
+
+
+GaitEnv.__doc__ = _with_reward_table(GaitEnv.__doc__)

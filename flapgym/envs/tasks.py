@@ -1,13 +1,14 @@
-"""Tasks: what a flight is asked to do (target path, reference gait, reward scale).
+"""Task data: what a flight is asked to do (target path, reference gait, reward scale).
 
-A :class:`Task` is data. It names the insect, the target displacement per wingbeat
+A :class:`TaskSpec` is data. It names the insect, the target displacement per wingbeat
 x_f (hover: 0; forward climbing: [0.1654, 0, -0.0626] m), the reference gait whose
 initial velocity v0 starts every episode (plus reset noise) and whose parameters
 fill the ones the agent does not set, and the objective J of that gait (paper
 Table 1 / Table 3), which scales the energy and torque rewards so that they are
-O(1). The reward, the reset distribution and the termination that act on a task
-live in :mod:`flapgym.envs.engine`; the shipped tasks are mirrored in
-``configs/tasks/*.yaml`` (a test keeps the two equal).
+O(1). The behaviour built on it (reset distribution, reward terms, termination) is a task
+object of :mod:`flapgym.envs.task`; the shipped specs are mirrored in
+``configs/tasks/*.yaml`` (a test keeps the two equal). ``Task`` is the old name of
+``TaskSpec``.
 """
 
 from __future__ import annotations
@@ -19,12 +20,12 @@ from typing import Any, Mapping
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["Task", "TASKS", "load_task"]
+__all__ = ["TaskSpec", "Task", "TASKS", "load_task"]
 
 
 @dataclass(frozen=True)
-class Task:
-    """A flight task.
+class TaskSpec:
+    """The data of a flight task.
 
     - ``insect``: shipped insect name or YAML path.
     - ``gait`` / ``gait_fixed_abdomen``: reference gaits (shipped names) for
@@ -67,7 +68,7 @@ class Task:
         return d
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any], source: str = "task") -> "Task":
+    def from_dict(cls, d: Mapping[str, Any], source: str = "task") -> "TaskSpec":
         fields = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(d) - fields)
         if unknown:
@@ -78,28 +79,30 @@ class Task:
             raise FlapgymValueError(f"{source}: {e}") from None
 
 
-TASKS: dict[str, Task] = {
+Task = TaskSpec
+
+TASKS: dict[str, TaskSpec] = {
     t.name: t
     for t in (
-        Task("monarch-hover", "monarch", "monarch-hover", "monarch-hover-fixed-abdomen",
+        TaskSpec("monarch-hover", "monarch", "monarch-hover", "monarch-hover-fixed-abdomen",
              J_ref=0.0298, J_ref_fixed_abdomen=0.0313,
              description="Monarch hover (paper Table 1): stay at the start position."),
-        Task("monarch-climb", "monarch", "monarch-climb", "monarch-climb-fixed-abdomen",
+        TaskSpec("monarch-climb", "monarch", "monarch-climb", "monarch-climb-fixed-abdomen",
              x_f=(0.1654, 0.0, -0.0626), J_ref=0.5870, J_ref_fixed_abdomen=0.5899,
              description="Monarch forward climbing (paper Table 1): advance x_f = [0.1654, 0, -0.0626] m per wingbeat."),
-        Task("hawkmoth-hover", "hawkmoth", "hawkmoth-hover", "hawkmoth-hover",
+        TaskSpec("hawkmoth-hover", "hawkmoth", "hawkmoth-hover", "hawkmoth-hover",
              J_ref=0.1282, J_ref_fixed_abdomen=0.1282, description="Hawkmoth hover (paper Table 3)."),
-        Task("bumblebee-hover", "bumblebee", "bumblebee-hover", "bumblebee-hover",
+        TaskSpec("bumblebee-hover", "bumblebee", "bumblebee-hover", "bumblebee-hover",
              J_ref=9.436e-4, J_ref_fixed_abdomen=9.436e-4, description="Bumblebee hover (paper Table 3)."),
-        Task("fruitfly-hover", "fruitfly", "fruitfly-hover", "fruitfly-hover",
+        TaskSpec("fruitfly-hover", "fruitfly", "fruitfly-hover", "fruitfly-hover",
              J_ref=1.018e-6, J_ref_fixed_abdomen=1.018e-6, description="Fruit fly hover (paper Table 3)."),
     )
 }
 
 
-def load_task(task: "Task | str | Path | Mapping[str, Any]") -> Task:
-    """A :class:`Task` from an object, a shipped name (``TASKS``), a mapping or a YAML file."""
-    if isinstance(task, Task):
+def load_task(task: "TaskSpec | str | Path | Mapping[str, Any]") -> TaskSpec:
+    """A :class:`TaskSpec` from an object, a shipped name (``TASKS``), a mapping or a YAML file."""
+    if isinstance(task, TaskSpec):
         return task
     if isinstance(task, Mapping):
         return Task.from_dict(task)

@@ -2,24 +2,25 @@
 
 ``gymnasium.make_vec("flapgym/MonarchHover-v0", num_envs=64)`` builds a
 :class:`FlightVectorEnv` (the ids' ``vector_entry_point``). All N wingbeats of a step
-go through one call of :func:`flapgym.sim.core.run_batch` (numba ``prange`` over the
-flights, so both cores of a 2-core machine work), and the reward/termination are the
-same numpy code as the single env's. Sub-env i reset with ``seed = s + i`` (what
-``reset(seed=s)`` does) gives the same observations, rewards and infos as a single
-env reset with ``seed = s + i`` and fed the same actions.
+go through one simulator call (numba ``prange`` over the flights, so both cores of a
+2-core machine work), and the reward/termination are the same task code as the single
+env's. The vector env behaves as Gymnasium's ``SyncVectorEnv`` of N single envs (made by
+``gymnasium.make``, so with its ``TimeLimit``): same observations, rewards, flags and infos
+with their ``"_<key>"`` masks, in all three autoreset modes (``tests/envs/test_vector_sync.py``):
 
-Autoreset. ``autoreset_mode`` (keyword; default ``AutoresetMode.NEXT_STEP``, the
-Gymnasium default, for the flight envs and SAME_STEP for the one-shot gait env): with NEXT_STEP, the step after a sub-env terminated or was
-truncated resets it and returns its first observation with reward 0 and
-terminated = truncated = False (its action is ignored). With SAME_STEP, a sub-env that
-ends is reset in the same step: the returned observation is the new episode's first,
-and ``info["final_obs"]`` / ``info["final_info"]`` hold the last ones (masks
-``info["_final_obs"]``). Truncation after ``max_episode_steps`` (from the registry)
-is done here (the single env gets it from Gymnasium's ``TimeLimit``).
+- ``NEXT_STEP`` (default of the flight ids): the step after a sub-env terminated or was
+  truncated resets it and returns its first observation with reward 0 and terminated =
+  truncated = False (its action is ignored; its info holds the reset's ``v0`` and ``wind``);
+- ``SAME_STEP`` (default of the one-shot gait id): a sub-env that ends is reset in the same
+  step; ``info["final_obs"]`` (object array) and ``info["final_info"]`` hold its last
+  observation and info;
+- ``DISABLED``: stepping a sub-env that ended raises until it is reset with
+  ``reset(options={"reset_mask": mask})``.
 
-Infos are dicts of arrays with a leading num_envs axis and a boolean ``"_<key>"`` mask
-(Gymnasium's vector-info convention); rows that were reset in a NEXT_STEP step have
-the mask False.
+Sub-env i reset with ``seed = s + i`` (what ``reset(seed=s)`` does) draws what a single env
+reset with ``seed = s + i`` draws. Truncation after ``max_episode_steps`` (from the registry)
+is done here, as the ``TimeLimit`` wrapper does it for the single env (truncated is set even
+if the last step also terminated).
 """
 
 from __future__ import annotations
@@ -32,12 +33,21 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from flapgym.envs.engine import DEFAULT_N_SAMPLES, DEFAULT_SIM_RTOL, FlightEngine
-from flapgym.envs.flight import RENDER_FPS, _engine_kwargs, check_action
-from flapgym.envs.tasks import Task
+from flapgym.envs.engine import FlightEngine
+from flapgym.envs.flight import RENDER_FPS, check_action
+from flapgym.envs.options import EnvOptions
+from flapgym.envs.task import FlightTask, GaitTask, Task
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["FlightVectorEnv", "GaitVectorEnv"]
+
+
+def _masked(n: int, rows: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    full = np.zeros((n,) + values.shape[1:], dtype=values.dtype)
+    full[rows] = values
+    mask = np.zeros(n, bool)
+    mask[rows] = True
+    return full, mask
 
 
 class FlightVectorEnv(VectorEnv):
@@ -48,29 +58,15 @@ class FlightVectorEnv(VectorEnv):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS, "autoreset_mode": AutoresetMode.NEXT_STEP}
-    _mode = "flight"
+    task_class: type[Task] = FlightTask
     _default_autoreset = AutoresetMode.NEXT_STEP
 
-    def __init__(self, num_envs: int = 1, task: Task | str = "monarch-hover", *,
+    def __init__(self, num_envs: int = 1, task: Task | Any = "monarch-hover", *,
                  max_episode_steps: int | None = None,
                  autoreset_mode: AutoresetMode | str | None = None,
-                 render_mode: str | None = None, abdomen: bool = True,
-                 action_params: Sequence[str] | None = None, reset_noise_scale: float = 0.05,
-                 body_rate_frame: str = "paper", wing_centroid: str = "paper",
-                 wind: Sequence[float] = (0.0, 0.0, 0.0), gust_std: float | Sequence[float] = 0.0,
-                 gust_correlation: float = 0.9, sim_rtol: float = DEFAULT_SIM_RTOL,
-                 n_samples: int = DEFAULT_N_SAMPLES, **reward_and_envelope: Any):
-        kw = _engine_kwargs(dict(reward_and_envelope))
-        unknown = set(kw) - {"reward", "envelope"}
-        if unknown:
-            raise FlapgymValueError(f"unknown argument(s) {sorted(unknown)}")
+                 render_mode: str | None = None, options: EnvOptions | None = None, **kwargs: Any):
         self.num_envs = int(num_envs)
-        self.engine = FlightEngine(
-            task, self.num_envs, mode=self._mode, abdomen=abdomen, action_params=action_params,
-            reset_noise_scale=reset_noise_scale, body_rate_frame=body_rate_frame,
-            wing_centroid=wing_centroid, wind=wind, gust_std=gust_std,
-            gust_correlation=gust_correlation, sim_rtol=sim_rtol, n_samples=n_samples, **kw,
-        )
+        self.engine = FlightEngine(task, self.num_envs, options=options, kind=self.task_class, **kwargs)
         self.autoreset_mode = AutoresetMode(self._default_autoreset if autoreset_mode is None else autoreset_mode)
         self.metadata = dict(self.metadata, autoreset_mode=self.autoreset_mode)
         if max_episode_steps is not None and int(max_episode_steps) < 1:
@@ -87,12 +83,27 @@ class FlightVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
-        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._ended = np.zeros(self.num_envs, dtype=bool)  # terminated or truncated at the last step
         self._renderer = None
+
+    @property
+    def task(self) -> Task:
+        return self.engine.task
 
     @property
     def np_random(self):  # one generator per sub-env; this is the first
         return self._rngs[0]
+
+    def _reset_info(self, rows: np.ndarray) -> dict[str, Any]:
+        n = self.num_envs
+        v0, m = _masked(n, rows, self.engine.v[rows].copy())
+        wind, _ = _masked(n, rows, self.engine.wind(rows))
+        return {"v0": v0, "_v0": m, "wind": wind, "_wind": m.copy()}
+
+    def _reset_rows(self, rows: np.ndarray) -> None:
+        self.engine.reset_rows(rows, [self._rngs[i] for i in rows])
+        self._elapsed[rows] = 0
+        self._ended[rows] = False
 
     def reset(self, *, seed: int | Sequence[int | None] | None = None, options: dict[str, Any] | None = None):
         n = self.num_envs
@@ -106,34 +117,39 @@ class FlightVectorEnv(VectorEnv):
                 raise FlapgymValueError(f"seed must be an int or a list of {n} seeds, got {len(seeds)}")
         mask = np.ones(n, bool)
         if options and "reset_mask" in options:
-            mask = np.asarray(options["reset_mask"], dtype=bool)
+            mask = options["reset_mask"]
+            if not isinstance(mask, np.ndarray):
+                raise TypeError(f"options['reset_mask'] must be a numpy array, got {type(mask)}")
             if mask.shape != (n,):
-                raise FlapgymValueError(f"options['reset_mask'] must have shape ({n},)")
+                raise FlapgymValueError(f"options['reset_mask'] must have shape ({n},), got {mask.shape}")
+            if mask.dtype != np.bool_:
+                raise TypeError(f"options['reset_mask'] must have dtype bool, got {mask.dtype}")
+            if not mask.any():
+                raise FlapgymValueError("options['reset_mask'] must have at least one True entry")
         rows = np.flatnonzero(mask)
         for i in rows:
             if seeds[i] is not None:
                 self._rngs[i] = seeding.np_random(seeds[i])[0]
-        self.engine.reset_rows(rows, [self._rngs[i] for i in rows])
-        self._elapsed[rows] = 0
-        self._autoreset[rows] = False
+        self._reset_rows(rows)
         obs, _ = self.engine.observe()
-        info = {"v0": self.engine.v.copy(), "wind": self.engine.wind_mean + self.engine.gust,
-                "_v0": mask.copy(), "_wind": mask.copy()}
-        return obs, info
+        return obs, self._reset_info(rows)
 
     def step(self, actions: Any):
         n = self.num_envs
         a, clipped = check_action(actions, (n, self.engine.action_dim))
+        mode = self.autoreset_mode
+        if mode == AutoresetMode.DISABLED and self._ended.any():
+            raise RuntimeError(f"sub-env(s) {np.flatnonzero(self._ended).tolist()} ended (terminated or truncated); "
+                               "with AutoresetMode.DISABLED reset them first: reset(options={'reset_mask': mask})")
+        restart = np.flatnonzero(self._ended) if mode == AutoresetMode.NEXT_STEP else np.zeros(0, np.int64)
+        if restart.size:
+            self._reset_rows(restart)
+        active = np.ones(n, bool)
+        active[restart] = False
+        rows = np.flatnonzero(active)
         reward = np.zeros(n)
         terminated = np.zeros(n, bool)
         truncated = np.zeros(n, bool)
-        reset_rows = np.flatnonzero(self._autoreset) if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros(0, np.int64)
-        if reset_rows.size:
-            self.engine.reset_rows(reset_rows, [self._rngs[i] for i in reset_rows])
-            self._elapsed[reset_rows] = 0
-        active = np.ones(n, bool)
-        active[reset_rows] = False
-        rows = np.flatnonzero(active)
         info: dict[str, Any] = {}
         if rows.size:
             out = self.engine.step(a[rows], rows, [self._rngs[i] for i in rows])
@@ -141,40 +157,51 @@ class FlightVectorEnv(VectorEnv):
             terminated[rows] = out["terminated"]
             self._elapsed[rows] += 1
             if self.max_episode_steps is not None:
-                truncated[rows] = (self._elapsed[rows] >= self.max_episode_steps) & ~terminated[rows]
+                truncated[rows] = self._elapsed[rows] >= self.max_episode_steps
             for key, val in out["info"].items():
-                full = np.zeros((n,) + val.shape[1:], dtype=val.dtype)
-                full[rows] = val
-                info[key] = full
-                info["_" + key] = active.copy()
-            info["action_clipped"] = clipped & active
-            info["_action_clipped"] = active.copy()
+                info[key], info["_" + key] = _masked(n, rows, val)
+            info["action_clipped"], info["_action_clipped"] = _masked(n, rows, clipped[rows])
+        if restart.size:  # the reset's info of the restarted rows
+            self._merge(info, restart, self._reset_info(restart))
         done = terminated | truncated
+        self._ended = done.copy()
         obs, _ = self.engine.observe()
-        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            self._autoreset = done.copy()
-        else:  # SAME_STEP
+        if mode == AutoresetMode.SAME_STEP and done.any():
             ended = np.flatnonzero(done)
-            if ended.size:
-                final_obs = obs.copy()
-                final_info = {k: v.copy() for k, v in info.items()}
-                self.engine.reset_rows(ended, [self._rngs[i] for i in ended])
-                self._elapsed[ended] = 0
-                obs, _ = self.engine.observe()
-                info["final_obs"] = final_obs
-                info["_final_obs"] = done.copy()
-                info["final_info"] = final_info
-                info["_final_info"] = done.copy()
+            final_obs = np.full(n, None, dtype=object)
+            for i in ended:
+                final_obs[i] = obs[i].copy()
+            final_info = {}
+            for key in [k for k in info if not k.startswith("_")]:
+                final_info[key], final_info["_" + key] = _masked(n, ended, info[key][ended])
+            self._reset_rows(ended)
+            obs, _ = self.engine.observe()
+            info["final_obs"], info["_final_obs"] = final_obs, done.copy()
+            info["final_info"], info["_final_info"] = final_info, done.copy()
+            self._merge(info, ended, self._reset_info(ended))
         return obs, reward, terminated, truncated, info
 
+    @staticmethod
+    def _merge(info: dict[str, Any], rows: np.ndarray, extra: dict[str, Any]) -> None:
+        """Put ``extra``'s values of ``rows`` into ``info`` (creating keys), masks set for ``rows``."""
+        for key, val in extra.items():
+            if key.startswith("_"):
+                continue
+            if key in info:
+                info[key][rows] = val[rows]
+                info["_" + key][rows] = True
+            else:
+                info[key], info["_" + key] = val, extra["_" + key].copy()
+
     def render(self):
+        """A tuple of one RGB frame per sub-env (as Gymnasium's vector envs), or None without a render_mode."""
         if self.render_mode is None:
             return None
         from flapgym.envs.render import Renderer
 
         if self._renderer is None:
             self._renderer = Renderer(self.engine)
-        return self._renderer.draw(0)
+        return tuple(self._renderer.draw(i) for i in range(self.num_envs))
 
     def close_extras(self, **kwargs: Any) -> None:
         if self._renderer is not None:
@@ -188,5 +215,5 @@ class GaitVectorEnv(FlightVectorEnv):
     here is SAME_STEP (with NEXT_STEP every other step would only reset)."""
 
     metadata = dict(FlightVectorEnv.metadata, autoreset_mode=AutoresetMode.SAME_STEP)
-    _mode = "gait"
+    task_class = GaitTask
     _default_autoreset = AutoresetMode.SAME_STEP
