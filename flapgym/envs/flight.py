@@ -245,8 +245,9 @@ class FlightEnv(gym.Env):
             raise RuntimeError("call reset() before step(): the episode has not started or has terminated")
         a, clipped = check_action(action, self.action_space.shape)
         out = self.engine.step(a[None, :], None, [self.np_random])
-        # row 0 of freshly computed arrays: numpy scalars and (views of) small vectors
-        info = {k: v[0] for k, v in out["info"].items()}
+        # row 0 of freshly computed arrays: numpy scalars, python bools (flags) and (views of)
+        # small vectors
+        info = {k: (bool(v[0]) if v.dtype == np.bool_ else v[0]) for k, v in out["info"].items()}
         info["action_clipped"] = bool(clipped[0])
         terminated = bool(out["terminated"][0])
         self._needs_reset = terminated

@@ -174,6 +174,11 @@ class FlightVectorEnv(VectorEnv):
             final_info = {}
             for key in [k for k in info if not k.startswith("_")]:
                 final_info[key], final_info["_" + key] = _masked(n, ended, info[key][ended])
+                # an ended row's step info moves to final_info; its top-level info is the reset's
+                info[key][ended] = 0
+                info["_" + key][ended] = False
+                if not info["_" + key].any():
+                    del info[key], info["_" + key]
             self._reset_rows(ended)
             obs, _ = self.engine.observe()
             info["final_obs"], info["_final_obs"] = final_obs, done.copy()
