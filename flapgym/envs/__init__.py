@@ -18,7 +18,7 @@ that pyproject declares, so something must import this module before ``gym.make`
 
 from __future__ import annotations
 
-__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS"]
+__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS"]
 
 #: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
@@ -33,6 +33,14 @@ _FLIGHT_IDS = {
 }
 _GAIT_IDS = {"flapgym/MonarchHoverGait-v0": "monarch-hover"}
 ENV_IDS: tuple[str, ...] = tuple(_FLIGHT_IDS) + tuple(_GAIT_IDS)
+#: ``EnvSpec.reward_threshold``: 0.9 times the return of the task's paper gait flown open loop
+#: from its published v0 without reset noise over one episode, rounded down (to 0.1; the
+#: one-shot id to 0.01). Past it a policy earns at least 90% of the paper gait's reward per
+#: wingbeat. tests/envs/test_success.py recomputes them.
+REWARD_THRESHOLDS = {
+    "flapgym/MonarchHover-v0": 71.4, "flapgym/MonarchClimb-v0": 75.6, "flapgym/HawkmothHover-v0": 72.3,
+    "flapgym/BumblebeeHover-v0": 72.1, "flapgym/FruitflyHover-v0": 71.8, "flapgym/MonarchHoverGait-v0": 0.71,
+}
 
 
 def register_envs() -> None:
@@ -48,6 +56,7 @@ def register_envs() -> None:
                 entry_point="flapgym.envs.flight:FlightEnv",
                 vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
                 max_episode_steps=TASKS[task].max_episode_steps,
+                reward_threshold=REWARD_THRESHOLDS[env_id],
                 kwargs={"task": task},
             )
     for env_id, task in _GAIT_IDS.items():
@@ -57,6 +66,7 @@ def register_envs() -> None:
                 entry_point="flapgym.envs.flight:GaitEnv",
                 vector_entry_point="flapgym.envs.vector:GaitVectorEnv",
                 # every step terminates; a TimeLimit of 1 would also flag it truncated
+                reward_threshold=REWARD_THRESHOLDS[env_id],
                 kwargs={"task": task},
             )
 

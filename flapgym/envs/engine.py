@@ -93,7 +93,7 @@ class FlightEngine:
     :class:`~flapgym.envs.options.EnvOptions` or flat keywords (those of ``gymnasium.make``).
     """
 
-    def __init__(self, task: Task | Any = "monarch-hover", num: int = 1, *, options: EnvOptions | None = None,
+    def __init__(self, task: Task | Any = None, num: int = 1, *, options: EnvOptions | None = None,
                  kind: type[Task] = FlightTask, **kwargs: Any):
         if isinstance(task, Task):
             if options is not None or kwargs:

@@ -203,7 +203,7 @@ class FlightEnv(gym.Env):
     #: the task class built from task data
     task_class: type[Task] = FlightTask
 
-    def __init__(self, task: Task | Any = "monarch-hover", *, render_mode: str | None = None,
+    def __init__(self, task: Task | Any = None, *, render_mode: str | None = None,
                  options: EnvOptions | None = None, **kwargs: Any):
         super().__init__()
         self.engine = FlightEngine(task, 1, options=options, kind=self.task_class, **kwargs)

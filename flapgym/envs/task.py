@@ -28,6 +28,7 @@ from flapgym.envs.action import ACTION_PARAMS, ACTION_PARAMS_NO_ABDOMEN, GaitMap
 from flapgym.envs.disturbances import Disturbance, Wind
 from flapgym.envs.options import EnvOptions
 from flapgym.envs.tasks import TaskSpec, load_task
+from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import load_gait
 from flapgym.model.insect import load_insect
 from flapgym.physics import layout as L
@@ -63,9 +64,11 @@ class Task:
 
     #: the reward terms, in summation order (a subclass may add its own rows)
     reward_terms: tuple[R.Term, ...] = R.TERMS
+    #: the task data a subclass flies when none is given
+    default_spec: str = "monarch-hover"
 
-    def __init__(self, spec: TaskSpec | str | Any = "monarch-hover", options: EnvOptions | None = None):
-        self.spec = load_task(spec)
+    def __init__(self, spec: TaskSpec | str | Any = None, options: EnvOptions | None = None):
+        self.spec = load_task(self.default_spec if spec is None else spec)
         self.options = opt = options if options is not None else EnvOptions()
         self.abdomen = opt.abdomen
         self.insect = load_insect(self.spec.insect)
@@ -312,11 +315,38 @@ class GaitTask(Task):
         return np.ones(d.n, bool)
 
 
-def make_task(task: Any = "monarch-hover", options: EnvOptions | None = None, kind: type[Task] = FlightTask) -> Task:
-    """A task object: ``task`` itself if it is one (``options`` must then be None), else
-    ``kind(task, options)`` from a spec, shipped name, mapping or YAML file."""
+def _task_class(ref: str) -> type[Task] | None:
+    """``"package.module:Class"`` -> the Task subclass (None if ``ref`` is not of that form)."""
+    mod, sep, name = ref.partition(":")
+    if not sep or not mod or not name.isidentifier() or "/" in mod or "\\" in mod:
+        return None
+    import importlib
+
+    try:
+        cls = getattr(importlib.import_module(mod), name)
+    except (ImportError, AttributeError) as e:
+        raise FlapgymValueError(f"task {ref!r}: cannot import it ({e})") from None
+    if not (isinstance(cls, type) and issubclass(cls, Task)):
+        raise FlapgymValueError(f"task {ref!r} is not a flapgym.envs.task.Task subclass")
+    return cls
+
+
+def make_task(task: Any = None, options: EnvOptions | None = None, kind: type[Task] = FlightTask) -> Task:
+    """A task object from ``task``:
+
+    - a :class:`Task` object: itself;
+    - a :class:`Task` subclass or its import path ``"package.module:Class"`` (what a
+      registration passes, so that ``import flapgym.envs`` stays cheap): ``Class(options=options)``
+      on the class's ``default_spec``;
+    - task data (a spec, shipped name, mapping or YAML file; None: ``kind.default_spec``):
+      ``kind(task, options)``.
+    """
     if isinstance(task, Task):
         return task
-    if isinstance(task, type) and issubclass(task, Task):
+    if isinstance(task, str):
+        task = _task_class(task) or task
+    if isinstance(task, type):
+        if not issubclass(task, Task):
+            raise FlapgymValueError(f"task class {task.__name__} is not a flapgym.envs.task.Task subclass")
         return task(options=options)
     return kind(task, options)

@@ -61,7 +61,7 @@ class FlightVectorEnv(VectorEnv):
     task_class: type[Task] = FlightTask
     _default_autoreset = AutoresetMode.NEXT_STEP
 
-    def __init__(self, num_envs: int = 1, task: Task | Any = "monarch-hover", *,
+    def __init__(self, num_envs: int = 1, task: Task | Any = None, *,
                  max_episode_steps: int | None = None,
                  autoreset_mode: AutoresetMode | str | None = None,
                  render_mode: str | None = None, options: EnvOptions | None = None, **kwargs: Any):
