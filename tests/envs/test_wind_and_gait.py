@@ -70,4 +70,6 @@ def test_gait_vector_env_evaluates_every_step():
     venv.reset(seed=0)
     for _ in range(3):
         obs, r, term, trunc, info = venv.step(venv.action_space.sample())
-        assert np.all(term) and np.all(info["_J"]) and np.all(np.isfinite(info["J"]))
+        # SAME_STEP (as SyncVectorEnv): every row ended, so its step info is in final_info
+        fin = info["final_info"]
+        assert np.all(term) and np.all(fin["_J"]) and np.all(np.isfinite(fin["J"])) and "J" not in info
