@@ -77,9 +77,8 @@ class _Wingbeats:
             eint = eint + m * np.sum(wind * dxu, axis=1) + 0.5 * m * np.sum(wind * wind, axis=1) * T \
                 - 0.5 * m * G * wind[:, 2] * T * T
             x_T, v_T = x_T + wind * T[:, None], v_T + wind
-        with np.errstate(invalid="ignore", over="ignore"):
-            ok = (status == 0) & np.all(np.isfinite(y_end), axis=1) & np.isfinite(eint) & np.isfinite(tint)
-            J = W1 * np.abs(eint) + W2 * np.abs(tint)
+        ok = (status == 0) & np.all(np.isfinite(y_end), axis=1) & np.isfinite(eint) & np.isfinite(tint)
+        J = W1 * np.abs(eint) + W2 * np.abs(tint)
         status = np.where((status == 0) & ~ok, -1, status)
         return SimpleNamespace(x_T=x_T, v_T=v_T, energy_integral=eint, torque_integral=tint, J=J,
                                mean_power=scal[:, S_MEANP], status=status, ok=ok, y0=y0s)
@@ -179,14 +178,14 @@ class FlightEngine:
         res = self.sim.run(kins, np.hstack([x0, v0]), wind)
         self.last_kins[rows], self.last_y0[rows] = kins, res.y0
         self.last_wind[rows] = 0.0 if wind is None else wind
-        data, raw = task.measure(self, rows, params, kins, x0, v0, wind, res)
-        with np.errstate(invalid="ignore", over="ignore"):
+        with np.errstate(invalid="ignore", over="ignore"):  # a failed row's numbers are NaN or inf
+            data, raw = task.measure(self, rows, params, kins, x0, v0, wind, res)
             terms = R.evaluate(task.reward_terms, data)
-        terminated = task.get_termination(data)
+            terminated, success = task.get_termination(data), task.is_success(data)
         task.after_step(self, rows, data, raw, actions)
         obs, clipped = self.observe(rows)
         info: dict[str, Any] = dict(terms)
-        info.update(raw, obs_clipped=clipped, wingbeat=self.k[rows].copy(), is_success=task.is_success(data))
+        info.update(raw, obs_clipped=clipped, wingbeat=self.k[rows].copy(), is_success=success)
         return {"obs": obs, "reward": R.total(terms, task.reward_terms), "terminated": terminated, "info": info}
 
 

@@ -247,13 +247,21 @@ class FlightEnv(gym.Env):
         out = self.engine.step(a[None, :], None, [self.np_random])
         # row 0 of freshly computed arrays: numpy scalars, python bools (flags) and (views of)
         # small vectors
-        info = {k: (bool(v[0]) if v.dtype == np.bool_ else v[0]) for k, v in out["info"].items()}
+        info = {k: v[0] for k, v in out["info"].items()}
+        for k in self._flag_keys(out["info"]):
+            info[k] = bool(info[k])
         info["action_clipped"] = bool(clipped[0])
         terminated = bool(out["terminated"][0])
         self._needs_reset = terminated
         if self.render_mode == "human":
             self.render()
         return out["obs"][0], float(out["reward"][0]), terminated, False, info
+
+    def _flag_keys(self, info: dict[str, np.ndarray]) -> tuple[str, ...]:
+        keys = getattr(self, "_flags", None)
+        if keys is None or len(keys[0]) != len(info):
+            keys = self._flags = (tuple(info), tuple(k for k, v in info.items() if v.dtype == np.bool_))
+        return keys[1]
 
     def render(self):
         if self.render_mode is None:

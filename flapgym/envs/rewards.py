@@ -32,7 +32,8 @@ class StepData:
 
     ``ok``: the simulation succeeded (finite); ``ended``: it failed or left the envelope;
     ``energy_integral_reward`` the energy integral the energy term charges (detrended),
-    ``torque_integral``, ``dv`` = xdot(T) - xdot(0), ``position_error`` (norm, m),
+    ``torque_integral``, ``dv`` = xdot(T) - xdot(0) (m/s, (n, 3); ``dv_norm`` its norm),
+    ``position_error`` (norm, m),
     ``continuity_jump`` (the boundary discontinuity), and the scales of the task
     (``J_scale``, ``velocity_scale``, ``position_scale``, ``position_far_scale``).
     ``extra`` holds anything a task adds for its own terms.
@@ -44,6 +45,7 @@ class StepData:
     energy_integral_reward: np.ndarray
     torque_integral: np.ndarray
     dv: np.ndarray
+    dv_norm: np.ndarray
     position_error: np.ndarray
     continuity_jump: np.ndarray
     J_scale: float
@@ -81,10 +83,6 @@ def sat(c: np.ndarray) -> np.ndarray:
     return c / (1.0 + c)
 
 
-def _norm(a: np.ndarray) -> np.ndarray:
-    return np.sqrt(np.sum(a * a, axis=1))
-
-
 def alive(d: StepData) -> np.ndarray:
     return np.full(d.n, d.cfg.alive_bonus)
 
@@ -98,7 +96,7 @@ def torque(d: StepData) -> np.ndarray:
 
 
 def velocity(d: StepData) -> np.ndarray:
-    return -d.cfg.velocity_weight * sat(_norm(d.dv) / d.velocity_scale)
+    return -d.cfg.velocity_weight * sat(d.dv_norm / d.velocity_scale)
 
 
 def position(d: StepData) -> np.ndarray:

@@ -190,27 +190,28 @@ class Task:
 
     def measure(self, eng: Any, rows: np.ndarray, params: np.ndarray, kins: np.ndarray, x0: np.ndarray,
                 v0: np.ndarray, wind: np.ndarray | None, res: Any) -> tuple[R.StepData, dict[str, Any]]:
-        """The wingbeat's reward inputs (:class:`StepData`) and its raw quantities for ``info``."""
+        """The wingbeat's reward inputs (:class:`StepData`) and its raw quantities for ``info``
+        (the engine calls it under ``np.errstate(invalid="ignore", over="ignore")``)."""
         cfg = self.cfg
         T = 1.0 / params[:, 0]
         ok, eint, tint = res.ok, res.energy_integral, res.torque_integral
-        with np.errstate(invalid="ignore", over="ignore"):
-            x_T, v_T = res.x_T, res.v_T
-            dx = x_T - x0 - self.target_step
-            dv = v_T - v0
-            # the energy the reward charges: eq 20's integral with the linear trend of the
-            # potential -m g z taken out over a wingbeat whose vertical displacement misses the
-            # task's (dx[:, 2] = 0 for a periodic gait, so then it is the eq-19 energy exactly)
-            eint_reward = eint + eng.mass * G * dx[:, 2] * T / 2 if cfg.detrend_energy else eint
-            e = self.position_error(eng, rows, x_T, dx)
-            bnd, jump = self.boundary_jump(eng, rows, kins)
-            c_cont = np.sqrt(np.sum((jump[:, :6] / cfg.angle_scale) ** 2, axis=1)
-                             + np.sum((jump[:, 6:] / self.rate_scale) ** 2, axis=1))
-            speed = _norm(v_T)
-            pos_err = _norm(e)
-            out_of_envelope = ok & ((speed > self.max_speed) | (pos_err > self.max_position_error))
+        x_T, v_T = res.x_T, res.v_T
+        dx = x_T - x0 - self.target_step
+        dv = v_T - v0
+        # the energy the reward charges: eq 20's integral with the linear trend of the
+        # potential -m g z taken out over a wingbeat whose vertical displacement misses the
+        # task's (dx[:, 2] = 0 for a periodic gait, so then it is the eq-19 energy exactly)
+        eint_reward = eint + eng.mass * G * dx[:, 2] * T / 2 if cfg.detrend_energy else eint
+        e = self.position_error(eng, rows, x_T, dx)
+        bnd, jump = self.boundary_jump(eng, rows, kins)
+        c_cont = np.sqrt(np.sum((jump[:, :6] / cfg.angle_scale) ** 2, axis=1)
+                         + np.sum((jump[:, 6:] / self.rate_scale) ** 2, axis=1))
+        speed = _norm(v_T)
+        pos_err = _norm(e)
+        out_of_envelope = ok & ((speed > self.max_speed) | (pos_err > self.max_position_error))
         d = R.StepData(cfg=cfg, ok=ok, ended=~ok | out_of_envelope, energy_integral_reward=eint_reward,
-                       torque_integral=tint, dv=dv, position_error=pos_err, continuity_jump=c_cont,
+                       torque_integral=tint, dv=dv, dv_norm=_norm(dv), position_error=pos_err,
+                       continuity_jump=c_cont,
                        J_scale=self.J_scale, velocity_scale=self.velocity_scale,
                        position_scale=self.position_scale, position_far_scale=self.position_far_scale,
                        extra={"boundary": bnd, "out_of_envelope": out_of_envelope})
@@ -231,9 +232,7 @@ class Task:
     def is_success(self, d: R.StepData) -> np.ndarray:
         """The wingbeat is periodic and on target: simulated, inside the envelope, |xdot(T) - xdot(0)|
         <= success_velocity_tol and position error <= success_position_tol."""
-        with np.errstate(invalid="ignore"):
-            return (~d.ended & (_norm(d.dv) <= self.success_velocity_tol)
-                    & (d.position_error <= self.success_position_tol))
+        return ~d.ended & (d.dv_norm <= self.success_velocity_tol) & (d.position_error <= self.success_position_tol)
 
     def after_step(self, eng: Any, rows: np.ndarray, d: R.StepData, raw: dict[str, Any], actions: np.ndarray) -> None:
         for dist in self.disturbances:
