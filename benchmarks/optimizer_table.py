@@ -27,16 +27,26 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: case -> (insect, task, abdomen, paper J, tolerance factor of the issue)
-CASES = {
-    "monarch-hover": ("monarch", "hover", True, 0.0298, 1.005),
-    "monarch-hover-fixed-abdomen": ("monarch", "hover", False, 0.0313, 1.005),
-    "monarch-climb": ("monarch", "climb", True, 0.5870, 1.005),
-    "monarch-climb-fixed-abdomen": ("monarch", "climb", False, 0.5899, 1.005),
-    "hawkmoth-hover": ("hawkmoth", "hover", True, 0.1282, 1.01),
-    "bumblebee-hover": ("bumblebee", "hover", True, 9.436e-4, 1.01),
-    "fruitfly-hover": ("fruitfly", "hover", True, 1.018e-6, 1.01),
+#: case -> (insect, task, abdomen, tolerance factor of the issue); the paper's J is flapgym.paper.J[case]
+_CASES = {
+    "monarch-hover": ("monarch", "hover", True, 1.005),
+    "monarch-hover-fixed-abdomen": ("monarch", "hover", False, 1.005),
+    "monarch-climb": ("monarch", "climb", True, 1.005),
+    "monarch-climb-fixed-abdomen": ("monarch", "climb", False, 1.005),
+    "hawkmoth-hover": ("hawkmoth", "hover", True, 1.01),
+    "bumblebee-hover": ("bumblebee", "hover", True, 1.01),
+    "fruitfly-hover": ("fruitfly", "hover", True, 1.01),
 }
+
+
+def _cases() -> dict:
+    """case -> (insect, task, abdomen, paper J, tolerance factor)."""
+    from flapgym import paper
+
+    return {c: (ins, task, ab, paper.J[c], tol) for c, (ins, task, ab, tol) in _CASES.items()}
+
+
+CASES = _cases()
 BEGIN, END = "<!-- optimizer-table:begin -->", "<!-- optimizer-table:end -->"
 
 

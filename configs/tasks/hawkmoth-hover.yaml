@@ -1,5 +1,5 @@
 # flapgym task hawkmoth-hover: Hawkmoth hover (paper Table 3).
-# Mirrors flapgym/envs/tasks.py TASKS (tests/envs/test_registration.py keeps them equal).
+# A copy of flapgym/data/tasks/hawkmoth-hover.yaml (tests/model/test_task.py keeps them equal).
 # A copy with other values is a custom task: gymnasium.make("flapgym/MonarchHover-v0", task="path/to/task.yaml").
 name: hawkmoth-hover
 insect: hawkmoth

@@ -1,5 +1,5 @@
 # flapgym task monarch-climb: Monarch forward climbing (paper Table 1): advance x_f = [0.1654, 0, -0.0626] m per wingbeat.
-# Mirrors flapgym/envs/tasks.py TASKS (tests/envs/test_registration.py keeps them equal).
+# A copy of flapgym/data/tasks/monarch-climb.yaml (tests/model/test_task.py keeps them equal).
 # A copy with other values is a custom task: gymnasium.make("flapgym/MonarchHover-v0", task="path/to/task.yaml").
 name: monarch-climb
 insect: monarch

@@ -1,5 +1,5 @@
 # flapgym task monarch-hover: Monarch hover (paper Table 1): stay at the start position.
-# Mirrors flapgym/envs/tasks.py TASKS (tests/envs/test_registration.py keeps them equal).
+# A copy of flapgym/data/tasks/monarch-hover.yaml (tests/model/test_task.py keeps them equal).
 # A copy with other values is a custom task: gymnasium.make("flapgym/MonarchHover-v0", task="path/to/task.yaml").
 name: monarch-hover
 insect: monarch

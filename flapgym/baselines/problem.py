@@ -35,18 +35,20 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError, SimulationError
-from flapgym.model.gait import CLIMB_X_F, PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
+from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
 from flapgym.model.insect import load_insect
+from flapgym.model.task import load_task_spec
 from flapgym.physics import layout as L
 from flapgym.sim.integrate import STATUS_MESSAGES
 from flapgym.sim.simulate import ModelOptions, Simulator, simulate_batch
 
 __all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
 
-#: Target displacement per wingbeat x_f (m) of each task (SPEC 7).
+#: Target displacement per wingbeat x_f (m) of each optimizer task: the monarch task specs'
+#: (flapgym/data/tasks; hover 0, climb paper Table 1), for any insect.
 TASKS: dict[str, tuple[float, float, float]] = {
-    "hover": (0.0, 0.0, 0.0),
-    "climb": tuple(CLIMB_X_F),
+    "hover": load_task_spec("monarch-hover").x_f,
+    "climb": load_task_spec("monarch-climb").x_f,
 }
 
 #: phi_K in (0, 1) and theta_C > 0 are open (SPEC 2): the optimiser's box is shrunk by this.

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from flapgym import paper
 from flapgym.experiment.kinematics import ExperimentalKinematics
 
 __all__ = [
@@ -44,7 +45,7 @@ __all__ = [
 ]
 
 #: Paper eq 31: the non-trivial multipliers (longitudinal pair, then lateral).
-PAPER_MULTIPLIERS = (0.2117, 0.1421, 0.2991)
+PAPER_MULTIPLIERS = paper.LIVE_MULTIPLIERS
 #: The reference wingbeat starts after this many wingbeats.
 START_PERIODS = 4
 FD_RTOL = 1e-12

@@ -31,7 +31,6 @@ __all__ = [
     "load_gait",
     "gait_names",
     "gait_insect",
-    "CLIMB_X_F",
 ]
 
 #: The 18 kinematic parameters in the order of paper Table 1 (psi_N included).
@@ -45,7 +44,6 @@ OPTIONAL_KEYS = ("x_f", "name", "notes")
 
 PHI_MAX = 5 * math.pi / 12
 PSI_MAX = math.pi / 36
-CLIMB_X_F = (0.1654, 0.0, -0.0626)
 _BOUND_TOL = 1e-9
 
 _PI = math.pi

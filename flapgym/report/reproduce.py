@@ -20,23 +20,13 @@ from typing import Any, Callable
 
 import numpy as np
 
+from flapgym import paper
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["reproduce", "SECTIONS", "PAPER"]
 
-#: The paper's published numbers used in the report (paper Tables 1, 3; eqs 27-31; section 3.2).
-PAPER = {
-    "J": {"monarch-hover": 0.0298, "monarch-hover-fixed-abdomen": 0.0313, "monarch-climb": 0.5870,
-          "monarch-climb-fixed-abdomen": 0.5899, "hawkmoth-hover": 0.1282, "bumblebee-hover": 9.436e-4,
-          "fruitfly-hover": 1.018e-6},
-    "spring_damper": {"hover": {"k": 7.5026e-5, "c": 1.3595e-7, "tau_0": 5.1370e-5},
-                      "climb": {"k": 7.9354e-5, "c": -5.2353e-7, "tau_0": 4.7894e-5}},
-    "power_reduction_pct": {"hover": 6.1, "climb": 1.2},
-    "energy_reduction_pct": {"hover": 10.7, "climb": 4.1},
-    "live_multipliers": [0.2117, 0.1421, 0.2991],
-    "live_beta_deg": 25.42,
-    "live_f_hz": 10.2,
-}
+#: The paper's published numbers used in the report (:mod:`flapgym.paper`).
+PAPER = paper.report_figures()
 CASES = ("monarch-hover", "monarch-hover-fixed-abdomen", "monarch-climb", "monarch-climb-fixed-abdomen")
 INSECT_CASES = (("monarch", "monarch-hover"), ("hawkmoth", "hawkmoth-hover"), ("bumblebee", "bumblebee-hover"),
                 ("fruitfly", "fruitfly-hover"))

@@ -1,0 +1,21 @@
+"""The simulator: :class:`Simulator` (``run`` is the one entry), :class:`ModelOptions`,
+:class:`RunResult`, and the convenience wrappers :func:`simulate` / :func:`simulate_batch`.
+
+Everything else in this package (the compiled driver, the integrator, tolerances, the
+objective's weights and the driver's result layout) is private to it.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+_PUBLIC = ("Simulator", "ModelOptions", "RunResult", "WingbeatResult", "BatchResult", "simulate",
+           "simulate_batch", "objective_J", "MODELS", "REFERENCE_SAMPLES")
+__all__ = list(_PUBLIC)
+
+
+def __getattr__(name: str) -> Any:  # lazy: importing flapgym.sim does not load numba
+    if name in _PUBLIC:
+        return getattr(import_module("flapgym.sim.simulate"), name)
+    raise AttributeError(f"module 'flapgym.sim' has no attribute {name!r}")

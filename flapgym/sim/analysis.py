@@ -16,12 +16,13 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from flapgym import paper
 from flapgym.sim.simulate import ModelOptions, simulate
 
 __all__ = ["UndulationBenefit", "undulation_benefit", "PAPER_REDUCTIONS"]
 
 #: The paper's quoted reductions (percent): (mean power, mean energy).
-PAPER_REDUCTIONS = {"hover": (6.1, 10.7), "climb": (1.2, 4.1)}
+PAPER_REDUCTIONS = paper.REDUCTIONS
 
 
 @dataclass(frozen=True)

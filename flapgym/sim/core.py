@@ -5,8 +5,11 @@ the integrator (:func:`flapgym.sim.integrate.dp5`) over ``periods`` wingbeats wi
 the dense output on the sample grid, evaluates the sampled outputs (torques, energy,
 powers, forces) and reduces them to the scalars of the objective (paper eq 19):
 ``J = w1 |int E dt| + w2 |int ||tau|| dt|`` over the first wingbeat with the
-trapezoid rule. :func:`run_batch` runs N independent gaits in parallel threads
-through the same function.
+trapezoid rule. :func:`run_rows` runs N independent gaits in parallel threads
+through the same function (optionally keeping every row's sample grid).
+
+Everything here is private to :mod:`flapgym.sim`; the public entry is
+:meth:`flapgym.sim.simulate.Simulator.run`.
 """
 
 from __future__ import annotations
@@ -22,13 +25,26 @@ from flapgym.physics.passive import sample_outputs_passive
 from flapgym.sim.integrate import dp5
 from flapgym.sim.models import MODEL_PASSIVE
 
-__all__ = ["run_wingbeats", "run_batch", "S_LEN"]
+__all__ = ["run_wingbeats", "run_batch", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
+#: weights of the objective's energy and torque integrals (paper eq 19)
+W1, W2 = 1e4, 1e3
 # scalar outputs of run_wingbeats
 S_STATUS, S_NFEV, S_NACC, S_NREJ = 0, 1, 2, 3
 S_EINT, S_TINT, S_J = 4, 5, 6
 S_MEANP, S_MEANE = 7, 8
-S_LEN = 9
+S_OK = 9  # 1.0 when status is 0 and the end state (and, with outputs, both integrals) are finite
+S_LEN = 10
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def objective(eint, tint, w1=W1, w2=W2):
+    """J of eq 19 from its two integrals: ``w1 |int E dt| + w2 |int ||tau|| dt|``.
+
+    The one definition of J: the compiled driver calls it per row, the Python side
+    (wind's frame change, the optimizer) with scalars or arrays.
+    """
+    return w1 * np.abs(eint) + w2 * np.abs(tint)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -54,6 +70,10 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
     scal[S_NREJ] = nrej
     for k in range(S_EINT, S_LEN):
         scal[k] = np.nan
+    ok = status == 0
+    for q in range(y_end.shape[0]):
+        ok = ok and np.isfinite(y_end[q])
+    scal[S_OK] = 1.0 if ok else 0.0
     if not want_outputs or status != 0:
         return
     x0 = (y0[0], y0[1], y0[2])
@@ -82,9 +102,11 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
         em += wgt * outs[k, O_E]
     scal[S_EINT] = eint
     scal[S_TINT] = tint
-    scal[S_J] = w1 * abs(eint) + w2 * abs(tint)
+    scal[S_J] = objective(eint, tint, w1, w2)
     scal[S_MEANP] = pm / (periods * T)
     scal[S_MEANE] = em / (periods * T)
+    if not (np.isfinite(eint) and np.isfinite(tint)):
+        scal[S_OK] = 0.0
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -107,3 +129,29 @@ def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_s
                       h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
                       y_ends[i], scals[i])
 
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+             w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
+    """N gaits at once like :func:`run_batch`; also ``y_firsts`` (N, n), the state at the
+    end of the first wingbeat, and with ``keep`` every row's grid in ``t_grids`` (N, m),
+    ``y_grids`` (N, m, n) and ``outss`` (N, m or 1, O_LEN) (unused when not ``keep``)."""
+    N = kins.shape[0]
+    n = y0s.shape[1]
+    m = periods * (n_samples - 1) + 1
+    for i in prange(N):
+        T = 1.0 / kins[i, 1]
+        if keep:
+            t_grid = t_grids[i]
+            y_grid = y_grids[i]
+            outs = outss[i]
+        else:
+            t_grid = np.empty(m)
+            y_grid = np.empty((m, n))
+            outs = np.empty((m if want_outputs else 1, O_LEN))
+        run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
+                      h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
+                      y_ends[i], scals[i])
+        for q in range(n):
+            y_firsts[i, q] = y_grid[n_samples - 1, q]

@@ -26,6 +26,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from flapgym import paper
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
 from flapgym.physics.kinematics import angles
@@ -38,7 +39,7 @@ __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbi
            "passive_report"]
 
 #: The paper's spring-damper fits (section 3.2 / SPEC 9): k (N m/rad), c (N m s/rad), tau_0 (N m).
-FITTED = {"hover": (7.5026e-5, 1.3595e-7, 5.1370e-5), "climb": (7.9354e-5, -5.2353e-7, 4.7894e-5)}
+FITTED = paper.SPRING_DAMPER
 
 
 @dataclass(frozen=True)

@@ -23,11 +23,14 @@ from flapgym.model.insect import (
 )
 from flapgym.physics import layout as L
 from flapgym.sim.core import (
-    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NACC, S_NFEV, S_NREJ, S_STATUS, S_TINT,
-    run_batch, run_wingbeats,
+    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NACC, S_NFEV, S_NREJ, S_OK, S_STATUS, S_TINT,
+    W1, W2, run_batch, run_rows, run_wingbeats,
 )
+from flapgym.sim.core import objective as objective_J
 from flapgym.sim.integrate import STATUS_MESSAGES
-from flapgym.sim.models import MODEL_PRESCRIBED
+from flapgym.sim.models import (
+    MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
+)
 
 __all__ = [
     "ModelOptions",
@@ -37,6 +40,9 @@ __all__ = [
     "simulate",
     "simulate_batch",
     "Simulator",
+    "RunResult",
+    "objective_J",
+    "MODELS",
     "BatchResult",
     "pack_insect",
     "resolve",
@@ -45,8 +51,15 @@ __all__ = [
     "REFERENCE_SAMPLES",
 ]
 
-W1, W2 = 1e4, 1e3
 REFERENCE_SAMPLES = 1001
+G = 9.81
+#: the models :meth:`Simulator.run` flies: name -> compiled model id
+MODELS = {
+    "prescribed": MODEL_PRESCRIBED,
+    "passive": MODEL_PASSIVE,
+    "variational": MODEL_VARIATIONAL,
+    "variational-plain": MODEL_VARIATIONAL_PLAIN,
+}
 _L_MONARCH = monarch().l
 
 
@@ -282,69 +295,300 @@ def resolve(insect: Insect | str | None, gait: Any) -> tuple[Insect, Any]:
     return ins_obj, k
 
 
+def _model_atol(ins: np.ndarray, options: ModelOptions, model: int) -> np.ndarray:
+    """Absolute tolerances of ``model``'s state (positions scaled by wing length)."""
+    if model == MODEL_PASSIVE:
+        return np.r_[_atol(ins, options), options.atol_v * 1e-1, options.atol_v * 1e1]
+    return _atol(ins, options, MODEL_STATE_SIZE[model])
+
+
+def _at_rtol(options: ModelOptions, rtol: float | None) -> ModelOptions:
+    """``options`` at relative tolerance ``rtol`` with the absolute ones scaled alike."""
+    if rtol is None or rtol == options.rtol:
+        return options
+    rtol = float(rtol)
+    if not (math.isfinite(rtol) and 0 < rtol < 1):
+        raise FlapgymValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    s = rtol / options.rtol
+    return dataclasses.replace(options, rtol=rtol, atol_x=options.atol_x * s, atol_v=options.atol_v * s)
+
+
+# column slices of RunResult.outputs by name (physics.layout O_*)
+_SERIES = {
+    "xddot": (L.O_XDD, 3), "tau_R": (L.O_TAUR, 3), "tau_L": (L.O_TAUL, 3), "tau_A": (L.O_TAUA, 3),
+    "tau": (L.O_TAUR, 9), "E": (L.O_E, 1), "KE": (L.O_KE, 1), "P": (L.O_PR, 3), "F_R": (L.O_FR, 3),
+    "F_L": (L.O_FL, 3), "M_R": (L.O_MR, 3), "M_L": (L.O_ML, 3), "tau_B": (L.O_TAUB, 3),
+    "P_aero": (L.O_PAERO, 1),
+}
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """The result of :meth:`Simulator.run`: named arrays with a leading axis of N rows.
+
+    - ``x_T``, ``v_T`` (N, 3): position and velocity after the last wingbeat (m, m/s,
+      inertial NED); ``y_T`` (N, n) the whole end state (n = 6, 8 passive, 42 variational).
+    - ``J``, ``energy_integral``, ``torque_integral`` (N,): the objective of eq 19 and its
+      two integrals over the first wingbeat; ``mean_power`` (sum of |joint powers|, W) and
+      ``mean_energy`` (J) over all wingbeats. NaN with ``objective=False`` or a failed row.
+    - ``status`` (N,) int (:meth:`message` gives the text), ``ok`` (N,) bool: status 0 and
+      every scalar finite; ``nfev``, ``n_steps``, ``n_rejected`` (N,) integrator counts.
+    - With ``outputs=True``: ``t`` (N, m) sample times (s), ``y`` (N, m, n) the sampled
+      state, ``outputs`` (N, m, O_LEN) the sampled outputs (:meth:`series` names them);
+      otherwise these are None.
+
+    In wind, states and ``J`` are inertial; the sampled outputs are the air-frame run's
+    (forces, torques and powers do not change with the frame, ``E``/``KE`` do).
+    """
+
+    x_T: np.ndarray
+    v_T: np.ndarray
+    y_T: np.ndarray
+    J: np.ndarray
+    energy_integral: np.ndarray
+    torque_integral: np.ndarray
+    mean_power: np.ndarray
+    mean_energy: np.ndarray
+    status: np.ndarray
+    ok: np.ndarray
+    nfev: np.ndarray
+    n_steps: np.ndarray
+    n_rejected: np.ndarray
+    periods: int
+    n_samples: int
+    t: np.ndarray | None = None
+    y: np.ndarray | None = None
+    outputs: np.ndarray | None = None
+
+    @classmethod
+    def _fast(cls, **fields: Any) -> "RunResult":
+        # the simulator's constructor: every field given, no per-field frozen setattr (hot path)
+        r = object.__new__(cls)
+        r.__dict__.update(fields)
+        return r
+
+    def __len__(self) -> int:
+        return self.status.shape[0]
+
+    def message(self, i: int = 0) -> str:
+        """The status text of row ``i``."""
+        st = int(self.status[i])
+        if st == 0 and not self.ok[i]:
+            return "The integration finished but the result is not finite."
+        return STATUS_MESSAGES[st]
+
+    def series(self, name: str) -> np.ndarray:
+        """A sampled output by name, (N, m, width) or (N, m): ``xddot``, ``tau_R``, ``tau_L``,
+        ``tau_A``, ``tau`` (the three stacked), ``E``, ``KE``, ``P``, ``F_R``, ``F_L``, ``M_R``,
+        ``M_L``, ``tau_B``, ``P_aero`` (units as in :class:`WingbeatResult`)."""
+        if self.outputs is None:
+            raise FlapgymValueError("this result has no sampled outputs: run with outputs=True")
+        if name not in _SERIES:
+            raise FlapgymValueError(f"unknown series {name!r}; valid: {sorted(_SERIES)}")
+        i, w = _SERIES[name]
+        return self.outputs[:, :, i : i + w] if w > 1 else self.outputs[:, :, i]
+
+
 class Simulator:
     """One insect and set of model options, ready to fly wingbeats with little overhead.
 
-    The environments and the optimizer hold one of these: the morphology is packed
-    once, and :meth:`wingbeat` goes straight to the compiled driver. All results are
-    identical to :func:`simulate`'s.
+    The environments, the optimizer, the stability analysis and the passive-abdomen study
+    hold one of these: the morphology is packed once, and :meth:`run` goes straight to the
+    compiled driver (one row: the single-thread path; N rows: one multi-threaded call;
+    both run the same per-row code, so a row's numbers do not depend on N).
 
+    ``rtol`` sets the relative tolerance (the absolute ones scale with it); None keeps
+    ``options.rtol``. ``n_samples`` is the default samples per wingbeat of :meth:`run`.
+
+    >>> from flapgym import load_gait
     >>> sim = Simulator("monarch")
-    >>> g = flapgym.load_gait("monarch-hover")
-    >>> out = sim.wingbeat(g.kin(), [0, 0, 0, *g.v0])
-    >>> round(out["J"], 4)
-    0.0298
+    >>> g = load_gait("monarch-hover")
+    >>> res = sim.run(g.kin(), [0, 0, 0, *g.v0])
+    >>> round(float(res.J[0]), 4), bool(res.ok[0])
+    (0.0298, True)
     """
 
-    def __init__(self, insect: Insect | str = "monarch", options: ModelOptions | None = None):
+    def __init__(self, insect: Insect | str = "monarch", options: ModelOptions | None = None,
+                 rtol: float | None = None, n_samples: int = REFERENCE_SAMPLES):
         self.insect = load_insect(insect)
-        self.options = options or ModelOptions()
+        self.options = _at_rtol(options or ModelOptions(), rtol)
+        self.n_samples = _check_samples(n_samples)
         self.ins = pack_insect(self.insect, self.options)
-        self.atol = _atol(self.ins, self.options)
-        self._buffers: dict[tuple[int, int, bool], tuple[np.ndarray, ...]] = {}
+        self.mass = float(self.ins[L.I_M])
+        self._atols = {m: _model_atol(self.ins, self.options, m) for m in MODELS.values()}
+        self.atol = self._atols[MODEL_PRESCRIBED]
+        self._buffers: dict[tuple[int, int, int, bool], tuple[np.ndarray, ...]] = {}
 
-    def _buf(self, periods: int, n_samples: int, outputs: bool):
-        key = (periods, n_samples, outputs)
+    def _buf(self, periods: int, n_samples: int, n: int, outputs: bool):
+        key = (periods, n_samples, n, outputs)
         b = self._buffers.get(key)
         if b is None:
             m = periods * (n_samples - 1) + 1
-            b = (np.empty(m), np.empty((m, 6)), np.empty((m if outputs else 1, L.O_LEN)), np.empty(6), np.empty(S_LEN))
+            b = (np.empty(m), np.empty((m, n)), np.empty((m if outputs else 1, L.O_LEN)))
             self._buffers[key] = b
         return b
+
+    def run(self, kins: np.ndarray, states: np.ndarray, *, periods: int = 1, n_samples: int | None = None,
+            objective: bool = True, outputs: bool = False, wind: np.ndarray | Sequence[float] | None = None,
+            model: str = "prescribed") -> RunResult:
+        """Fly ``periods`` wingbeats of each row of ``kins`` from the matching row of ``states``.
+
+        ``kins``: (N, KIN_LEN) rows of any kinematics' ``.kin()``, or one row (KIN_LEN,).
+        ``states``: (N, 6) or (6,) = (x, xdot) inertial; (N, 8) = (x, xdot, theta_A,
+        theta_A') for ``model="passive"`` (the kinematics carry the spring-damper law);
+        (N, 42) = (x, xdot, Psi) for ``model="variational"`` (or ``"variational-plain"``,
+        without saltation), which gives ``y_T`` only (no objective). ``n_samples``
+        points per wingbeat for the objective's trapezoid (default: the simulator's).
+        ``objective=False`` integrates the trajectory only (J etc. NaN). ``outputs=True``
+        also returns the sampled grid. ``wind``: None or (N, 3)/(3,) m/s NED, constant
+        over the run: the flight is the wind-free flight of the air-relative state
+        ``u = xdot - w`` shifted back, x(t) = x_u(t) + w t, so x_T, v_T, y and the energy
+        integral (hence J) are converted to the inertial frame exactly (the body-relative
+        part positions are T-periodic):
+        ``int E dt = int E_u dt + m w.(x_u(T) - x_u(0)) + m |w|^2 T / 2 - m g w_z T^2 / 2``.
+        """
+        return self._run(kins, states, periods, n_samples, objective, outputs, wind, model, False)
+
+    def _run(self, kins, states, periods, n_samples, objective, outputs, wind, model, reuse) -> RunResult:
+        # reuse: a single row's grids are the simulator's buffers (overwritten by the next call)
+        mid = MODELS.get(model)
+        if mid is None:
+            raise FlapgymValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+        kins = np.asarray(kins, dtype=float)
+        states = np.asarray(states, dtype=float)
+        if kins.ndim == 1:
+            kins = kins[None]
+        if states.ndim == 1:
+            states = states[None]
+        N = kins.shape[0]
+        ns = MODEL_STATE_SIZE[mid]
+        if kins.shape[1:] != (L.KIN_LEN,):
+            raise FlapgymValueError(f"kins must have shape (N, {L.KIN_LEN}) or ({L.KIN_LEN},), got {kins.shape}")
+        if states.shape != (N, ns):
+            raise FlapgymValueError(f"states must have shape ({N}, {ns}) for model={model!r}, got {states.shape}")
+        if periods != 1:
+            if not (isinstance(periods, (int, np.integer)) and periods >= 1):
+                raise FlapgymValueError(f"periods must be an integer >= 1, got {periods!r}")
+            periods = int(periods)
+        n_samples = self.n_samples if n_samples is None else _check_samples(n_samples)
+        want = bool(objective) and mid != MODEL_VARIATIONAL and mid != MODEL_VARIATIONAL_PLAIN
+        outputs = bool(outputs)
+        if wind is not None:
+            wind = np.asarray(wind, dtype=float)
+            if wind.shape == (3,):
+                wind = wind[None]  # broadcasts over the rows
+            if wind.shape not in ((N, 3), (1, 3)) or not np.isfinite(wind).all():
+                raise FlapgymValueError(f"wind must be None or finite with shape (3,) or ({N}, 3) (m/s), got {wind.shape}")
+            y0s = states.copy()
+            y0s[:, 3:6] -= wind
+        else:
+            y0s = np.ascontiguousarray(states)
+        kins = np.ascontiguousarray(kins)
+        rtol, ms = self.options.rtol, self.options.max_steps
+        atol = self._atols[mid]
+        y_end = np.empty((N, ns))
+        scal = np.empty((N, S_LEN))
+        t = y = outs = None
+        if N == 1:
+            T = 1.0 / kins[0, L.K_F]
+            if outputs and not reuse:
+                m = periods * (n_samples - 1) + 1
+                t, y, outs = np.empty((1, m)), np.empty((1, m, ns)), np.empty((1, m if want else 1, L.O_LEN))
+                tg, yg, og = t[0], y[0], outs[0]
+            else:
+                tg, yg, og = self._buf(periods, n_samples, ns, want)
+                if outputs:
+                    t, y, outs = tg[None], yg[None], og[None]
+            run_wingbeats(mid, kins[0], self.ins, y0s[0], T, periods, n_samples, rtol, atol, T / 40.0, ms,
+                          W1, W2, want, tg, yg, og, y_end[0], scal[0])
+            y_first = yg[n_samples - 1][None] if wind is not None else None
+        else:
+            h0s = (1.0 / kins[:, L.K_F]) / 40.0
+            atols = np.broadcast_to(atol, (N, ns))
+            if outputs:
+                m = periods * (n_samples - 1) + 1
+                t, y, outs = np.empty((N, m)), np.empty((N, m, ns)), np.empty((N, m if want else 1, L.O_LEN))
+            else:
+                t, y, outs = np.empty((1, 1)), np.empty((1, 1, ns)), np.empty((1, 1, L.O_LEN))
+            y_first = np.empty((N, ns))
+            run_rows(mid, kins, self.ins, y0s, periods, n_samples, rtol, atols, h0s, ms, W1, W2, want,
+                     outputs, t, y, outs, y_end, y_first, scal)
+            if not outputs:
+                t = y = outs = None
+        eint = scal[:, S_EINT]
+        tint = scal[:, S_TINT]
+        J = scal[:, S_J]
+        meane = scal[:, S_MEANE]
+        x_T = y_end[:, :3]
+        v_T = y_end[:, 3:6]
+        if wind is not None:
+            # the air-frame run shifted back (the order of operations is fixed: the goldens pin it)
+            T1 = 1.0 / kins[:, L.K_F]
+            Tw = periods * T1 if periods != 1 else T1
+            m = self.mass
+            ww = (wind * wind).sum(1)
+            wz = wind[:, 2]
+            eint = eint + m * (wind * (y_first[:, :3] - y0s[:, :3])).sum(1) + 0.5 * m * ww * T1 \
+                - 0.5 * m * G * wz * T1 * T1
+            J = objective_J.py_func(eint, tint)  # the compiled J's own source, on arrays
+            if periods == 1:
+                meane = eint / T1 if want else meane
+            else:
+                meane = meane + (m * (wind * (y_end[:, :3] - y0s[:, :3])).sum(1) + 0.5 * m * ww * Tw
+                                 - 0.5 * m * G * wz * Tw * Tw) / Tw
+            y_end[:, :3] += wind * Tw[:, None]
+            y_end[:, 3:6] += wind
+            if y is not None:
+                y[:, :, :3] += wind[:, None, :] * t[:, :, None]
+                y[:, :, 3:6] += wind[:, None, :]
+        counts = scal[:, S_STATUS : S_NREJ + 1].astype(np.int64)
+        if wind is None:
+            ok = scal[:, S_OK] == 1.0
+        else:
+            ok = (counts[:, 0] == 0) & np.isfinite(y_end).all(axis=1)
+            if want:
+                ok &= np.isfinite(eint) & np.isfinite(tint)
+        return RunResult._fast(
+            x_T=x_T, v_T=v_T, y_T=y_end, J=J, energy_integral=eint, torque_integral=tint,
+            mean_power=scal[:, S_MEANP], mean_energy=meane, status=counts[:, 0], ok=ok,
+            nfev=counts[:, 1], n_steps=counts[:, 2], n_rejected=counts[:, 3], periods=periods,
+            n_samples=n_samples, t=t, y=y, outputs=outs if (outputs and want) else None,
+        )
 
     def wingbeat(self, kin: np.ndarray, y0: Sequence[float], *, periods: int = 1,
                  n_samples: int = REFERENCE_SAMPLES, outputs: bool = True,
                  copy: bool = True) -> dict[str, Any]:
         """Fly ``periods`` wingbeats of kinematics ``kin`` from state ``y0`` = (x, xdot).
 
-        Returns a dict: ``y_T`` (6,), the scalars ``J``, ``energy_integral``,
-        ``torque_integral``, ``mean_power``, ``mean_energy`` (NaN when
-        ``outputs=False``), ``status``, ``nfev``, and the arrays ``t``, ``y`` (m, 6),
-        ``outs`` (m, O_LEN) (copies unless ``copy=False``, in which case they are
-        overwritten by the next call).
+        A dict view of :meth:`run` for one row: ``y_T`` (6,), the scalars ``J``,
+        ``energy_integral``, ``torque_integral``, ``mean_power``, ``mean_energy`` (NaN
+        when ``outputs=False``), ``status``, ``nfev``, ``n_steps``, ``n_rejected``, and the
+        arrays ``t``, ``y`` (m, 6), ``outs`` (m, O_LEN) (None when ``outputs=False``).
+        ``copy=False`` returns the simulator's buffers for the arrays (overwritten by the
+        next call).
         """
-        y0 = np.ascontiguousarray(y0, dtype=float)
-        t_grid, y_grid, outs, y_end, scal = self._buf(int(periods), int(n_samples), bool(outputs))
-        T = 1.0 / kin[L.K_F]
-        run_wingbeats(MODEL_PRESCRIBED, kin, self.ins, y0, T, int(periods), int(n_samples),
-                      self.options.rtol, self.atol, T / 40.0, self.options.max_steps, W1, W2,
-                      bool(outputs), t_grid, y_grid, outs, y_end, scal)
-        c = np.copy if copy else (lambda a: a)
+        r = self._run(kin, y0, periods, n_samples, outputs, True, None, "prescribed", not copy)
         return {
-            "y_T": y_end.copy(),
-            "J": float(scal[S_J]),
-            "energy_integral": float(scal[S_EINT]),
-            "torque_integral": float(scal[S_TINT]),
-            "mean_power": float(scal[S_MEANP]),
-            "mean_energy": float(scal[S_MEANE]),
-            "status": int(scal[S_STATUS]),
-            "nfev": int(scal[S_NFEV]),
-            "n_steps": int(scal[S_NACC]),
-            "n_rejected": int(scal[S_NREJ]),
-            "t": c(t_grid),
-            "y": c(y_grid),
-            "outs": c(outs) if outputs else None,
+            "y_T": r.y_T[0],
+            "J": float(r.J[0]),
+            "energy_integral": float(r.energy_integral[0]),
+            "torque_integral": float(r.torque_integral[0]),
+            "mean_power": float(r.mean_power[0]),
+            "mean_energy": float(r.mean_energy[0]),
+            "status": int(r.status[0]),
+            "nfev": int(r.nfev[0]),
+            "n_steps": int(r.n_steps[0]),
+            "n_rejected": int(r.n_rejected[0]),
+            "t": r.t[0],
+            "y": r.y[0],
+            "outs": r.outputs[0] if r.outputs is not None else None,
         }
+
+
+def _check_samples(n_samples: Any) -> int:
+    if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 2):
+        raise FlapgymValueError(f"n_samples must be an integer >= 2, got {n_samples!r}")
+    return int(n_samples)
 
 
 def simulate(
@@ -383,8 +627,9 @@ def simulate(
         raise FlapgymValueError(f"v0 must be 3 finite numbers (m/s), got {v0!r}")
     y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
     periods = int(periods)
-    out = Simulator(ins_obj, options).wingbeat(kin, y0, periods=periods, n_samples=int(n_samples), outputs=outputs)
-    status = out["status"]
+    res = Simulator(ins_obj, options).run(kin, y0, periods=periods, n_samples=int(n_samples),
+                                          objective=outputs, outputs=True)
+    status = int(res.status[0])
     if status != 0 and raise_on_failure:
         raise SimulationError(f"simulation failed: {STATUS_MESSAGES[status]}")
     x_f = k.target if hasattr(k, "target") else np.zeros(3)
@@ -393,7 +638,7 @@ def simulate(
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
     thA = thAd = None
-    t_grid, y_grid = out["t"], out["y"]
+    t_grid, y_grid = res.t[0], res.y[0]
     if outputs and status == 0:
         from flapgym.physics.kinematics import abdomen_angle
 
@@ -402,22 +647,22 @@ def simulate(
         t=t_grid,
         x=y_grid[:, :3],
         v=y_grid[:, 3:],
-        outputs=out["outs"] if outputs and status == 0 else None,
-        x_T=out["y_T"][:3],
-        v_T=out["y_T"][3:],
-        J=out["J"],
-        energy_integral=out["energy_integral"],
-        torque_integral=out["torque_integral"],
+        outputs=res.outputs[0] if outputs and status == 0 else None,
+        x_T=res.x_T[0],
+        v_T=res.v_T[0],
+        J=float(res.J[0]),
+        energy_integral=float(res.energy_integral[0]),
+        torque_integral=float(res.torque_integral[0]),
         dx=y_grid[iT, :3] - y_grid[0, :3] - x_f,
         dv=y_grid[iT, 3:] - y_grid[0, 3:],
-        mean_power=out["mean_power"],
-        mean_energy=out["mean_energy"],
+        mean_power=float(res.mean_power[0]),
+        mean_energy=float(res.mean_energy[0]),
         periods=periods,
         status=status,
         message=STATUS_MESSAGES[status],
-        nfev=out["nfev"],
-        n_steps=out["n_steps"],
-        n_rejected=out["n_rejected"],
+        nfev=int(res.nfev[0]),
+        n_steps=int(res.n_steps[0]),
+        n_rejected=int(res.n_rejected[0]),
         settings=settings,
         theta_A=thA,
         theta_A_dot=thAd,
@@ -456,26 +701,17 @@ def simulate_batch(
     ``objective=False`` integrates the trajectories only. Row i equals
     ``simulate(insect, gait_i)`` exactly.
     """
-    ins_obj = load_insect(insect)
-    ins = pack_insect(ins_obj, options)
-    kins = np.ascontiguousarray(kins, dtype=float)
-    v0s = np.ascontiguousarray(v0s, dtype=float)
+    kins = np.asarray(kins, dtype=float)
+    v0s = np.asarray(v0s, dtype=float)
     if kins.ndim != 2 or kins.shape[1] != L.KIN_LEN:
         raise FlapgymValueError(f"kins must have shape (N, {L.KIN_LEN}), got {kins.shape}")
     N = kins.shape[0]
     if v0s.shape != (N, 3):
         raise FlapgymValueError(f"v0s must have shape ({N}, 3), got {v0s.shape}")
     x0s = np.zeros((N, 3)) if x0s is None else np.asarray(x0s, dtype=float)
-    y0s = np.ascontiguousarray(np.hstack([x0s, v0s]))
-    atol = _atol(ins, options)
-    atols = np.tile(atol, (N, 1))
-    h0s = (1.0 / kins[:, L.K_F]) / 40.0
-    y_ends = np.empty((N, 6))
-    scals = np.empty((N, S_LEN))
-    run_batch(MODEL_PRESCRIBED, kins, ins, y0s, int(periods), int(n_samples), options.rtol, atols,
-              h0s, options.max_steps, W1, W2, bool(objective), y_ends, scals)
+    r = Simulator(insect, options).run(kins, np.hstack([x0s, v0s]), periods=periods, n_samples=n_samples,
+                                       objective=objective)
     return BatchResult(
-        x_T=y_ends[:, :3], v_T=y_ends[:, 3:], J=scals[:, S_J], energy_integral=scals[:, S_EINT],
-        torque_integral=scals[:, S_TINT], mean_power=scals[:, S_MEANP], mean_energy=scals[:, S_MEANE],
-        status=scals[:, S_STATUS].astype(int), nfev=scals[:, S_NFEV].astype(int),
+        x_T=r.x_T, v_T=r.v_T, J=r.J, energy_integral=r.energy_integral, torque_integral=r.torque_integral,
+        mean_power=r.mean_power, mean_energy=r.mean_energy, status=r.status, nfev=r.nfev,
     )

@@ -6,17 +6,12 @@ from typing import Any
 
 import numpy as np
 
+from flapgym import paper
+
 __all__ = ["PAPER_EXPONENTS", "TABLE1_CASES", "INSECT_GAITS", "compare_insects", "paper_cases"]
 
-#: Paper eqs 27-31: mu (1/s) of the velocity modes, ordered as flapgym orders them
-#: (longitudinal by decreasing multiplier modulus, then lateral).
-PAPER_EXPONENTS: dict[str, tuple[float, float, float]] = {
-    "monarch-hover": (-8.4355, -12.8449, -2.7314),
-    "monarch-hover-fixed-abdomen": (-8.1835, -12.9912, -2.7176),
-    "monarch-climb": (-7.2374, -18.1747, -10.7911),
-    "monarch-climb-fixed-abdomen": (-6.6876, -19.1890, -11.1126),
-    "live-monarch": (-15.8731, -19.9474, -12.3416),
-}
+#: Paper eqs 27-31 (:data:`flapgym.paper.EXPONENTS`).
+PAPER_EXPONENTS = paper.EXPONENTS
 #: The four Table 1 cases: (gait, abdomen undulating).
 TABLE1_CASES = (
     ("monarch-hover", True),

@@ -1,0 +1,13 @@
+# flapgym task (shipped data; configs/tasks/monarch-hover.yaml is the user-facing copy, tests/model/test_task.py keeps them equal)
+name: monarch-hover
+insect: monarch
+gait: monarch-hover
+gait_fixed_abdomen: monarch-hover-fixed-abdomen
+x_f:
+- 0.0
+- 0.0
+- 0.0
+J_ref: 0.0298
+J_ref_fixed_abdomen: 0.0313
+max_episode_steps: 100
+description: 'Monarch hover (paper Table 1): stay at the start position.'
