@@ -17,7 +17,7 @@ import numpy as np
 
 import flapgym
 from flapgym.experiment.kinematics import ExperimentalKinematics
-from flapgym.sim.simulate import ModelOptions, pack_insect
+from flapgym.sim import Simulator
 from flapgym.stability import PAPER_EXPONENTS, analyse_monodromy, compare_insects, find_orbit, floquet
 from flapgym.stability.monodromy import variational_monodromy
 
@@ -33,8 +33,8 @@ def sv(z):
 
 def plain(insect, gait, rtol=1e-11):
     g = flapgym.load_gait(gait)
-    ins = pack_insect(flapgym.load_insect(insect))
-    M = variational_monodromy(ins, g.kin(), np.r_[0.0, 0.0, 0.0, g.v0], ModelOptions().tight(rtol), saltation=False).M
+    sim = Simulator(insect, rtol=rtol)
+    M = variational_monodromy(sim, g.kin(), np.r_[0.0, 0.0, 0.0, g.v0], saltation=False).M
     return analyse_monodromy(M, 1.0 / g.f)
 
 

@@ -197,7 +197,7 @@ def record_floquet() -> dict:
     out["monarch-climb fd"] = _floquet(flapgym.floquet("monarch", "monarch-climb", method="fd"))
     orb = flapgym.find_orbit("monarch", "monarch-climb")
     out["orbit monarch-climb"] = {"v0": orb.v0, "iterations": getattr(orb, "iterations", None)}
-    from flapgym.sim import passive as P
+    from flapgym import passive as P
     law = P.SpringDamperLaw(*P.FITTED["hover"])
     pf = P.simulate_passive("monarch", "monarch-hover", law, periods=4)
     out["passive hover"] = {"J": pf.J, "mean_power": pf.mean_power, "mean_energy": pf.mean_energy,

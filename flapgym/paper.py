@@ -14,7 +14,7 @@ from __future__ import annotations
 from types import MappingProxyType
 
 __all__ = [
-    "J", "SPRING_DAMPER", "REDUCTIONS", "EXPONENTS", "LIVE_MULTIPLIERS", "LIVE_BETA_DEG", "LIVE_F_HZ",
+    "J", "SPRING_DAMPER", "REDUCTIONS", "EXPONENTS", "LIVE_MULTIPLIERS", "LIVE_BETA_DEG", "LIVE_F_HZ", "LIVE_YAW_OFFSET_DEG",
     "report_figures",
 ]
 
@@ -54,6 +54,8 @@ LIVE_MULTIPLIERS = (0.2117, 0.1421, 0.2991)
 #: The live monarch's measured stroke-plane angle (deg) and flapping frequency (Hz).
 LIVE_BETA_DEG = 25.42
 LIVE_F_HZ = 10.2
+#: The yaw rotation (deg) that makes the live monarch's measured wing motions symmetric.
+LIVE_YAW_OFFSET_DEG = 7.77
 
 
 def report_figures() -> dict:

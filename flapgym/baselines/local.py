@@ -25,7 +25,7 @@ from scipy.optimize import minimize
 
 from flapgym.baselines.problem import Problem, ShootingError
 from flapgym.model.gait import V0_BOUNDS
-from flapgym.sim.simulate import W1, W2
+from flapgym.sim.simulate import objective_J, objective_terms
 
 __all__ = ["local_solve", "local_solve_full", "polish", "Deadline"]
 
@@ -70,7 +70,7 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
             return prob.evaluate(u)
         except ShootingError as e:
             failed[key] = str(e)
-            return _Penalty(ev_last["ev"].v0, 10.0 * ls, 1e3 * Js / W2)
+            return _Penalty(ev_last["ev"].v0, 10.0 * ls, 1e3 * Js / objective_terms(0.0, 1.0)[1])
 
     ev_last = {"ev": ev0}
 
@@ -81,12 +81,12 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
     def f(z):
         check_time()
         ev = evaluate(z[:n])
-        return z[n] + W2 * ev.T_int / Js
+        return z[n] + objective_terms(ev.E_int, ev.T_int)[1] / Js
 
     def df(z):
         check_time()
         g = prob.gradient(z[:n])
-        return np.concatenate([W2 * g["T_int"] / Js, [1.0]])
+        return np.concatenate([objective_terms(g["E_int"], g["T_int"])[1] / Js, [1.0]])
 
     def c_eq(z):
         check_time()
@@ -99,14 +99,14 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
     def c_in(z):
         check_time()
         ev = evaluate(z[:n])
-        e = W1 * ev.E_int / Js
+        e = objective_terms(ev.E_int, ev.T_int)[0] / Js
         v = ev.v0[[0, 2]]
         return np.concatenate([[z[n] - e, z[n] + e], vhi - v, v - vlo, A @ z[:n] + b])
 
     def dc_in(z):
         check_time()
         g = prob.gradient(z[:n])
-        de = W1 * g["E_int"] / Js
+        de = objective_terms(g["E_int"], g["T_int"])[0] / Js
         S = g["v0"]
         rows = np.vstack([-de, de, -S, S, A])
         col = np.zeros((rows.shape[0], 1))
@@ -129,7 +129,7 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
         if callback:
             callback(h)
 
-    z0 = np.concatenate([u0, [abs(W1 * ev0.E_int / Js)]])
+    z0 = np.concatenate([u0, [abs(objective_terms(ev0.E_int, ev0.T_int)[0] / Js)]])
     record(z0)
     bnds = [(0.0, 1.0)] * n + [(0.0, None)]
     stop = "converged"
@@ -185,7 +185,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         v_start = np.zeros(3)
     y0 = np.concatenate([u0, np.clip(prob.w_of_v(v_start), 0.0, 1.0)])
     F0 = prob.residuals_full(y0)
-    Js = float(W1 * abs(F0[4]) + W2 * abs(F0[5]))
+    Js = float(objective_J(F0[4], F0[5]))
     if not (math.isfinite(Js) and Js > 0):
         raise ShootingError(f"objective at the start is not a positive number ({Js!r})")
     ls = prob.length_scale
@@ -204,7 +204,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         except ShootingError:
             Fp = good["F"].copy()
             Fp[0:2] = 10.0 * ls
-            Fp[5] = 1e3 * Js / W2
+            Fp[5] = 1e3 * Js / objective_terms(0.0, 1.0)[1]
             return Fp
 
     def D(z):
@@ -213,10 +213,10 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         return prob.jacobian_full(z[:m])
 
     def fun(z):
-        return z[m] + W2 * F(z)[5] / Js
+        return z[m] + objective_terms(0.0, F(z)[5])[1] / Js
 
     def jac(z):
-        return np.concatenate([W2 * D(z)[5] / Js, [1.0]])
+        return np.concatenate([objective_terms(0.0, D(z)[5])[1] / Js, [1.0]])
 
     def ceq(z):
         Fz = F(z)
@@ -227,11 +227,11 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         return np.hstack([np.vstack([Dz[0:2] / ls, Dz[2:4] / vs]), np.zeros((4, 1))])
 
     def cin(z):
-        e = W1 * F(z)[4] / Js
+        e = objective_terms(F(z)[4], 0.0)[0] / Js
         return np.concatenate([[z[m] - e, z[m] + e], A @ z[:n] + b])
 
     def dcin(z):
-        de = W1 * D(z)[4] / Js
+        de = objective_terms(D(z)[4], 0.0)[0] / Js
         rows = np.vstack([np.concatenate([-de, [1.0]]), np.concatenate([de, [1.0]]),
                           np.hstack([A, np.zeros((A.shape[0], 3))])])
         return rows
@@ -242,7 +242,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
 
     def record(z) -> None:
         Fz = prob.residuals_full(z[:m])
-        J = float(W1 * abs(Fz[4]) + W2 * abs(Fz[5]))
+        J = float(objective_J(Fz[4], Fz[5]))
         viol = max(0.0, float(np.max(-(A @ z[:n] + b))))
         h = {"it": len(history), "J": J, "dx": float(np.max(np.abs(Fz[0:2]))),
              "dv": float(np.max(np.abs(Fz[2:4]))), "viol": viol, "n_sim": prob.n_sim}
@@ -253,7 +253,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         if callback:
             callback(h)
 
-    z0 = np.concatenate([y0, [abs(W1 * F0[4] / Js)]])
+    z0 = np.concatenate([y0, [abs(objective_terms(F0[4], F0[5])[0] / Js)]])
     record(z0)
     status, nit = 0, 0
     try:
@@ -265,7 +265,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         y = np.clip(res.x[:m], 0.0, 1.0)
         try:
             Fy = prob.residuals_full(y)
-            J = W1 * abs(Fy[4]) + W2 * abs(Fy[5])
+            J = objective_J(Fy[4], Fy[5])
             if best and (max(np.max(np.abs(Fy[0:4])), 0) > 1e-5 or J > best["J"]):
                 y = best["y"]
         except ShootingError:
@@ -277,7 +277,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         stop, status, nit = f"stopped at the best iterate: {e}", -3, len(history) - 1
         y = best["y"] if best else last["y"]
     Fy = prob.residuals_full(y)
-    return {"u": y[:n].copy(), "v0": prob.v_of_w(y[n:]), "J": float(W1 * abs(Fy[4]) + W2 * abs(Fy[5])),
+    return {"u": y[:n].copy(), "v0": prob.v_of_w(y[n:]), "J": float(objective_J(Fy[4], Fy[5])),
             "X": Fy[0:2].copy(), "status": status, "message": stop, "nit": nit, "n_sim": prob.n_sim,
             "history": history}
 

@@ -3,9 +3,12 @@
 Global phase: a scrambled Sobol design of ``n_design`` points in the normalised box is
 screened (each point shot for its periodic velocity; ranked by the position residual per
 wing length plus J over the design's median J); the best ``starts`` points become the
-start points, in rank order. Local phase: SLSQP on the reduced problem from every start
-(:mod:`flapgym.baselines.local`), in worker processes or on Ray, then a re-simulation at
-rel 1e-10 on the reference 1001-sample grid with the periodic velocity re-shot there.
+start points, in rank order (:mod:`flapgym.baselines.search`). Local phase: SLSQP from
+every start (:mod:`flapgym.baselines.local`; by default on the full formulation with v0
+as variables), in this process, worker processes or on Ray (:mod:`flapgym.baselines.backends`),
+then a re-simulation at rel 1e-10 on the reference 1001-sample grid with the periodic
+velocity re-shot there. Settings: :mod:`flapgym.baselines.settings`; the run's files
+(``starts.jsonl``, ``best_gait.yaml``, ``result.json``): :mod:`flapgym.baselines.files`.
 The best start is the feasible one (|dx|, |dv| <= 1e-5, all bounds and nonlinear
 constraints) with the lowest verified J (ties: lowest start index).
 
@@ -15,21 +18,23 @@ seed, design and ``starts`` give the same best gait for any worker count.
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import math
 import os
 import sys
 import time
-import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable
 
 import numpy as np
 
-from flapgym.baselines._threads import single_thread_blas
-from flapgym.errors import FlapgymValueError, SimulationError
+from flapgym.baselines.backends import StartBars, run_starts
+from flapgym.baselines.files import atomic_write, jsonable, prepare_out, read_starts, write_gait_yaml
+from flapgym.baselines.search import design_starts, run_start
+from flapgym.baselines.settings import (
+    BACKENDS, FEAS_TOL, FORMULATIONS, OptimizerSettings, ProblemSpec, case_name, load_settings,
+)
+from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import Gait
 from flapgym.model.insect import insect_names
 
@@ -42,110 +47,12 @@ __all__ = [
     "case_name",
     "FEAS_TOL",
     "load_settings",
+    "ProblemSpec",
+    "BACKENDS",
+    "FORMULATIONS",
 ]
 
-#: periodicity tolerance of a feasible gait at rel 1e-10 (m and m/s)
-FEAS_TOL = 1e-5
-BACKENDS = ("process", "ray")
-FORMULATIONS = ("full", "reduced")
-
-
-@dataclass(frozen=True)
-class OptimizerSettings:
-    """Settings of a multistart run. The defaults are the ones the docs' table uses.
-
-    - ``starts``: local solves (from the best-ranked design points).
-    - ``n_design``: Sobol design points screened for the starts (a power of 2 is best).
-    - ``n_samples``: objective samples per wingbeat while optimising (the final J is
-      always re-evaluated on the reference 1001 samples at rel 1e-10).
-    - ``maxiter``: SLSQP iterations per start.
-    - ``workers``: parallel local solves (default: the machine's cores).
-    - ``budget_s``: wall-clock budget in seconds for the whole run (None: no budget;
-      starts not begun when it runs out are skipped, running ones stop at their best
-      feasible iterate).
-    - ``backend``: ``"process"`` (worker processes) or ``"ray"`` (Ray tasks; optional extra).
-    """
-
-    starts: int = 6
-    n_design: int = 64
-    n_samples: int = 201
-    maxiter: int = 200
-    workers: int | None = None
-    budget_s: float | None = None
-    seed: int = 0
-    backend: str = "process"
-    formulation: str = "full"
-
-    def __post_init__(self) -> None:
-        for k in ("starts", "n_design", "n_samples", "maxiter"):
-            v = getattr(self, k)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise FlapgymValueError(f"{k} must be a positive integer, got {v!r}")
-        if self.n_samples < 3:
-            raise FlapgymValueError(f"n_samples must be >= 3, got {self.n_samples}")
-        if self.n_design < self.starts:
-            object.__setattr__(self, "n_design", int(2 ** math.ceil(math.log2(self.starts))))
-        if self.workers is not None and (not isinstance(self.workers, (int, np.integer)) or self.workers < 1):
-            raise FlapgymValueError(f"workers must be a positive integer, got {self.workers!r}")
-        if self.budget_s is not None:
-            b = self.budget_s
-            if isinstance(b, bool) or not isinstance(b, (int, float)) or not math.isfinite(b) or b <= 0:
-                raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {b!r}")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise FlapgymValueError(f"seed must be a non-negative integer, got {self.seed!r}")
-        if self.formulation not in FORMULATIONS:
-            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {self.formulation!r}")
-        if self.backend not in BACKENDS:
-            raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {self.backend!r}")
-
-    def resolved_workers(self) -> int:
-        return int(self.workers or os.cpu_count() or 1)
-
-    def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
-
-    # settings that change which starts are run and what they find (checked on resume)
-    def identity(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in ("n_design", "n_samples", "maxiter", "seed", "formulation")}
-
-
-def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
-    """Settings from a YAML file (``configs/optimizer/*.yaml``); None overrides are ignored."""
-    import yaml
-
-    p = Path(path)
-    if not p.exists():
-        raise FlapgymValueError(f"optimizer config {str(p)!r} does not exist")
-    d = yaml.safe_load(p.read_text()) or {}
-    if not isinstance(d, dict):
-        raise FlapgymValueError(f"{p}: an optimizer config must be a mapping")
-    d = dict(d.get("settings", d))
-    known = {f.name for f in dataclasses.fields(OptimizerSettings)}
-    unknown = sorted(set(d) - known)
-    if unknown:
-        raise FlapgymValueError(f"{p}: unknown key(s) {unknown}; allowed: {sorted(known)}")
-    d.update({k: v for k, v in overrides.items() if v is not None})
-    return OptimizerSettings(**d)
-
-
-def case_name(insect: str, task: str, abdomen: bool) -> str:
-    return f"{insect}-{task}" + ("" if abdomen else "-fixed-abdomen")
-
-
-@dataclass(frozen=True)
-class ProblemSpec:
-    """What a worker needs to rebuild the problem (picklable)."""
-
-    insect: str
-    task: str
-    abdomen: bool
-    n_samples: int
-    options: Any = None  # flapgym.sim.simulate.ModelOptions (None: the paper's model)
-
-    def build(self):
-        from flapgym.baselines.problem import Problem
-
-        return Problem(self.insect, self.task, self.abdomen, n_samples=self.n_samples, options=self.options)
+_StartBars = StartBars  # the name the tests use
 
 
 @dataclass(eq=False)
@@ -202,154 +109,6 @@ class OptimizeResult:
         return d
 
 
-# -- global phase ---------------------------------------------------------------------
-def design_starts(prob, settings: OptimizerSettings) -> tuple[np.ndarray, list[dict[str, Any]], int]:
-    """Screen a scrambled Sobol design; return the start points in rank order,
-    the screening records and the number of wingbeat simulations spent."""
-    from scipy.stats import qmc
-
-    pts = qmc.Sobol(prob.n, scramble=True, seed=settings.seed).random(settings.n_design)
-    recs: list[dict[str, Any]] = []
-    with single_thread_blas():
-        n0 = _screen(prob, pts, recs)
-    ok = [r for r in recs if r["ok"] and math.isfinite(r["J"])]
-    Jmed = float(np.median([r["J"] for r in ok])) if ok else 1.0
-    for r in ok:
-        r["merit"] = r["X"] / prob.length_scale + r["J"] / Jmed
-    ranked = sorted(ok, key=lambda r: (r["merit"], r["i"])) + [r for r in recs if r not in ok]
-    order = [r["i"] for r in ranked]
-    prob.reset()
-    return pts[order], ranked, n0
-
-
-def _screen(prob, pts: np.ndarray, recs: list[dict[str, Any]]) -> int:
-    from flapgym.baselines.problem import ShootingError
-
-    n_sim = 0
-    for i, u in enumerate(pts):
-        prob.reset()
-        try:
-            ev = prob.evaluate(u)
-            recs.append({"i": i, "J": ev.J, "X": float(np.linalg.norm(ev.X)), "ok": True})
-        except ShootingError as e:
-            recs.append({"i": i, "ok": False, "reason": str(e)})
-        n_sim += prob.n_sim
-    return n_sim
-
-
-# -- local phase (runs in a worker) -------------------------------------------------------
-def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
-              deadline: float | None = None, formulation: str = "full",
-              progress: Any = None) -> dict[str, Any]:
-    """One start: SLSQP from u0, tight re-simulation. Never raises: a failure is a record.
-
-    ``progress``: None, or something with ``put((k, iteration, J))`` (a queue, or the
-    parent's bars when run in-process) told about every SLSQP iterate."""
-    from flapgym.baselines.local import local_solve, local_solve_full, polish
-    from flapgym.baselines.problem import ShootingError
-
-    t0 = time.time()
-    u0 = np.asarray(list(u0), dtype=float)
-    rec: dict[str, Any] = {"start": int(k), "u0": u0.tolist()}
-    prob = None
-    if deadline is not None and time.time() > deadline:
-        rec.update(status="skipped", reason="time budget exhausted before the start began", feasible=False, J=None,
-                   n_sim=0, wall_s=0.0)
-        return rec
-    try:
-        blas = single_thread_blas()
-        blas.__enter__()
-        prob = spec.build()
-        mono_deadline = None if deadline is None else time.monotonic() + (deadline - time.time())
-        solve = local_solve_full if formulation == "full" else local_solve
-        cb = None
-        if progress is not None:
-            def cb(h, _k=int(k)):
-                try:
-                    progress.put((_k, int(h["it"]), float(h["J"])))
-                except Exception:  # noqa: BLE001 - progress is cosmetic
-                    pass
-        r = solve(prob, u0, maxiter=maxiter, deadline=mono_deadline, callback=cb)
-        u, ver = polish(prob, r["u"], r["v0"])
-        dx = [float(a) for a in ver["dx"]]
-        dv = [float(a) for a in ver["dv"]]
-        feasible = (max(map(abs, dx)) <= FEAS_TOL and max(map(abs, dv)) <= FEAS_TOL and not ver["violations"])
-        rec.update(
-            status="ok" if r["status"] != -2 else "timeout",
-            reason=r["message"], feasible=bool(feasible), J=float(ver["J"]), J_work=float(r["J"]),
-            dx=dx, dv=dv, constraint_violation=float(ver["constraint_violation"]),
-            violations=ver["violations"], gait=ver["gait"].to_dict(), u=np.asarray(u).tolist(),
-            nit=int(r["nit"]), history=r["history"],
-        )
-    except (ShootingError, SimulationError, FloatingPointError, np.linalg.LinAlgError, ValueError) as e:
-        rec.update(status="failed", reason=f"{type(e).__name__}: {e}", feasible=False, J=None)
-    except Exception as e:  # noqa: BLE001 - a start must never stop the run
-        rec.update(status="failed", reason=f"{type(e).__name__}: {e}", feasible=False, J=None,
-                   traceback=traceback.format_exc(limit=5))
-    finally:
-        blas.__exit__(None, None, None)
-    rec["n_sim"] = int(prob.n_sim) if prob is not None else 0
-    rec["wall_s"] = time.time() - t0
-    return rec
-
-
-def _init_worker(threads: int) -> None:
-    try:
-        import numba
-
-        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
-    except Exception:  # noqa: BLE001
-        pass
-
-
-# -- files ----------------------------------------------------------------------------
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
-def prepare_out(out: str | Path) -> Path:
-    """Create ``out`` and check it is writable; raise FlapgymValueError otherwise."""
-    p = Path(out)
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-        probe = p / ".write-test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as e:
-        raise FlapgymValueError(f"--out {str(p)!r} is not a writable directory: {e.strerror or e}") from None
-    return p
-
-
-def read_starts(path: Path) -> dict[int, dict[str, Any]]:
-    """Finished starts of ``starts.jsonl`` (a half-written last line is ignored)."""
-    done: dict[int, dict[str, Any]] = {}
-    if not path.exists():
-        return done
-    for line in path.read_text().splitlines():
-        line = line.strip()
-        if not line:
-            continue
-        try:
-            r = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(r, dict) and isinstance(r.get("start"), int):
-            done[r["start"]] = r
-    return done
-
-
-def write_gait_yaml(path: Path, gait: Gait, insect: str = "monarch") -> None:
-    import yaml
-
-    d = gait.to_dict()
-    head = (f"# {insect} gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.\n"
-            f"# Fly it with `flapgym simulate --insect {insect} --gait {path.name}`.\n")
-    _atomic_write(path, head + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
-
-
-# -- driver ---------------------------------------------------------------------------
 def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
              settings: OptimizerSettings | None = None, *, out: str | Path | None = None,
              resume: bool = False, progress: bool = False, options: Any = None,
@@ -372,7 +131,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     if task not in TASKS:
         raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS)}")
     if resume and out is None:
-        raise FlapgymValueError("--resume needs --out DIR (the directory of the run to resume)")
+        raise FlapgymValueError("resume=True needs out (the directory of the run to resume)")
     spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options)
     prob = spec.build()
     case = case_name(insect, task, abdomen)
@@ -391,15 +150,15 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
             same_case = same_case and old.get("problem", {}).get("options") == problem_info["options"]
             if not (same_case and same_set):
                 raise FlapgymValueError(
-                    f"--resume: {cfg_path} is a different run ({old.get('problem', {}).get('case')}, "
+                    f"resume: {cfg_path} is a different run ({old.get('problem', {}).get('case')}, "
                     f"{ {k: old.get('settings', {}).get(k) for k in settings.identity()} }); "
                     f"this one is {case}, {settings.identity()}"
                 )
             # a start the budget cut short is redone (its new line supersedes the old one)
             done = {k: r for k, r in read_starts(sp).items() if r.get("status") != "timeout"}
         elif not resume and sp.exists() and sp.stat().st_size > 0:
-            raise FlapgymValueError(f"{sp} already holds finished starts: pass --resume to continue that run, or choose another --out")
-        _atomic_write(cfg_path, json.dumps(config, indent=2))
+            raise FlapgymValueError(f"{sp} already holds finished starts: resume=True continues that run, or choose another out directory")
+        atomic_write(cfg_path, json.dumps(config, indent=2))
 
     deadline = None if settings.budget_s is None else t_start + float(settings.budget_s)
     # global phase
@@ -417,7 +176,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         bar = tqdm(total=len(starts_u), initial=len(records), desc=case, unit="start",
                    disable=not tty, file=sys.stderr, position=0)
         if tty and settings.backend != "ray":
-            start_bars = _StartBars(settings.maxiter)
+            start_bars = StartBars(settings.maxiter)
 
     best_holder: dict[str, Any] = {}
 
@@ -433,7 +192,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         records[rec["start"]] = rec
         if outdir is not None:
             with open(outdir / "starts.jsonl", "a") as fh:
-                fh.write(json.dumps(_jsonable(rec)) + "\n")
+                fh.write(json.dumps(jsonable(rec)) + "\n")
                 fh.flush()
                 os.fsync(fh.fileno())
             b = best_of(records)
@@ -450,8 +209,8 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     timed_out = False
     try:
         if todo:
-            timed_out = _run_starts(spec, [(k, starts_u[k]) for k in todo], settings, deadline, finished,
-                                    start_bars)
+            timed_out = run_starts(spec, [(k, starts_u[k]) for k in todo], settings, deadline, finished,
+                                   start_bars, run_start)
     finally:
         if start_bars is not None:
             start_bars.close()
@@ -484,7 +243,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     )
     res.screening = screening
     if outdir is not None:
-        _atomic_write(outdir / "result.json", json.dumps(_jsonable(res.to_dict()), indent=2))
+        atomic_write(outdir / "result.json", json.dumps(jsonable(res.to_dict()), indent=2))
     return res
 
 
@@ -494,151 +253,3 @@ def _gait_from_record(rec: dict[str, Any], case: str, settings: OptimizerSetting
     d["notes"] = (f"flapgym optimize: {case}, seed {settings.seed}, start {rec['start']}; "
                   f"J = {rec['J']:.6g} re-simulated at rel 1e-10 on 1001 samples")
     return Gait.from_dict(d, source="optimizer result")
-
-
-def _jsonable(o: Any) -> Any:
-    from flapgym._json import jsonable
-
-    return jsonable(o)
-
-
-class _StartBars:
-    """One tqdm bar per running start (SLSQP iterations, current J), below the run's bar."""
-
-    def __init__(self, maxiter: int):
-        from tqdm.auto import tqdm
-
-        self._tqdm = tqdm
-        self.maxiter = maxiter
-        self.bars: dict[int, Any] = {}
-        self.slots: dict[int, int] = {}
-        self.queue: Any = None
-
-    def put(self, msg: tuple[int, int, float]) -> None:
-        k, it, J = msg
-        bar = self.bars.get(k)
-        if bar is None:
-            used = set(self.slots.values())
-            slot = next(i for i in range(1, len(used) + 2) if i not in used)
-            self.slots[k] = slot
-            bar = self.bars[k] = self._tqdm(
-                total=self.maxiter, desc=f"start {k}", position=slot, leave=False, file=sys.stderr,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} SLSQP iterations{postfix}")
-        bar.n = min(it, self.maxiter)
-        bar.set_postfix_str(f"J={J:.6g}", refresh=False)
-        bar.refresh()
-
-    def poll(self) -> None:
-        if self.queue is None:
-            return
-        import queue as _queue
-
-        while True:
-            try:
-                self.put(self.queue.get_nowait())
-            except (_queue.Empty, EOFError, OSError):
-                return
-
-    def done(self, k: int) -> None:
-        self.poll()
-        bar = self.bars.pop(k, None)
-        self.slots.pop(k, None)
-        if bar is not None:
-            bar.close()
-
-    def close(self) -> None:
-        for k in list(self.bars):
-            self.done(k)
-
-
-def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: OptimizerSettings,
-                deadline: float | None, finished: Callable[[dict[str, Any]], None],
-                bars: _StartBars | None = None) -> bool:
-    """Run the jobs; call ``finished`` in the parent as each completes. Returns True if the
-    budget stopped the run before every job had begun."""
-    workers = min(settings.resolved_workers(), len(jobs))
-    if settings.backend == "ray":
-        return _run_ray(spec, jobs, settings, deadline, finished)
-    if workers <= 1:
-        for k, u in jobs:
-            if deadline is not None and time.time() > deadline:
-                return True
-            finished(run_start(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation, bars))
-        return False
-    import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-
-    threads = max(1, (os.cpu_count() or 1) // workers)
-    ctx = mp.get_context("spawn")
-    pending_jobs = list(jobs)
-    timed_out = False
-    manager = None
-    if bars is not None:
-        manager = ctx.Manager()
-        bars.queue = manager.Queue()
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker, initargs=(threads,))
-    try:
-        running = set()
-        while pending_jobs or running:
-            while pending_jobs and len(running) < workers:
-                if deadline is not None and time.time() > deadline:
-                    timed_out = True
-                    pending_jobs.clear()
-                    break
-                k, u = pending_jobs.pop(0)
-                running.add(ex.submit(run_start, spec, k, u.tolist(), settings.maxiter, deadline,
-                                      settings.formulation, None if bars is None else bars.queue))
-            if not running:
-                break
-            fin, running = wait(running, timeout=None if bars is None else 0.25, return_when=FIRST_COMPLETED)
-            if bars is not None:
-                bars.poll()
-            for f in sorted(fin, key=lambda f: f.result()["start"]):
-                finished(f.result())
-    except BaseException:
-        # interrupted: do not wait for the running starts (a resumed run redoes them)
-        for p in list(getattr(ex, "_processes", {}).values()):
-            p.terminate()
-        ex.shutdown(wait=False, cancel_futures=True)
-        if manager is not None:
-            manager.shutdown()
-        raise
-    ex.shutdown(wait=True)
-    if manager is not None:
-        bars.poll()
-        bars.queue = None
-        manager.shutdown()
-    return timed_out
-
-
-def _run_ray(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: OptimizerSettings,
-             deadline: float | None, finished: Callable[[dict[str, Any]], None]) -> bool:
-    try:
-        import ray
-    except ImportError:
-        raise FlapgymValueError(
-            "--backend ray needs Ray: install the optional extra with `pip install 'flapgym[distributed]'`"
-        ) from None
-    started_here = False
-    if not ray.is_initialized():
-        address = os.environ.get("RAY_ADDRESS")
-        kw: dict[str, Any] = {"address": address} if address else {"num_cpus": settings.resolved_workers()}
-        ray.init(include_dashboard=False, log_to_driver=False, ignore_reinit_error=True, **kw)
-        started_here = True
-    try:
-        remote = ray.remote(num_cpus=1)(run_start)
-        refs = {}
-        timed_out = False
-        for k, u in jobs:
-            refs[remote.remote(spec, k, u.tolist(), settings.maxiter, deadline, settings.formulation)] = k
-        left = list(refs)
-        while left:
-            ready, left = ray.wait(left, num_returns=1)
-            for r in ready:
-                rec = ray.get(r)
-                timed_out = timed_out or rec.get("status") == "skipped"
-                finished(rec)
-        return timed_out
-    finally:
-        if started_here:
-            ray.shutdown()

@@ -8,7 +8,7 @@ v0, minimise ``J = w1 |int E| + w2 |int ||tau|||`` subject to ``x(T) - x(0) = x_
 Structure used here:
 
 - The right-hand side does not depend on x, and the lateral velocity stays exactly 0
-  for the symmetric kinematics (SPEC 1), so v0_y = 0 and the periodicity conditions
+  for the symmetric kinematics, so v0_y = 0 and the periodicity conditions
   reduce to two velocity and two position equations (x and z).
 - The velocity condition ``v(T; p, v0) = v0`` is solved for v0 = v*(p) by Newton
   shooting inside every evaluation (:meth:`Problem.shoot`): the wingbeat map
@@ -35,12 +35,11 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError, SimulationError
-from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
+from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds, kin_rows
 from flapgym.model.insect import load_insect
 from flapgym.model.task import load_task_spec
 from flapgym.physics import layout as L
-from flapgym.sim.integrate import STATUS_MESSAGES
-from flapgym.sim.simulate import ModelOptions, Simulator, simulate_batch
+from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, RunResult, Simulator
 
 __all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
 
@@ -51,7 +50,7 @@ TASKS: dict[str, tuple[float, float, float]] = {
     "climb": load_task_spec("monarch-climb").x_f,
 }
 
-#: phi_K in (0, 1) and theta_C > 0 are open (SPEC 2): the optimiser's box is shrunk by this.
+#: phi_K in (0, 1) and theta_C > 0 are open (paper Table 1): the optimiser's box is shrunk by this.
 OPEN_MARGIN = 1e-3
 
 #: velocity components solved by shooting / position components constrained (x and z;
@@ -148,10 +147,7 @@ class Problem:
         return np.array([(getattr(gait, k) - lo) / (hi - lo) for k, lo, hi in zip(self.names, self.lo, self.hi)])
 
     def kin(self, u: np.ndarray) -> np.ndarray:
-        k = L.empty_kin()
-        k[L.K_KIND] = L.KIND_PARAMETRIC
-        k[L.K_F : L.K_THA_A + 1] = self.params(u)
-        return k
+        return kin_rows(self.params(u))
 
     def gait(self, u: np.ndarray, v0: Any, **kw: Any) -> Gait:
         v = np.asarray(v0, dtype=float).copy()
@@ -188,17 +184,18 @@ class Problem:
         return u
 
     # -- simulation -------------------------------------------------------------------
-    def _flight(self, kin: np.ndarray, v: np.ndarray, outputs: bool, sim: Simulator | None = None,
-                n_samples: int | None = None) -> dict[str, Any]:
+    def _flight(self, kin: np.ndarray, v: np.ndarray, objective: bool, sim: Simulator | None = None,
+                n_samples: int | None = None, grid: bool = False) -> RunResult:
         sim = sim or self.sim
-        out = sim.wingbeat(kin, np.concatenate([np.zeros(3), v]), n_samples=n_samples or self.n_samples,
-                           outputs=outputs, copy=False)
+        r = sim.run(kin, np.concatenate([np.zeros(3), v]), n_samples=n_samples or self.n_samples,
+                    objective=objective, outputs=grid)
         self.n_sim += 1
-        if out["status"] != 0:
-            raise ShootingError(f"simulation failed: {STATUS_MESSAGES.get(out['status'], out['status'])}")
-        if not np.all(np.isfinite(out["y_T"])):
+        st = int(r.status[0])
+        if st != 0:
+            raise ShootingError(f"simulation failed: {STATUS_MESSAGES.get(st, st)}")
+        if not np.all(np.isfinite(r.y_T[0])):
             raise ShootingError("simulation failed: non-finite state at the end of the wingbeat")
-        return out
+        return r
 
     def shoot(self, kin: np.ndarray, v_guess: np.ndarray | None = None, *, sim: Simulator | None = None,
               tol: float | None = None, accept: float = 1e-6,
@@ -232,8 +229,8 @@ class Problem:
         v[1] = 0.0
 
         def resid(vv):
-            o = self._flight(kin, vv, False, sim)
-            return o["y_T"][3:][iv] - vv[iv], o["y_T"].copy()
+            yT = self._flight(kin, vv, False, sim).y_T[0]
+            return yT[3:][iv] - vv[iv], yT
 
         G, yT = resid(v)
         r = float(np.linalg.norm(G))
@@ -295,10 +292,10 @@ class Problem:
         kin = self.kin(u)
         v, r, _ = self.shoot(kin)
         out = self._flight(kin, v, True)
-        x_T = out["y_T"][:3]
+        x_T = out.x_T[0]
         X = x_T[list(_IV)] - self.x_f[list(_IV)]
         ev = Evaluation(u=u.copy(), v0=v.copy(), shoot_residual=r, X=X.copy(),
-                        E_int=out["energy_integral"], T_int=out["torque_integral"], J=out["J"],
+                        E_int=float(out.energy_integral[0]), T_int=float(out.torque_integral[0]), J=float(out.J[0]),
                         n_sim=self.n_sim - n0)
         self._cache[key] = ev
         if len(self._cache) > 64:
@@ -325,11 +322,8 @@ class Problem:
             kins[1 + j, self._kslot[j]] += du[j] * (self.hi[j] - self.lo[j])
         for j, c in enumerate(_IV):
             v0s[1 + n + j, c] += h * self.v_scale
-        br = simulate_batch(self.insect, kins, v0s, n_samples=self.n_samples, options=self.options)
+        br = self._batch(kins, v0s)
         self.n_sim += n + 3
-        if np.any(br.status != 0):
-            raise ShootingError("simulation failed while differencing: "
-                                + STATUS_MESSAGES.get(int(br.status[br.status != 0][0]), "unknown status"))
         F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
                              br.v_T[:, 0], br.v_T[:, 2], br.energy_integral, br.torque_integral])
         if not np.all(np.isfinite(F)):
@@ -349,6 +343,14 @@ class Problem:
         if len(self._gcache) > 16:
             self._gcache.popitem(last=False)
         return g
+
+    def _batch(self, kins: np.ndarray, v0s: np.ndarray) -> RunResult:
+        """The finite-difference rows in one batched call (from x = 0)."""
+        r = self.sim.run(kins, np.hstack([np.zeros((kins.shape[0], 3)), v0s]), n_samples=self.n_samples)
+        if np.any(r.status != 0):
+            raise ShootingError("simulation failed while differencing: "
+                                + STATUS_MESSAGES.get(int(r.status[r.status != 0][0]), "unknown status"))
+        return r
 
     # -- full-space formulation (v0 as variables) -------------------------------------
     def v_of_w(self, w: np.ndarray) -> np.ndarray:
@@ -371,9 +373,9 @@ class Problem:
         if F is None:
             u, v = y[: self.n], self.v_of_w(y[self.n :])
             out = self._flight(self.kin(u), v, True)
-            yT = out["y_T"]
+            yT = out.y_T[0]
             F = np.array([yT[0] - self.x_f[0], yT[2] - self.x_f[2], yT[3] - v[0], yT[5] - v[2],
-                          out["energy_integral"], out["torque_integral"]])
+                          out.energy_integral[0], out.torque_integral[0]])
             if not np.all(np.isfinite(F)):
                 raise ShootingError("simulation failed: non-finite result")
             self._fcache[key] = F
@@ -399,11 +401,8 @@ class Problem:
         lo, hi = V0_BOUNDS
         for j, c in enumerate(_IV):
             v0s[1 + n + j, c] += steps[n + j] * (hi - lo)
-        br = simulate_batch(self.insect, kins, v0s, n_samples=self.n_samples, options=self.options)
+        br = self._batch(kins, v0s)
         self.n_sim += m + 1
-        if np.any(br.status != 0):
-            raise ShootingError("simulation failed while differencing: "
-                                + STATUS_MESSAGES.get(int(br.status[br.status != 0][0]), "unknown status"))
         F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
                              br.v_T[:, 0] - v0s[:, 0], br.v_T[:, 2] - v0s[:, 2],
                              br.energy_integral, br.torque_integral])
@@ -421,21 +420,21 @@ class Problem:
         Returns the gait (v0 from the tight shooting), J, dx (3,), dv (3,) and the
         constraint violation of the bounds and nonlinear constraints.
         """
-        tight = Simulator(self.insect, self.options.tight(rtol))
+        tight = Simulator(self.insect, self.options, rtol=rtol)
         kin = self.kin(np.clip(u, 0.0, 1.0))
         save = (self._v_warm, self._Gv)
         try:
             v, _, _ = self.shoot(kin, v_guess, sim=tight, tol=1e-12, accept=1e-9)
         finally:
             self._v_warm, self._Gv = save
-        out = self._flight(kin, v, True, tight, n_samples)
-        y = out["y"]
+        out = self._flight(kin, v, True, tight, n_samples, grid=True)
+        y = out.y[0]
         dx = y[-1, :3] - y[0, :3] - self.x_f
         dv = y[-1, 3:] - y[0, 3:]
         g = self.gait(u, v)
         return {
-            "gait": g, "J": out["J"], "dx": dx.copy(), "dv": dv.copy(),
-            "energy_integral": out["energy_integral"], "torque_integral": out["torque_integral"],
+            "gait": g, "J": float(out.J[0]), "dx": dx.copy(), "dv": dv.copy(),
+            "energy_integral": float(out.energy_integral[0]), "torque_integral": float(out.torque_integral[0]),
             "constraint_violation": g.constraint_violation(self.insect.f_n),
             "violations": g.violations(self.insect.f_n),
         }

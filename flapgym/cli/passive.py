@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
 
     from flapgym.cli import print_json
     from flapgym.errors import FlapgymValueError
-    from flapgym.sim.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
+    from flapgym.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
 
     if args.wingbeats < 2:
         raise FlapgymValueError(f"--wingbeats must be >= 2, got {args.wingbeats}")

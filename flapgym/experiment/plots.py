@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym.report.plots import require_matplotlib, save_figure
+from flapgym.plotting import require_matplotlib, save_figure
 
 __all__ = ["require_matplotlib", "plot_fig4", "plot_fig5"]
 

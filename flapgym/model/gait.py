@@ -12,7 +12,7 @@ import dataclasses
 import functools
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -31,9 +31,10 @@ __all__ = [
     "load_gait",
     "gait_names",
     "gait_insect",
+    "kin_rows",
 ]
 
-#: The 18 kinematic parameters in the order of paper Table 1 (psi_N included).
+#: The 19 kinematic parameters in the order of paper Table 1 (f first, psi_N included).
 PARAM_NAMES: tuple[str, ...] = (
     "f", "beta", "phi_m", "phi_K", "phi_0", "theta_m", "theta_C", "theta_0", "theta_a",
     "psi_m", "psi_N", "psi_a", "psi_0", "theta_Bm", "theta_B0", "theta_Ba",
@@ -155,10 +156,7 @@ class Gait:
 
     def kin(self) -> np.ndarray:
         """The flat kinematics array the compiled code reads (see ``physics.layout``)."""
-        k = L.empty_kin()
-        k[L.K_KIND] = L.KIND_PARAMETRIC
-        k[L.K_F : L.K_THA_A + 1] = self.params()
-        return k
+        return kin_rows(self.params())
 
     def violations(self, f_n: float) -> list[str]:
         """Messages for every bound or nonlinear constraint this gait breaks."""
@@ -302,3 +300,13 @@ def load_gait(name_or_path: str | Path | Gait) -> Gait:
     if not g.name:
         g = g.replace(name=p.stem)
     return g
+
+
+def kin_rows(params: np.ndarray) -> np.ndarray:
+    """Kinematics arrays of parametric gaits: rows (N, 19) of :data:`PARAM_NAMES` values give
+    (N, KIN_LEN); one row (19,) gives (KIN_LEN,). The one packing of gait parameters."""
+    p = np.asarray(params, dtype=float)
+    k = np.zeros(p.shape[:-1] + (L.KIN_LEN,))
+    k[..., L.K_KIND] = L.KIND_PARAMETRIC
+    k[..., L.K_F : L.K_THA_A + 1] = p
+    return k

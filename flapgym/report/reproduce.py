@@ -69,7 +69,7 @@ def sec_table1(ctx) -> dict[str, Any]:
 
 
 def _plot_flight(ctx, name: str, fig_name: str, title: str):
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
@@ -129,7 +129,7 @@ def _fmt3(v):
 
 
 def sec_energy_power(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
     from flapgym.sim.analysis import undulation_benefit
 
     plt = require_matplotlib()
@@ -168,7 +168,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
 
 
 def sec_spring_damper(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.plotting import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     data, figs, rows = {}, [], []
@@ -260,7 +260,7 @@ def sec_insects(ctx) -> dict[str, Any]:
 
 
 def sec_live(ctx) -> dict[str, Any]:
-    from flapgym.cli.experiment import run_experiment
+    from flapgym.experiment.pipeline import run_experiment
     from flapgym.experiment.plots import plot_fig4, plot_fig5
 
     d, objs = run_experiment(None)
@@ -304,7 +304,7 @@ def sec_snapshots(ctx) -> dict[str, Any]:
 
 
 def sec_passive(ctx) -> dict[str, Any]:
-    from flapgym.sim.passive import passive_report
+    from flapgym.passive import passive_report
 
     return passive_report(ctx["out"])
 
@@ -378,11 +378,11 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         out.mkdir(parents=True, exist_ok=True)
         (out / "sections").mkdir(exist_ok=True)
     except OSError as e:
-        raise FlapgymValueError(f"--out {out}: cannot create the output folder ({e.strerror})") from None
+        raise FlapgymValueError(f"out {str(out)!r}: cannot create the output folder ({e.strerror})") from None
     if not os.access(out, os.W_OK):
-        raise FlapgymValueError(f"--out {out}: folder is not writable")
+        raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
     if rl is not None and not (Path(rl) / "compare.json").exists():
-        raise FlapgymValueError(f"--rl {rl}: not an agents/compare.py output folder (no compare.json)")
+        raise FlapgymValueError(f"rl {str(rl)!r}: not an agents/compare.py output folder (no compare.json)")
     import flapgym
 
     t0 = time.time()

@@ -14,7 +14,7 @@ def plot_snapshots(gait: str, path: str | Path, n: int = 8, title: str | None = 
     instants of one wingbeat of a shipped gait, with the total aerodynamic force arrow."""
     import flapgym
     from flapgym.physics.kinematics import frames
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.plotting import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     g = flapgym.load_gait(gait)

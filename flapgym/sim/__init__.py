@@ -11,7 +11,7 @@ from importlib import import_module
 from typing import Any
 
 _PUBLIC = ("Simulator", "ModelOptions", "RunResult", "WingbeatResult", "BatchResult", "simulate",
-           "simulate_batch", "objective_J", "MODELS", "REFERENCE_SAMPLES")
+           "simulate_batch", "objective_J", "objective_terms", "MODELS", "REFERENCE_SAMPLES", "STATUS_MESSAGES")
 __all__ = list(_PUBLIC)
 
 

@@ -19,15 +19,14 @@ import numpy as np
 from flapgym.errors import FlapgymValueError, SimulationError
 from flapgym.model.gait import Gait, load_gait
 from flapgym.model.insect import (
-    BODY_RATE_FRAMES, WING_CENTROIDS, Insect, _check_choice, load_insect, monarch,
+    BODY_RATE_FRAMES, WING_CENTROIDS, Insect, _check_choice, insect_names, load_insect, monarch,
 )
 from flapgym.physics import layout as L
 from flapgym.sim.core import (
-    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NACC, S_NFEV, S_NREJ, S_OK, S_STATUS, S_TINT,
-    W1, W2, run_batch, run_rows, run_wingbeats,
+    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NREJ, S_OK, S_STATUS, S_TINT, W1, W2, run_rows, run_wingbeats,
 )
-from flapgym.sim.core import objective as objective_J
-from flapgym.sim.integrate import STATUS_MESSAGES
+from flapgym.sim.core import objective as _objective
+from flapgym.sim.integrate import STATUS_MESSAGES, dp5
 from flapgym.sim.models import (
     MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
 )
@@ -42,6 +41,8 @@ __all__ = [
     "Simulator",
     "RunResult",
     "objective_J",
+    "objective_terms",
+    "STATUS_MESSAGES",
     "MODELS",
     "BatchResult",
     "pack_insect",
@@ -68,8 +69,8 @@ class ModelOptions:
     """Model and numerical options. The defaults reproduce the paper.
 
     - ``body_rate_frame``: ``"paper"`` uses eq 14 as printed (``Q_R W``); ``"consistent"``
-      uses ``Q_R^T W`` (SPEC 5, known issue).
-    - ``wing_centroid``: ``"paper"`` (halved spanwise centroid) or ``"physical"`` (SPEC 3).
+      uses ``Q_R^T W`` (a known issue of the paper; docs/model.md).
+    - ``wing_centroid``: ``"paper"`` (halved spanwise centroid) or ``"physical"`` (docs/model.md).
     - ``n_stations``: blade-element stations on [0, l], both ends included, plain sum.
     - ``rtol``; absolute tolerances ``atol_x`` (m) and ``atol_v`` (m/s) for the monarch,
       scaled by wing length for other insects.
@@ -94,7 +95,8 @@ class ModelOptions:
                 raise FlapgymValueError(f"{k} must be in (0, 1), got {v!r}")
 
     def tight(self, rtol: float = 1e-10) -> "ModelOptions":
-        """The same model at a tight tolerance (reference solutions)."""
+        """The same model at a tight tolerance (reference solutions); the absolute tolerances
+        scale alike. To run at a looser one, give ``Simulator(..., rtol=)`` instead."""
         s = rtol / self.rtol
         return dataclasses.replace(self, rtol=rtol, atol_x=self.atol_x * s, atol_v=self.atol_v * s)
 
@@ -287,10 +289,10 @@ def resolve(insect: Insect | str | None, gait: Any) -> tuple[Insect, Any]:
     if insect is None:
         insect = gait_ins or "monarch"
     ins_obj = load_insect(insect)
-    if gait_ins is not None and isinstance(insect, str) and insect in ("monarch", "hawkmoth", "bumblebee", "fruitfly") and insect != gait_ins:
+    if gait_ins is not None and isinstance(insect, str) and insect in insect_names() and insect != gait_ins:
         raise FlapgymValueError(
-            f"gait {gait!r} belongs to the {gait_ins}; it contradicts --insect {insect!r} "
-            f"(omit --insect, or give a gait file)"
+            f"gait {gait!r} belongs to the {gait_ins}; it contradicts insect={insect!r} "
+            f"(omit the insect, or give a gait file)"
         )
     return ins_obj, k
 
@@ -411,7 +413,9 @@ class Simulator:
     def __init__(self, insect: Insect | str = "monarch", options: ModelOptions | None = None,
                  rtol: float | None = None, n_samples: int = REFERENCE_SAMPLES):
         self.insect = load_insect(insect)
-        self.options = _at_rtol(options or ModelOptions(), rtol)
+        #: the options as given; ``options`` is them at ``rtol``
+        self.base_options = options or ModelOptions()
+        self.options = _at_rtol(self.base_options, rtol)
         self.n_samples = _check_samples(n_samples)
         self.ins = pack_insect(self.insect, self.options)
         self.mass = float(self.ins[L.I_M])
@@ -530,7 +534,7 @@ class Simulator:
             wz = wind[:, 2]
             eint = eint + m * (wind * (y_first[:, :3] - y0s[:, :3])).sum(1) + 0.5 * m * ww * T1 \
                 - 0.5 * m * G * wz * T1 * T1
-            J = objective_J.py_func(eint, tint)  # the compiled J's own source, on arrays
+            J = objective_J(eint, tint)
             if periods == 1:
                 meane = eint / T1 if want else meane
             else:
@@ -554,6 +558,29 @@ class Simulator:
             nfev=counts[:, 1], n_steps=counts[:, 2], n_rejected=counts[:, 3], periods=periods,
             n_samples=n_samples, t=t, y=y, outputs=outs if (outputs and want) else None,
         )
+
+    def flow(self, kin: np.ndarray, y0: np.ndarray, t0: float, T: float, *, model: str = "prescribed",
+             t_eval: np.ndarray | None = None) -> tuple[int, np.ndarray, np.ndarray, int]:
+        """Integrate ``model`` over [t0, t0 + T] from ``y0`` (any phase t0; no objective).
+
+        The stability analysis's primitive (a wingbeat that starts mid-cycle, the
+        fundamental matrix at chosen times). ``t_eval`` (m,) times in [t0, t0 + T] for the
+        dense output. Returns (status, y(t0 + T), y at t_eval (m, n), right-hand-side
+        evaluations); :data:`STATUS_MESSAGES` gives the status text.
+        """
+        mid = MODELS.get(model)
+        if mid is None:
+            raise FlapgymValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+        y0 = np.ascontiguousarray(y0, dtype=float)
+        n = y0.shape[0]
+        if y0.shape != (MODEL_STATE_SIZE[mid],):
+            raise FlapgymValueError(f"y0 must have shape ({MODEL_STATE_SIZE[mid]},) for model={model!r}, got {y0.shape}")
+        te = np.empty(0) if t_eval is None else np.ascontiguousarray(t_eval, dtype=float)
+        ye = np.empty((te.shape[0], n))
+        y_end = np.empty(n)
+        status, nfev, _, _ = dp5(mid, kin, self.ins, float(t0), float(t0 + T), y0, self.options.rtol,
+                                 self._atols[mid], T / 40.0, self.options.max_steps, te, ye, y_end)
+        return int(status), y_end, ye, int(nfev)
 
     def wingbeat(self, kin: np.ndarray, y0: Sequence[float], *, periods: int = 1,
                  n_samples: int = REFERENCE_SAMPLES, outputs: bool = True,
@@ -583,6 +610,19 @@ class Simulator:
             "y": r.y[0],
             "outs": r.outputs[0] if r.outputs is not None else None,
         }
+
+
+def objective_J(energy_integral: Any, torque_integral: Any) -> Any:
+    """J of eq 19 from its two integrals (floats or arrays): ``w1 |int E dt| + w2 |int ||tau|| dt|``
+    with w1 = 1e4, w2 = 1e3 (paper Table 1). The compiled driver's own definition."""
+    return _objective.py_func(energy_integral, torque_integral)
+
+
+def objective_terms(energy_integral: Any, torque_integral: Any) -> tuple[Any, Any]:
+    """The two weighted terms of eq 19, ``(w1 int E dt, w2 int ||tau|| dt)`` (signed):
+    ``J = |a| + |b|``. For solvers that treat the two absolute values separately (and
+    scale gradients of the integrals the same way)."""
+    return W1 * energy_integral, W2 * torque_integral
 
 
 def _check_samples(n_samples: Any) -> int:

@@ -1,4 +1,4 @@
-"""Floquet evaluator and periodic-orbit finder (paper section 4, eqs 22-31; SPEC 8).
+"""Floquet evaluator and periodic-orbit finder (paper section 4, eqs 22-31).
 
 :func:`floquet` evaluates the Floquet multipliers of one wingbeat of any gait (the
 paper's Table 1/3 gaits, optimizer results, RL gaits, the live-monarch kinematics);
@@ -16,7 +16,6 @@ branch; for a complex pair the real part is ``ln|rho| / T``).
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, field
 from typing import Any, Sequence
@@ -25,8 +24,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
-from flapgym.sim.models import MODEL_PRESCRIBED
-from flapgym.sim.simulate import ModelOptions, pack_insect, resolve
+from flapgym.sim.simulate import ModelOptions, Simulator, resolve
 from flapgym.stability.monodromy import (
     FD_RTOL, FD_STEP, METHODS, MonodromyRun, fd_monodromy, flow, variational_monodromy,
 )
@@ -118,12 +116,12 @@ def _prepare(insect: Any, gait: Any, abdomen: bool):
     return ins_obj, k, kin
 
 
-def _newton(ins: np.ndarray, kin: np.ndarray, v_start: np.ndarray, opts: ModelOptions, t0: float,
+def _newton(sim: Simulator, kin: np.ndarray, v_start: np.ndarray, t0: float,
             tol: float, max_iter: int, v_limit: float = 20.0):
     """Newton shooting on r(v) = v(T; v) - v with J = A - I (A from the variational equation)."""
     v = v_start.copy()
     hist: list[float] = []
-    run = variational_monodromy(ins, kin, np.r_[0.0, 0.0, 0.0, v], opts, t0)
+    run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, v], t0)
     it = 0
     while True:
         if run.status != 0:
@@ -150,7 +148,7 @@ def _newton(ins: np.ndarray, kin: np.ndarray, v_start: np.ndarray, opts: ModelOp
             if np.max(np.abs(vn)) > v_limit:
                 lam *= 0.5
                 continue
-            rn_run = variational_monodromy(ins, kin, np.r_[0.0, 0.0, 0.0, vn], opts, t0)
+            rn_run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, vn], t0)
             if rn_run.status == 0 and np.linalg.norm(rn_run.y_T[3:] - vn) < max(rn, tol):
                 break
             lam *= 0.5
@@ -161,7 +159,7 @@ def _newton(ins: np.ndarray, kin: np.ndarray, v_start: np.ndarray, opts: ModelOp
             if not (np.all(np.isfinite(vn)) and np.max(np.abs(vn)) <= v_limit):
                 return v, run, it, hist, -2, (f"the orbit search diverges: no damped Newton step reduces "
                                               f"|v(T) - v(0)| = {rn:.3g} m/s and the flight leaves |v| <= {v_limit:g} m/s")
-            rn_run = variational_monodromy(ins, kin, np.r_[0.0, 0.0, 0.0, vn], opts, t0)
+            rn_run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, vn], t0)
         v, run = vn, rn_run
 
 
@@ -178,10 +176,9 @@ def find_orbit(insect: Any = None, gait: Any = "monarch-hover", *, v0: Sequence[
     search: the result's ``status``/``message`` say what happened.
     """
     ins_obj, k, kin = _prepare(insect, gait, abdomen)
-    opts = (options or ModelOptions()).tight(rtol)
-    ins = pack_insect(ins_obj, opts)
+    sim = Simulator(ins_obj, options, rtol=rtol)
     vs = _vec3("v0", k.v0 if v0 is None else v0)
-    v, run, it, hist, status, msg = _newton(ins, kin, vs, opts, 0.0, tol, max_iter)
+    v, run, it, hist, status, msg = _newton(sim, kin, vs, 0.0, tol, max_iter)
     return _orbit_result(k, x_f, v, vs, run, it, hist, status, msg, rtol)
 
 
@@ -362,7 +359,7 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     accuracy); otherwise the wingbeat from ``v0`` (default the gait's) is analysed and a
     :class:`RuntimeWarning` is issued if it is not periodic (|v(T) - v(0)| >
     ``periodic_tol``). ``start_periods = k`` analyses the wingbeat [kT, (k+1)T] of the
-    flight started from v0 (the live-monarch reference wingbeat is k = 4, SPEC 8).
+    flight started from v0 (the live-monarch reference wingbeat is k = 4).
     ``method``: ``"variational"`` (default; rel ``rtol`` = :data:`EVAL_RTOL`) or ``"fd"``
     (central differences, rel 1e-12, step ``fd_step`` m/s). ``n_samples`` points of the
     characteristic solutions over the wingbeat (0: none).
@@ -381,9 +378,8 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
         raise FlapgymValueError(f"rtol must be in (0, 1e-3), got {rtol!r}")
     ins_obj, k, kin = _prepare(insect, gait, abdomen)
     base = options or ModelOptions()
-    opts = base.tight(rt)
-    tight = base.tight(ORBIT_RTOL)
-    ins = pack_insect(ins_obj, opts)
+    sim = Simulator(ins_obj, base, rtol=rt)
+    tight = Simulator(ins_obj, base, rtol=ORBIT_RTOL)
     T = 1.0 / kin[L.K_F]
     vs = _vec3("v0", k.v0 if v0 is None else v0)
     settings: dict[str, Any] = {
@@ -401,7 +397,7 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     t0 = start_periods * T
     notes: list[str] = []
     if start_periods:
-        st, y_k, _, _ = flow(ins, kin, 0.0, t0, np.r_[0.0, 0.0, 0.0, vs], tight, MODEL_PRESCRIBED)
+        st, y_k, _, _ = flow(tight, kin, 0.0, t0, np.r_[0.0, 0.0, 0.0, vs])
         if st != 0:
             return FloquetResult(status=-1, message=f"the flight to t = {start_periods}T failed", method=method,
                                  T=T, t0=t0, v0=vs, settings=settings)
@@ -409,16 +405,16 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     orbit = None
     v_an = vs
     if find_orbit:
-        v, run, it, hist, ost, omsg = _newton(ins, kin, vs, tight, t0, orbit_tol, max_iter)
+        v, run, it, hist, ost, omsg = _newton(tight, kin, vs, t0, orbit_tol, max_iter)
         orbit = _orbit_result(k, x_f, v, vs, run, it, hist, ost, omsg, ORBIT_RTOL)
         v_an = v
         if ost != 0:
             notes.append(omsg)
     y0 = np.r_[0.0, 0.0, 0.0, v_an]
     if method == "variational":
-        run = variational_monodromy(ins, kin, y0, opts, t0, n_samples)
+        run = variational_monodromy(sim, kin, y0, t0, n_samples)
     else:
-        run = fd_monodromy(ins, kin, y0, base, t0, n_samples, fd_step, FD_RTOL)
+        run = fd_monodromy(sim, kin, y0, t0, n_samples, fd_step, FD_RTOL)
     if run.status != 0 or not np.all(np.isfinite(run.M)):
         msg = f"the wingbeat could not be simulated from v0 = {v_an.tolist()}: {run.message}"
         return FloquetResult(status=-1, message=msg, method=method, T=T, t0=t0, v0=v_an, orbit=orbit,

@@ -11,7 +11,7 @@ so the monodromy of (x~, xdot) equals that of (x, xdot).
   :func:`flapgym.sim.models.saltation_terms`), without which the multipliers are off
   by several percent.
 - ``method="fd"``: central differences of the 6-state flow (``MODEL_PRESCRIBED``)
-  through the same integrator, at rel 1e-12 with steps of 1e-5 m and m/s (SPEC 8).
+  through the same integrator, at rel 1e-12 with steps of 1e-5 m and m/s.
 """
 
 from __future__ import annotations
@@ -21,9 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapgym.physics import layout as L
-from flapgym.sim.integrate import STATUS_MESSAGES, dp5
-from flapgym.sim.models import MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
-from flapgym.sim.simulate import ModelOptions, _atol
+from flapgym.sim.simulate import STATUS_MESSAGES, Simulator
 
 __all__ = ["MonodromyRun", "variational_monodromy", "fd_monodromy", "flow", "FD_RTOL", "FD_STEP", "METHODS"]
 
@@ -60,29 +58,22 @@ def _grid(t0: float, T: float, n_samples: int) -> np.ndarray:
     return t
 
 
-def flow(ins: np.ndarray, kin: np.ndarray, t0: float, T: float, y0: np.ndarray, options: ModelOptions,
-         model: int = MODEL_PRESCRIBED, t_eval: np.ndarray | None = None):
+def flow(sim: Simulator, kin: np.ndarray, t0: float, T: float, y0: np.ndarray, model: str = "prescribed",
+         t_eval: np.ndarray | None = None):
     """Integrate ``model`` over [t0, t0 + T] from y0; returns (status, y_end, y_eval, nfev)."""
-    y0 = np.ascontiguousarray(y0, dtype=float)
-    n = y0.shape[0]
-    atol = _atol(ins, options, n)
-    te = np.empty(0) if t_eval is None else np.ascontiguousarray(t_eval, dtype=float)
-    ye = np.empty((te.shape[0], n))
-    y_end = np.empty(n)
-    status, nfev, _, _ = dp5(model, kin, ins, float(t0), float(t0 + T), y0, options.rtol, atol, T / 40.0,
-                             options.max_steps, te, ye, y_end)
-    return int(status), y_end, ye, int(nfev)
+    return sim.flow(kin, y0, t0, T, model=model, t_eval=t_eval)
 
 
-def variational_monodromy(ins: np.ndarray, kin: np.ndarray, y0: np.ndarray, options: ModelOptions,
-                          t0: float = 0.0, n_samples: int = 0, saltation: bool = True) -> MonodromyRun:
-    """Monodromy of the wingbeat from (t0, y0) by the variational equation (with saltation;
-    ``saltation=False`` gives the plain variational equation, which misses the jumps)."""
+def variational_monodromy(sim: Simulator, kin: np.ndarray, y0: np.ndarray, t0: float = 0.0, n_samples: int = 0,
+                          saltation: bool = True) -> MonodromyRun:
+    """Monodromy of the wingbeat from (t0, y0) by the variational equation at ``sim``'s
+    tolerance (with saltation; ``saltation=False`` gives the plain variational equation,
+    which misses the jumps)."""
     T = 1.0 / kin[L.K_F]
     z0 = np.concatenate([np.asarray(y0, dtype=float), np.eye(6).ravel()])
     te = _grid(t0, T, n_samples) if n_samples else None
-    model = MODEL_VARIATIONAL if saltation else MODEL_VARIATIONAL_PLAIN
-    status, z, ze, nfev = flow(ins, kin, t0, T, z0, options, model, te)
+    model = "variational" if saltation else "variational-plain"
+    status, z, ze, nfev = flow(sim, kin, t0, T, z0, model, te)
     M = z[6:].reshape(6, 6)
     if te is None:
         te = np.array([t0, t0 + T])
@@ -92,21 +83,22 @@ def variational_monodromy(ins: np.ndarray, kin: np.ndarray, y0: np.ndarray, opti
                         method="variational" if saltation else "variational-plain")
 
 
-def fd_monodromy(ins: np.ndarray, kin: np.ndarray, y0: np.ndarray, options: ModelOptions | None = None,
-                 t0: float = 0.0, n_samples: int = 0, step: float = FD_STEP, rtol: float = FD_RTOL) -> MonodromyRun:
-    """Monodromy by central differences of the 6-state flow at ``rtol`` with ``step`` (m, m/s)."""
-    opts = (options or ModelOptions()).tight(rtol)
+def fd_monodromy(sim: Simulator, kin: np.ndarray, y0: np.ndarray, t0: float = 0.0, n_samples: int = 0,
+                 step: float = FD_STEP, rtol: float = FD_RTOL) -> MonodromyRun:
+    """Monodromy by central differences of the 6-state flow at ``rtol`` (applied to
+    ``sim``'s model options as given) with ``step`` (m, m/s)."""
+    fsim = Simulator(sim.insect, sim.base_options, rtol=rtol)
     T = 1.0 / kin[L.K_F]
     y0 = np.asarray(y0, dtype=float)
     te = _grid(t0, T, n_samples) if n_samples else np.array([t0, t0 + T])
-    status, y_T, ye, nfev = flow(ins, kin, t0, T, y0, opts, MODEL_PRESCRIBED, te)
+    status, y_T, ye, nfev = flow(fsim, kin, t0, T, y0, "prescribed", te)
     Psi = np.empty((te.shape[0], 6, 6))
     worst = status
     for j in range(6):
         d = np.zeros(6)
         d[j] = step
-        sp, _, yp, n1 = flow(ins, kin, t0, T, y0 + d, opts, MODEL_PRESCRIBED, te)
-        sm, _, ym, n2 = flow(ins, kin, t0, T, y0 - d, opts, MODEL_PRESCRIBED, te)
+        sp, _, yp, n1 = flow(fsim, kin, t0, T, y0 + d, "prescribed", te)
+        sm, _, ym, n2 = flow(fsim, kin, t0, T, y0 - d, "prescribed", te)
         nfev += n1 + n2
         worst = min(worst, sp, sm)
         Psi[:, :, j] = (yp - ym) / (2.0 * step)

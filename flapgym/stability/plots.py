@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.report.plots import require_matplotlib, save_figure
+from flapgym.plotting import require_matplotlib, save_figure
 
 __all__ = ["plot_modes", "plot_compare_insects"]
 

@@ -160,8 +160,10 @@ def test_resume_refuses_another_run(tiny_run, tmp_path):
     out, _ = tiny_run
     with pytest.raises(FlapgymValueError, match="different run"):
         optimize("hawkmoth", "hover", settings=OptimizerSettings(**(TINY | {"seed": 3})), out=out, resume=True)
-    with pytest.raises(FlapgymValueError, match="--resume"):
+    with pytest.raises(FlapgymValueError, match="already holds finished starts: resume=True continues"):
         optimize("hawkmoth", "hover", settings=OptimizerSettings(**TINY), out=out)
+    with pytest.raises(FlapgymValueError, match="resume=True needs out"):
+        optimize("hawkmoth", "hover", settings=OptimizerSettings(**TINY), resume=True)
 
 
 def test_diverging_start_is_recorded_as_failed(monkeypatch, tmp_path):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import flapgym
-from flapgym.sim.passive import FITTED, SpringDamperLaw, passive_study, simulate_passive
+from flapgym.passive import FITTED, SpringDamperLaw, passive_study, simulate_passive
 
 
 @pytest.fixture(scope="module")

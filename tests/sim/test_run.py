@@ -95,7 +95,7 @@ def test_wind_sampled_trajectory_is_inertial():
 
 
 def test_passive_and_variational_models():
-    from flapgym.sim.passive import SpringDamperLaw, simulate_passive
+    from flapgym.passive import SpringDamperLaw, simulate_passive
     from flapgym import paper
 
     law = SpringDamperLaw(*paper.SPRING_DAMPER["hover"])

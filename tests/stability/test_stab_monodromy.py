@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from stab_helpers import evaluate, random_gait
 
-from flapgym.sim.simulate import ModelOptions, pack_insect
-from flapgym.model.insect import load_insect
+from flapgym.sim import Simulator
 from flapgym.model.gait import load_gait
 from flapgym.stability.monodromy import fd_monodromy, variational_monodromy
 
@@ -47,14 +46,13 @@ def test_random_in_bounds_monarch_gaits_with_find_orbit():
 
 def test_saltation_is_what_makes_them_agree():
     """A plain variational equation (no saltation at the lift switches) is off by ~1e-2 on the monarch."""
-    ins = pack_insect(load_insect("monarch"), ModelOptions())
     g = load_gait("monarch-hover")
     y0 = np.r_[0.0, 0.0, 0.0, g.v0]
-    opts = ModelOptions().tight(1e-11)
+    sim = Simulator("monarch", rtol=1e-11)
     ev = lambda M: np.sort_complex(np.linalg.eigvals(M[3:, 3:]))  # noqa: E731
-    fd = ev(fd_monodromy(ins, kin := g.kin(), y0).M)
-    with_s = ev(variational_monodromy(ins, kin, y0, opts).M)
-    plain = ev(variational_monodromy(ins, kin, y0, opts, saltation=False).M)
+    fd = ev(fd_monodromy(sim, kin := g.kin(), y0).M)
+    with_s = ev(variational_monodromy(sim, kin, y0).M)
+    plain = ev(variational_monodromy(sim, kin, y0, saltation=False).M)
     assert np.max(np.abs(with_s - fd)) < 1e-4
     assert np.max(np.abs(plain - fd)) > 5e-3
 
@@ -97,11 +95,11 @@ def test_non_symmetric_state_agrees():
 
 def test_sampled_fundamental_matrix_agrees():
     """Psi(t) inside the wingbeat (dense output with the switches' saltation) against fd of the samples."""
-    ins = pack_insect(load_insect("monarch"), ModelOptions())
     g = load_gait("monarch-climb")
     y0 = np.r_[0.0, 0.0, 0.0, g.v0]
-    rv = variational_monodromy(ins, g.kin(), y0, ModelOptions().tight(1e-11), n_samples=41)
-    rf = fd_monodromy(ins, g.kin(), y0, n_samples=41)
+    sim = Simulator("monarch", rtol=1e-11)
+    rv = variational_monodromy(sim, g.kin(), y0, n_samples=41)
+    rf = fd_monodromy(sim, g.kin(), y0, n_samples=41)
     np.testing.assert_array_equal(rv.t, rf.t)
     assert np.max(np.abs(rv.Psi - rf.Psi)) < 1e-4
     np.testing.assert_allclose(rv.y, rf.y, atol=1e-8)

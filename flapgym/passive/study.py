@@ -3,8 +3,8 @@
 The paper fits a torsional spring-damper to the torque that the prescribed undulation
 needs (section 3.2) and concludes the undulation "can potentially" be passive. Here the
 abdomen pitch theta_A is a degree of freedom driven only by that spring-damper and by
-its inertial coupling with body and wings (``flapgym.physics.passive``; model code
-``MODEL_PASSIVE``, the same integrator and objective as every other simulation).
+its inertial coupling with body and wings (``flapgym.physics.passive``; the simulator's
+``model="passive"``, the same integrator and objective as every other simulation).
 
 - :func:`simulate_passive`: N wingbeats from given (or the prescribed undulation's)
   initial theta_A, theta_A'.
@@ -30,15 +30,12 @@ from flapgym import paper
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
 from flapgym.physics.kinematics import angles
-from flapgym.sim.core import S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NFEV, S_STATUS, S_TINT, run_wingbeats
-from flapgym.sim.integrate import STATUS_MESSAGES
-from flapgym.sim.models import MODEL_PASSIVE
-from flapgym.sim.simulate import REFERENCE_SAMPLES, W1, W2, ModelOptions, _atol, pack_insect, resolve
+from flapgym.sim.simulate import REFERENCE_SAMPLES, STATUS_MESSAGES, ModelOptions, Simulator, resolve
 
 __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbit", "passive_study", "FITTED",
            "passive_report"]
 
-#: The paper's spring-damper fits (section 3.2 / SPEC 9): k (N m/rad), c (N m s/rad), tau_0 (N m).
+#: The paper's spring-damper fits (section 3.2): k (N m/rad), c (N m s/rad), tau_0 (N m) (:data:`flapgym.paper.SPRING_DAMPER`).
 FITTED = paper.SPRING_DAMPER
 
 
@@ -120,20 +117,14 @@ def simulate_passive(insect: Any, gait: Any, law: SpringDamperLaw, *, periods: i
     a0, a1 = prescribed_abdomen_start(g)
     y0 = np.r_[0.0, 0.0, 0.0, np.asarray(g.v0 if v0 is None else v0, float),
                a0 if theta_A0 is None else theta_A0, a1 if theta_A_dot0 is None else theta_A_dot0]
-    ins = pack_insect(ins_obj, options)
-    atol = np.r_[_atol(ins, options), options.atol_v * 1e-1, options.atol_v * 1e1]
-    T = 1.0 / g.f
-    m = periods * (n_samples - 1) + 1
-    tg, yg = np.empty(m), np.empty((m, 8))
-    outs = np.empty((m if outputs else 1, L.O_LEN))
-    ye, sc = np.empty(8), np.empty(S_LEN)
-    run_wingbeats(MODEL_PASSIVE, kin, ins, y0, T, int(periods), int(n_samples), options.rtol, atol, T / 40.0,
-                  options.max_steps, W1, W2, bool(outputs), tg, yg, outs, ye, sc)
-    st = int(sc[S_STATUS])
-    return PassiveFlight(t=tg, y=yg, outputs=outs if outputs and st == 0 else None, J=float(sc[S_J]),
-                         energy_integral=float(sc[S_EINT]), torque_integral=float(sc[S_TINT]),
-                         mean_power=float(sc[S_MEANP]), mean_energy=float(sc[S_MEANE]), status=st,
-                         message=STATUS_MESSAGES[st], nfev=int(sc[S_NFEV]), periods=int(periods), law=law)
+    r = Simulator(ins_obj, options).run(kin, y0, periods=int(periods), n_samples=int(n_samples),
+                                        objective=bool(outputs), outputs=True, model="passive")
+    st = int(r.status[0])
+    return PassiveFlight(t=r.t[0], y=r.y[0], outputs=r.outputs[0] if outputs and st == 0 else None,
+                         J=float(r.J[0]), energy_integral=float(r.energy_integral[0]),
+                         torque_integral=float(r.torque_integral[0]), mean_power=float(r.mean_power[0]),
+                         mean_energy=float(r.mean_energy[0]), status=st, message=STATUS_MESSAGES[st],
+                         nfev=int(r.nfev[0]), periods=int(periods), law=law)
 
 
 #: theta_A beyond this (rad) from the prescribed mean counts as a diverged (folded-over) abdomen
@@ -335,7 +326,7 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
 def passive_report(out: Path) -> dict[str, Any]:
     """The report section "Is the abdomen passive?" (used by ``flapgym reproduce``)."""
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.plotting import require_matplotlib, save_figure
 
     import flapgym
 

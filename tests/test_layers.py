@@ -1,0 +1,84 @@
+"""Layering: the simulator's internals are private to flapgym.sim, and no library module
+imports a layer above it (the CLI, the report) or names a CLI flag in its errors."""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+PKG = Path(__file__).resolve().parent.parent / "flapgym"
+
+#: modules inside flapgym.sim whose contents are private to it
+PRIVATE_MODULES = ("flapgym.sim.core", "flapgym.sim.integrate", "flapgym.sim.models")
+#: names of flapgym.sim.simulate that are private to flapgym.sim
+PRIVATE_NAMES = {"_atol", "_model_atol", "W1", "W2", "run_batch", "run_wingbeats", "run_rows", "dp5"}
+#: still to be switched to Simulator.run by the env work (issue 14); the set may only shrink
+PENDING = {"envs/engine.py"}
+
+
+def _imports(path: Path):
+    tree = ast.parse(path.read_text(), str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            yield node.lineno, node.module, [a.name for a in node.names]
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                yield node.lineno, a.name, []
+
+
+def _modules(*exclude: str):
+    for p in sorted(PKG.rglob("*.py")):
+        rel = p.relative_to(PKG).as_posix()
+        if not any(rel.startswith(e) for e in exclude):
+            yield rel, p
+
+
+def test_no_module_outside_sim_uses_the_simulator_internals():
+    bad = []
+    for rel, p in _modules("sim/"):
+        if rel in PENDING:
+            continue
+        for line, mod, names in _imports(p):
+            if mod.startswith(PRIVATE_MODULES) or (mod == "flapgym.sim" and set(names) & {"core", "integrate", "models"}):
+                bad.append(f"{rel}:{line} imports {mod}")
+            if mod.startswith("flapgym.sim"):
+                for n in names:
+                    if n in PRIVATE_NAMES or re.fullmatch(r"S_[A-Z]+", n):
+                        bad.append(f"{rel}:{line} imports {mod}.{n}")
+    assert not bad, "private simulator names used outside flapgym/sim:\n" + "\n".join(bad)
+
+
+def test_pending_modules_still_exist():
+    """Remove an entry from PENDING when its module stops using the internals."""
+    for rel in PENDING:
+        p = PKG / rel
+        uses = [m for _, m, _ in _imports(p) if m.startswith(PRIVATE_MODULES)] if p.exists() else []
+        assert uses, f"{rel} no longer uses the simulator internals: drop it from PENDING"
+
+
+def test_no_upward_imports():
+    """The library below the CLI never imports flapgym.cli; the simulator, physics and model
+    layers import none of the layers built on them."""
+    bad = []
+    low = ("sim/", "physics/", "model/", "plotting.py", "paper.py", "errors.py")
+    above = ("flapgym.cli", "flapgym.report", "flapgym.envs", "flapgym.baselines", "flapgym.stability",
+             "flapgym.experiment", "flapgym.passive", "flapgym.rl", "flapgym.agents")
+    for rel, p in _modules("cli/", "__main__.py"):
+        for line, mod, _ in _imports(p):
+            if mod.startswith("flapgym.cli"):
+                bad.append(f"{rel}:{line} imports {mod}")
+            if rel.startswith(low) and mod.startswith(above):
+                bad.append(f"{rel}:{line} imports {mod}")
+    assert not bad, "upward imports:\n" + "\n".join(bad)
+
+
+def test_library_errors_do_not_name_cli_flags():
+    """Errors raised by the library name the API argument (the CLI may add its flag)."""
+    bad = []
+    flag = re.compile(r"""FlapgymValueError\(\s*f?["'][^"']*?(?<![\w-])--[a-z][a-z-]+""")
+    for rel, p in _modules("cli/", "envs/", "rl/"):
+        text = p.read_text()
+        for m in flag.finditer(text):
+            bad.append(f"{rel}:{text.count(chr(10), 0, m.start()) + 1}")
+    assert not bad, "library errors naming CLI flags:\n" + "\n".join(bad)
