@@ -82,3 +82,23 @@ def test_library_errors_do_not_name_cli_flags():
         for m in flag.finditer(text):
             bad.append(f"{rel}:{text.count(chr(10), 0, m.start()) + 1}")
     assert not bad, "library errors naming CLI flags:\n" + "\n".join(bad)
+
+
+def test_the_papers_figures_live_only_in_flapgym_paper():
+    """Table 1/3 J, the spring-damper fits, the exponents, the live monarch's
+    figures and the climb target appear as numbers in one module, flapgym/paper.py (and the
+    task data)."""
+    from flapgym import paper
+
+    figures = set(paper.J.values()) | {abs(x) for v in paper.SPRING_DAMPER.values() for x in v}
+    figures |= {abs(x) for v in paper.EXPONENTS.values() for x in v}  # (the 2-digit reductions are too common)
+    figures |= set(paper.LIVE_MULTIPLIERS) | {paper.LIVE_BETA_DEG, paper.LIVE_YAW_OFFSET_DEG, 0.1654, 0.0626}
+    pending = {"envs/tasks.py"}  # the env work replaces its task table by flapgym.model.task
+    bad = []
+    for rel, p in _modules("paper.py"):
+        if rel in pending:
+            continue
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.Constant) and isinstance(node.value, float) and node.value in figures:
+                bad.append(f"{rel}:{node.lineno} {node.value!r}")
+    assert not bad, "the paper's figures outside flapgym/paper.py:\n" + "\n".join(bad)

@@ -6,6 +6,7 @@ import json
 
 import pytest
 
+from flapgym import paper
 from flapgym.cli import main
 from flapgym.experiment.kinematics import ANGLE_NAMES, ExperimentalKinematics
 
@@ -38,12 +39,12 @@ def test_json_has_the_issue_keys(cli_run):
 
 def test_json_numbers(cli_run):
     _, d, _ = cli_run
-    assert abs(d["beta_deg"] - 25.42) < 0.5
-    assert abs(d["f_hz"] - 10.2) < 0.1
+    assert abs(d["beta_deg"] - paper.LIVE_BETA_DEG) < 0.5
+    assert abs(d["f_hz"] - paper.LIVE_F_HZ) < 0.1
     assert d["mean_velocity_model"][0] > d["mean_velocity_measured"][0]
     assert d["mean_velocity_model"][2] < d["mean_velocity_measured"][2]  # climbs faster (z down)
-    for (re, im), paper in zip(d["multipliers_published"], (0.2117, 0.1421, 0.2991)):
-        assert re == pytest.approx(paper, rel=0.05) and abs(im) < 1e-9
+    for (re, im), want in zip(d["multipliers_published"], paper.LIVE_MULTIPLIERS):
+        assert re == pytest.approx(want, rel=0.05) and abs(im) < 1e-9
 
 
 def test_out_dir_files(cli_run):

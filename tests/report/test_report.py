@@ -5,13 +5,12 @@ import json
 
 import pytest
 
+from flapgym import paper
 from flapgym.report.reproduce import reproduce
 
-PAPER_J = {"monarch-hover": (0.0298, 0.003), "monarch-hover-fixed-abdomen": (0.0313, 0.003),
-           "monarch-climb": (0.5870, 0.003), "monarch-climb-fixed-abdomen": (0.5899, 0.003),
-           "hawkmoth-hover": (0.1282, 0.005), "bumblebee-hover": (9.436e-4, 0.005), "fruitfly-hover": (1.018e-6, 0.005)}
-PAPER_EXP = {"monarch-hover": (-8.4355, -12.8449, -2.7314), "monarch-hover-fixed-abdomen": (-8.1835, -12.9912, -2.7176),
-             "monarch-climb": (-7.2374, -18.1747, -10.7911), "monarch-climb-fixed-abdomen": (-6.6876, -19.1890, -11.1126)}
+#: relative tolerance of each Table 1/3 J (the monarch's 0.3%, the other insects' 0.5%)
+J_TOL = {name: 0.003 if name.startswith("monarch") else 0.005 for name in paper.J}
+TABLE1 = ("monarch-hover", "monarch-hover-fixed-abdomen", "monarch-climb", "monarch-climb-fixed-abdomen")
 
 
 @pytest.fixture(scope="module")
@@ -34,31 +33,31 @@ def test_report_files(report):
 
 def test_table_J_against_paper(report):
     t = report[1]["sections"]["table1"]
-    for name, (J, tol) in PAPER_J.items():
-        assert abs(t[name]["J_published_gait"] - J) <= tol * J
+    for name, J in paper.J.items():
+        assert abs(t[name]["J_published_gait"] - J) <= J_TOL[name] * J
 
 
 def test_spring_damper_and_power_against_paper(report):
     s = report[1]["sections"]
-    for case, p in {"hover": (7.5026e-5, 1.3595e-7, 5.1370e-5), "climb": (7.9354e-5, -5.2353e-7, 4.7894e-5)}.items():
+    for case, p in paper.SPRING_DAMPER.items():
         d = s["spring_damper"][case]
         for got, want in zip((d["k"], d["c"], d["tau_0"]), p):
             assert abs(got - want) <= 0.01 * abs(want)
-    assert abs(s["energy_power"]["hover"]["power_reduction_pct"] - 6.1) <= 0.2
-    assert abs(s["energy_power"]["climb"]["power_reduction_pct"] - 1.2) <= 0.2
+    for case, (power_pct, _) in paper.REDUCTIONS.items():
+        assert abs(s["energy_power"][case]["power_reduction_pct"] - power_pct) <= 0.2
 
 
 def test_floquet_exponents_against_paper(report):
     f = report[1]["sections"]["floquet"]
-    for name, paper in PAPER_EXP.items():
-        for got, want in zip(f[name]["exponents_published_gait"], paper):
+    for name in TABLE1:
+        for got, want in zip(f[name]["exponents_published_gait"], paper.EXPONENTS[name]):
             assert abs(got - want) <= 0.03 * abs(want), (name, got, want)
 
 
 def test_live_monarch_against_paper(report):
     lv = report[1]["sections"]["live"]
-    assert abs(lv["beta_deg"] - 25.42) <= 0.5 and abs(lv["f_hz"] - 10.2) <= 0.1
-    for got, want in zip(lv["multipliers_published_coefficients"], (0.2117, 0.1421, 0.2991)):
+    assert abs(lv["beta_deg"] - paper.LIVE_BETA_DEG) <= 0.5 and abs(lv["f_hz"] - paper.LIVE_F_HZ) <= 0.1
+    for got, want in zip(lv["multipliers_published_coefficients"], paper.LIVE_MULTIPLIERS):
         assert abs(got - want) <= 0.05 * want
     assert lv["mean_velocity_model"][0] > lv["mean_velocity_measured"][0]       # flies faster
     assert lv["mean_velocity_model"][2] < lv["mean_velocity_measured"][2]       # climbs faster (z down)

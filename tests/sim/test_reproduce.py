@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import flapgym
+from flapgym import paper
 from flapgym.sim.analysis import undulation_benefit
 
 TABLE = {
@@ -26,10 +27,7 @@ def test_published_J_and_periodicity(name):
     assert np.max(np.abs(r.dv)) < 1e-3
 
 
-@pytest.mark.parametrize(
-    "case,k,c,tau0",
-    [("hover", 7.5026e-5, 1.3595e-7, 5.1370e-5), ("climb", 7.9354e-5, -5.2353e-7, 4.7894e-5)],
-)
+@pytest.mark.parametrize("case,k,c,tau0", [(case, *v) for case, v in paper.SPRING_DAMPER.items()])
 def test_spring_damper_fit(case, k, c, tau0):
     sd = flapgym.simulate(None, f"monarch-{case}", periods=3).spring_damper()
     assert sd.k == pytest.approx(k, rel=0.01)
@@ -37,11 +35,11 @@ def test_spring_damper_fit(case, k, c, tau0):
     assert sd.tau_0 == pytest.approx(tau0, rel=0.01)
 
 
-@pytest.mark.parametrize("case,paper", [("hover", 6.1), ("climb", 1.2)])
-def test_mean_power_reduction_from_undulation(case, paper):
+@pytest.mark.parametrize("case,want", [(case, v[0]) for case, v in paper.REDUCTIONS.items()])
+def test_mean_power_reduction_from_undulation(case, want):
     b = undulation_benefit(case)
-    assert abs(b.power_reduction_pct - paper) <= 0.2
-    assert b.paper_power_reduction_pct == paper
+    assert abs(b.power_reduction_pct - want) <= 0.2
+    assert b.paper_power_reduction_pct == want
 
 
 def test_energy_reduction_is_what_eq20_gives_not_the_papers():
