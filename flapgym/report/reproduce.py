@@ -20,23 +20,13 @@ from typing import Any, Callable
 
 import numpy as np
 
+from flapgym import paper
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["reproduce", "SECTIONS", "PAPER"]
 
-#: The paper's published numbers used in the report (paper Tables 1, 3; eqs 27-31; section 3.2).
-PAPER = {
-    "J": {"monarch-hover": 0.0298, "monarch-hover-fixed-abdomen": 0.0313, "monarch-climb": 0.5870,
-          "monarch-climb-fixed-abdomen": 0.5899, "hawkmoth-hover": 0.1282, "bumblebee-hover": 9.436e-4,
-          "fruitfly-hover": 1.018e-6},
-    "spring_damper": {"hover": {"k": 7.5026e-5, "c": 1.3595e-7, "tau_0": 5.1370e-5},
-                      "climb": {"k": 7.9354e-5, "c": -5.2353e-7, "tau_0": 4.7894e-5}},
-    "power_reduction_pct": {"hover": 6.1, "climb": 1.2},
-    "energy_reduction_pct": {"hover": 10.7, "climb": 4.1},
-    "live_multipliers": [0.2117, 0.1421, 0.2991],
-    "live_beta_deg": 25.42,
-    "live_f_hz": 10.2,
-}
+#: The paper's published numbers used in the report (:mod:`flapgym.paper`).
+PAPER = paper.report_figures()
 CASES = ("monarch-hover", "monarch-hover-fixed-abdomen", "monarch-climb", "monarch-climb-fixed-abdomen")
 INSECT_CASES = (("monarch", "monarch-hover"), ("hawkmoth", "hawkmoth-hover"), ("bumblebee", "bumblebee-hover"),
                 ("fruitfly", "fruitfly-hover"))
@@ -79,7 +69,7 @@ def sec_table1(ctx) -> dict[str, Any]:
 
 
 def _plot_flight(ctx, name: str, fig_name: str, title: str):
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
@@ -139,7 +129,7 @@ def _fmt3(v):
 
 
 def sec_energy_power(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
     from flapgym.sim.analysis import undulation_benefit
 
     plt = require_matplotlib()
@@ -178,7 +168,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
 
 
 def sec_spring_damper(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.plotting import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     data, figs, rows = {}, [], []
@@ -270,7 +260,7 @@ def sec_insects(ctx) -> dict[str, Any]:
 
 
 def sec_live(ctx) -> dict[str, Any]:
-    from flapgym.cli.experiment import run_experiment
+    from flapgym.experiment.pipeline import run_experiment
     from flapgym.experiment.plots import plot_fig4, plot_fig5
 
     d, objs = run_experiment(None)
@@ -314,7 +304,7 @@ def sec_snapshots(ctx) -> dict[str, Any]:
 
 
 def sec_passive(ctx) -> dict[str, Any]:
-    from flapgym.sim.passive import passive_report
+    from flapgym.passive import passive_report
 
     return passive_report(ctx["out"])
 
@@ -388,11 +378,11 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         out.mkdir(parents=True, exist_ok=True)
         (out / "sections").mkdir(exist_ok=True)
     except OSError as e:
-        raise FlapgymValueError(f"--out {out}: cannot create the output folder ({e.strerror})") from None
+        raise FlapgymValueError(f"out {str(out)!r}: cannot create the output folder ({e.strerror})") from None
     if not os.access(out, os.W_OK):
-        raise FlapgymValueError(f"--out {out}: folder is not writable")
+        raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
     if rl is not None and not (Path(rl) / "compare.json").exists():
-        raise FlapgymValueError(f"--rl {rl}: not an agents/compare.py output folder (no compare.json)")
+        raise FlapgymValueError(f"rl {str(rl)!r}: not an agents/compare.py output folder (no compare.json)")
     import flapgym
 
     t0 = time.time()
