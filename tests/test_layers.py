@@ -14,7 +14,7 @@ PRIVATE_MODULES = ("flapgym.sim.core", "flapgym.sim.integrate", "flapgym.sim.mod
 #: names of flapgym.sim.simulate that are private to flapgym.sim
 PRIVATE_NAMES = {"_atol", "_model_atol", "W1", "W2", "run_batch", "run_wingbeats", "run_rows", "dp5"}
 #: still to be switched to Simulator.run by the env work (issue 14); the set may only shrink
-PENDING = {"envs/engine.py"}
+PENDING: set[str] = set()
 
 
 def _imports(path: Path):
@@ -93,7 +93,7 @@ def test_the_papers_figures_live_only_in_flapgym_paper():
     figures = set(paper.J.values()) | {abs(x) for v in paper.SPRING_DAMPER.values() for x in v}
     figures |= {abs(x) for v in paper.EXPONENTS.values() for x in v}  # (the 2-digit reductions are too common)
     figures |= set(paper.LIVE_MULTIPLIERS) | {paper.LIVE_BETA_DEG, paper.LIVE_YAW_OFFSET_DEG, 0.1654, 0.0626}
-    pending = {"envs/tasks.py"}  # the env work replaces its task table by flapgym.model.task
+    pending: set[str] = set()
     bad = []
     for rel, p in _modules("paper.py"):
         if rel in pending:

@@ -34,7 +34,6 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
-from flapgym.physics import layout as L
 
 __all__ = [
     "GaitMap",
@@ -184,11 +183,3 @@ class NominalGaitMap(GaitMap):
         with np.errstate(invalid="ignore", divide="ignore"):
             a = np.where(w > 0, d / np.where(w > 0, w, 1.0), 0.0)
         return np.clip(a, -1.0, 1.0)
-
-
-def kin_rows(params: np.ndarray) -> np.ndarray:
-    """Kinematics arrays (N, KIN_LEN) of parameter rows (N, 19)."""
-    k = np.zeros((params.shape[0], L.KIN_LEN))
-    k[:, L.K_KIND] = L.KIND_PARAMETRIC
-    k[:, L.K_F : L.K_THA_A + 1] = params
-    return k

@@ -8,80 +8,29 @@ terms, termination, the next state, the observation and ``info``. Everything a t
 lives in the task object (:mod:`flapgym.envs.task`); the Gymnasium classes
 (:mod:`flapgym.envs.flight`, :mod:`flapgym.envs.vector`) only adapt the engine to their APIs.
 
-The simulator call (:class:`_Wingbeats`) flies every row in one call of the compiled driver:
-the single-thread path for N = 1, the multi-threaded batch for N > 1, bit for bit the same
-per-row numbers. A wind w is handled exactly: the equations of motion do not depend on
-position, so flying in wind is the wind-free flight in the frame moving with the air,
-shifted back (docs/envs.md, Wind).
+The simulator call (:meth:`flapgym.sim.Simulator.run`) flies every row in one call of the
+compiled driver: the single-thread path for N = 1, the multi-threaded batch for N > 1, bit
+for bit the same per-row numbers. A wind is handled exactly there: the equations of motion
+do not depend on position, so flying in wind is the wind-free flight in the frame moving
+with the air, shifted back (docs/envs.md, Wind).
 """
 
 from __future__ import annotations
 
-from types import SimpleNamespace
 from typing import Any, Sequence
 
 import numpy as np
 
 from flapgym.envs import rewards as R
-from flapgym.envs.action import kin_rows
 from flapgym.envs.options import DEFAULT_N_SAMPLES, DEFAULT_SIM_RTOL, EnvOptions, Envelope, RewardConfig, merge
 from flapgym.envs.rewards import REWARD_TERMS
 from flapgym.envs.task import FlightTask, GaitTask, Task, make_task
 from flapgym.errors import FlapgymValueError
-from flapgym.physics import layout as L
-from flapgym.sim.core import S_EINT, S_LEN, S_MEANP, S_STATUS, S_TINT, run_batch, run_wingbeats
-from flapgym.sim.models import MODEL_PRESCRIBED
-from flapgym.sim.simulate import W1, W2, _atol, pack_insect
+from flapgym.model.gait import kin_rows
+from flapgym.sim import Simulator
 
 __all__ = ["FlightEngine", "RewardConfig", "Envelope", "EnvOptions", "REWARD_TERMS", "DEFAULT_SIM_RTOL",
            "DEFAULT_N_SAMPLES"]
-
-G = 9.81
-
-
-class _Wingbeats:
-    """One wingbeat of N flights from inertial states, optionally in a wind (the interface of
-    :meth:`flapgym.sim.Simulator.run`; this class goes when that entry lands)."""
-
-    def __init__(self, insect: Any, options: Any, n_samples: int, num: int):
-        self.options = options
-        self.n_samples = int(n_samples)
-        self.ins = pack_insect(insect, options)
-        self.atol = _atol(self.ins, options)
-        self.atols = np.ascontiguousarray(np.tile(self.atol, (num, 1)))
-        self.mass = float(self.ins[L.I_M])
-        self._t = np.empty(self.n_samples)
-        self._y = np.empty((self.n_samples, 6))
-        self._o = np.empty((self.n_samples, L.O_LEN))
-
-    def run(self, kins: np.ndarray, states: np.ndarray, wind: np.ndarray | None = None) -> SimpleNamespace:
-        n = kins.shape[0]
-        y0s = states if wind is None else np.hstack([states[:, :3], states[:, 3:] - wind])
-        y0s = np.ascontiguousarray(y0s)
-        y_end = np.empty((n, 6))
-        scal = np.empty((n, S_LEN))
-        rtol, ms = self.options.rtol, self.options.max_steps
-        T = 1.0 / kins[:, L.K_F]
-        if n == 1:
-            run_wingbeats(MODEL_PRESCRIBED, kins[0], self.ins, y0s[0], T[0], 1, self.n_samples, rtol,
-                          self.atol, T[0] / 40.0, ms, W1, W2, True, self._t, self._y, self._o, y_end[0], scal[0])
-        else:
-            run_batch(MODEL_PRESCRIBED, kins, self.ins, y0s, 1, self.n_samples, rtol,
-                      self.atols[:n], T / 40.0, ms, W1, W2, True, y_end, scal)
-        status = scal[:, S_STATUS].astype(np.int64)
-        eint, tint = scal[:, S_EINT], scal[:, S_TINT]
-        x_T, v_T = y_end[:, :3], y_end[:, 3:]
-        if wind is not None:  # back to the ground frame (energy: eq 20 of the inertial motion)
-            m = self.mass
-            dxu = y_end[:, :3] - y0s[:, :3]
-            eint = eint + m * np.sum(wind * dxu, axis=1) + 0.5 * m * np.sum(wind * wind, axis=1) * T \
-                - 0.5 * m * G * wind[:, 2] * T * T
-            x_T, v_T = x_T + wind * T[:, None], v_T + wind
-        ok = (status == 0) & np.all(np.isfinite(y_end), axis=1) & np.isfinite(eint) & np.isfinite(tint)
-        J = W1 * np.abs(eint) + W2 * np.abs(tint)
-        status = np.where((status == 0) & ~ok, -1, status)
-        return SimpleNamespace(x_T=x_T, v_T=v_T, energy_integral=eint, torque_integral=tint, J=J,
-                               mean_power=scal[:, S_MEANP], status=status, ok=ok, y0=y0s)
 
 
 class FlightEngine:
@@ -104,8 +53,10 @@ class FlightEngine:
             raise FlapgymValueError(f"num must be >= 1, got {num!r}")
         self.num = n = int(num)
         t = self.task
-        self.options = t.options.model_options()
-        self.sim = _Wingbeats(t.insect, self.options, t.options.n_samples, n)
+        opt = t.options
+        self.sim = Simulator(t.insect, t.options.model_options(), n_samples=opt.n_samples)
+        #: the model options at the env's tolerance
+        self.options = self.sim.options
         self.mass = self.sim.mass
         t.bind(n)
         self.x, self.v = np.zeros((n, 3)), np.zeros((n, 3))
@@ -175,9 +126,12 @@ class FlightEngine:
         kins = kin_rows(params)
         wind = task.before_step(self, rows, rngs)
         x0, v0 = task.start_state(self, rows, v0_action)
-        res = self.sim.run(kins, np.hstack([x0, v0]), wind)
-        self.last_kins[rows], self.last_y0[rows] = kins, res.y0
-        self.last_wind[rows] = 0.0 if wind is None else wind
+        states = np.hstack([x0, v0])
+        res = self.sim.run(kins, states, wind=wind)
+        self.last_kins[rows], self.last_wind[rows] = kins, (0.0 if wind is None else wind)
+        self.last_y0[rows] = states  # the air-frame start (what the renderer flies)
+        if wind is not None:
+            self.last_y0[rows, 3:] -= wind
         with np.errstate(invalid="ignore", over="ignore"):  # a failed row's numbers are NaN or inf
             data, raw = task.measure(self, rows, params, kins, x0, v0, wind, res)
             terms = R.evaluate(task.reward_terms, data)

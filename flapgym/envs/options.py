@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -175,8 +175,9 @@ class EnvOptions:
         self.model_options()
 
     def model_options(self):
-        """The simulator's :class:`~flapgym.sim.ModelOptions` at ``sim_rtol``."""
-        from flapgym.sim.simulate import ModelOptions
+        """The simulator's :class:`~flapgym.sim.ModelOptions` at ``sim_rtol`` (absolute
+        tolerances scaled alike)."""
+        from flapgym.sim import ModelOptions
 
         return ModelOptions(body_rate_frame=self.body_rate_frame, wing_centroid=self.wing_centroid).tight(
             float(self.sim_rtol))

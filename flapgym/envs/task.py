@@ -195,6 +195,7 @@ class Task:
         cfg = self.cfg
         T = 1.0 / params[:, 0]
         ok, eint, tint = res.ok, res.energy_integral, res.torque_integral
+        status = np.where((res.status == 0) & ~ok, -1, res.status)  # -1: finished but not finite
         x_T, v_T = res.x_T, res.v_T
         dx = x_T - x0 - self.target_step
         dv = v_T - v0
@@ -222,7 +223,7 @@ class Task:
             raw = {k: np.where(ok if val.ndim == 1 else okc, val, np.nan) for k, val in raw.items()}
         raw.update(gait_params=params, v0=v0.copy(), wind=np.zeros_like(v0) if wind is None else wind,
                    angle_jump=jump[:, :6], rate_jump=jump[:, 6:], continuity_jump=c_cont,
-                   sim_status=res.status, sim_failed=~ok, out_of_envelope=out_of_envelope)
+                   sim_status=status, sim_failed=~ok, out_of_envelope=out_of_envelope)
         return d, raw
 
     def get_termination(self, d: R.StepData) -> np.ndarray:
