@@ -7,8 +7,10 @@ energy, periodicity residuals, Floquet multipliers and slowest exponent; for the
 also its steady closed-loop figures and the closed-loop multipliers with the policy in
 the loop; and a disturbance scenario (a velocity kick) in which the closed-loop agent and
 the open-loop gait recover; and the optimizer's local search started from the learned
-gait (how far it is from a local optimum). Writes ``compare.md``, ``compare.json`` and PNG figures into
-``--out`` (only there). Without ``--optimizer`` the task's published gait (paper Table 1)
+gait (how far it is from a local optimum). The run's final model's steady figures are reported
+beside the best model's. Writes ``compare.md``, ``compare.json``, ``learned_gait.yaml`` (the
+learned gait with the v0 of its own periodic orbit: ``flapgym simulate --gait`` on it is
+periodic) and PNG figures into ``--out`` (only there). Without ``--optimizer`` the task's published gait (paper Table 1)
 is the yardstick, and the report says so.
 """
 
@@ -21,10 +23,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from evaluate import evaluate, load_run, make_env
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from evaluate import evaluate, load_run, make_env  # noqa: E402
+from flapgym.rl.evaluation import rollout, steady_figures
 
 KICK = np.array([0.1, 0.0, -0.05])  # m/s, the disturbance of the recovery scenario
 
@@ -189,6 +190,11 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     eng = env.unwrapped.engine
     insect = eng.insect.name
     learned = load_gait(out / "evaluation" / "learned_gait.yaml")
+    (out / "learned_gait.yaml").write_text((out / "evaluation" / "learned_gait.yaml").read_text())
+    final_steady = None
+    if (Path(rl) / "final_model.zip").exists():
+        final_model, _ = load_run(rl, which="final")
+        final_steady = steady_figures(rollout(final_model, make_env(cfg, wingbeats), seed=0))
     if optimizer is not None:
         opt = load_gait(optimizer)
         opt_label = f"optimizer ({optimizer.name})"
@@ -206,7 +212,8 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"], "abdomen": bool(eng.abdomen),
            "env_kwargs": cfg.get("env_kwargs") or {}, "run": str(rl),
            "train_summary": json.loads(summary_file.read_text()) if summary_file.exists() else None,
-           "learned": L, "yardstick": O, "steady": ev["steady"],
+           "learned": L, "yardstick": O, "steady": ev["steady"], "steady_final_model": final_steady,
+           "learned_gait_orbit": ev.get("learned_gait_orbit"),
            "closed_loop": ev.get("closed_loop"), "recovery": rec, "polish_from_learned": pol, "figures": files,
            "J_ratio_learned_to_yardstick": L["J"] / O["J"], "flapgym_version": flapgym.__version__}
     (out / "compare.json").write_text(json.dumps(res, indent=2))
@@ -230,6 +237,9 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
         f"| closed loop: max abs(dv) per wingbeat (last 10, m/s) | {s['dv_max']:.2e} | - |",
         f"| closed loop: max position drift per wingbeat (m) | {s['position_drift_per_wingbeat_max']:.2e} | - |",
         f"| closed loop: final position error (m) | {s['position_error_final']:.3g} | - |",
+        *([f"| final model (not the best): closed-loop J per wingbeat, max abs(dv) (m/s), position error (m) | "
+           f"{final_steady['J_mean']:.5g}, {final_steady['dv_max']:.2e}, {final_steady['position_error_final']:.3g}"
+           f" | - |"] if final_steady else []),
         f"| closed-loop multipliers: spectral radius apart from the lateral position (exactly 1) | "
         f"{_fmt((ev.get('closed_loop') or {}).get('spectral_radius_excluding_lateral_position'))} | - |",
         f"| abdomen undulation amplitude theta_Am (deg) | {np.degrees(L['gait']['theta_Am']):.2f} | {np.degrees(O['gait']['theta_Am']):.2f} |",

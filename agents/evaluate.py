@@ -18,9 +18,12 @@ from typing import Any
 import numpy as np
 import yaml
 
+from flapgym.rl.evaluation import make_eval_env, rollout, steady_figures  # noqa: F401  (re-exported)
+
 
 def load_run(run: Path, which: str = "best"):
-    """(model, resolved config) of a training run folder."""
+    """(model, resolved config) of a training run folder; ``which`` is "best" (the final
+    model if the run has no best model) or "final"."""
     import stable_baselines3 as sb3
 
     cfg = yaml.safe_load((run / "config.yml").read_text())
@@ -30,61 +33,32 @@ def load_run(run: Path, which: str = "best"):
 
 
 def make_env(cfg: dict[str, Any], wingbeats: int, noise: float = 0.0):
-    import gymnasium as gym
-
-    import flapgym.envs  # noqa: F401
-
-    kw = dict(cfg.get("env_kwargs") or {})
-    kw["reset_noise_scale"] = noise
-    return gym.make(cfg["env_id"], max_episode_steps=wingbeats, **kw)
+    """The run's env with ``wingbeats`` steps and reset noise ``noise`` (default none)."""
+    return make_eval_env(cfg["env_id"], cfg.get("env_kwargs"), wingbeats, noise)
 
 
-def rollout(model, env, seed: int = 0) -> list[dict[str, Any]]:
-    """Deterministic episode; one dict per wingbeat with the env's info figures."""
-    obs, _ = env.reset(seed=seed)
-    eng = env.unwrapped.engine
-    rows = []
-    done = False
-    while not done:
-        v_start = eng.v[0].copy()
-        e_start = (eng.x[0] - eng.k[0] * eng.x_f).copy()
-        a, _ = model.predict(obs, deterministic=True)
-        obs, r, term, trunc, info = env.step(a)
-        done = term or trunc
-        rows.append({
-            "reward": float(r), "J": float(info["J"]), "dv": np.asarray(info["dv"]).tolist(),
-            "position_error": np.asarray(info["position_error"]).tolist(), "mean_power": float(info["mean_power"]),
-            "gait_params": np.asarray(info["gait_params"]).tolist(), "v_start": v_start.tolist(),
-            "e_start": e_start.tolist(), "action": np.asarray(a, float).tolist(), "terminated": bool(term),
-        })
-    return rows
-
-
-def steady_figures(rows: list[dict[str, Any]], last: int = 10) -> dict[str, Any]:
-    """Figures over the last ``last`` wingbeats (the steady state)."""
-    tail = rows[-last:]
-    e = np.array([r["position_error"] for r in rows])
-    drift = np.linalg.norm(np.diff(e, axis=0), axis=1) if len(e) > 1 else np.array([np.nan])
-    return {
-        "wingbeats": len(rows),
-        "terminated": rows[-1]["terminated"],
-        "J_mean": float(np.mean([r["J"] for r in tail])),
-        "dv_max": float(np.max([np.linalg.norm(r["dv"]) for r in tail])),
-        "position_drift_per_wingbeat_max": float(np.max(drift[-last:])),
-        "position_error_final": float(np.linalg.norm(e[-1])),
-        "mean_power": float(np.mean([r["mean_power"] for r in tail])),
-        "reward_mean": float(np.mean([r["reward"] for r in tail])),
-    }
-
-
-def learned_gait(rows: list[dict[str, Any]], name: str = "learned", x_f=None):
-    """The gait of the last wingbeat, with v0 the velocity it started from and the task's x_f."""
+def learned_gait(rows: list[dict[str, Any]], insect: str, name: str = "learned", x_f=None):
+    """The gait of the last wingbeat with the task's x_f and, as v0, the initial velocity of
+    the gait's own periodic orbit (flapgym.find_orbit, Newton shooting started from the
+    velocity the wingbeat started from), so that ``flapgym simulate --gait`` on it is
+    periodic. Returns (gait, orbit figures); if the shooting does not converge the gait keeps
+    the closed-loop start velocity and the orbit figures say so."""
+    from flapgym import find_orbit
     from flapgym.model.gait import Gait
 
     r = rows[-1]
     xf = None if x_f is None or not np.any(np.asarray(x_f)) else tuple(float(v) for v in x_f)
-    return Gait.from_params(np.asarray(r["gait_params"])[:19], v0=r["v_start"], name=name, x_f=xf,
-                            notes="steady gait of a trained policy (agents/evaluate.py)")
+    params = np.asarray(r["gait_params"])[:19]
+    notes = "steady gait of a trained policy (agents/evaluate.py)"
+    g = Gait.from_params(params, v0=r["v_start"], name=name, x_f=xf, notes=notes)
+    orbit = find_orbit(insect, g)
+    info = {"converged": bool(orbit.converged), "residual": float(orbit.residual), "message": orbit.message,
+            "v_closed_loop": list(r["v_start"]), "v0": orbit.v0.tolist(),
+            "v0_shift": float(np.linalg.norm(orbit.v0 - np.asarray(r["v_start"])))}
+    if orbit.converged:
+        g = Gait.from_params(params, v0=orbit.v0.tolist(), name=name, x_f=xf,
+                             notes=notes + "; v0 on its periodic orbit")
+    return g, info
 
 
 def closed_loop_jacobian(model, env, rows: list[dict[str, Any]], eps_v: float = 1e-4, eps_e: float = 1e-5,
@@ -152,8 +126,10 @@ def evaluate(run: Path, wingbeats: int = 60, seed: int = 0, out: Path | None = N
     res: dict[str, Any] = {"run": str(run), "env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"],
                            "steady": steady_figures(rows), "per_wingbeat": rows}
     insect = env.unwrapped.engine.insect.name
-    g = learned_gait(rows, name=f"learned-{cfg['algo']}-{Path(run).name}", x_f=env.unwrapped.engine.x_f)
+    g, orbit = learned_gait(rows, insect, name=f"learned-{cfg['algo']}-{Path(run).name}",
+                            x_f=env.unwrapped.engine.x_f)
     res["learned_gait"] = g.to_dict()
+    res["learned_gait_orbit"] = orbit
     res["learned_gait_violations"] = g.violations(env.unwrapped.engine.f_n)
     if floquet and not rows[-1]["terminated"]:
         res["open_loop_floquet"] = open_loop_floquet(insect, g)

@@ -1,23 +1,30 @@
-"""Train a Stable-Baselines3 agent (PPO, SAC, TD3) on a flapgym environment.
+"""Train a Stable-Baselines3 agent (SAC by default; PPO, TD3) on a flapgym environment.
 
-    python agents/train.py --env flapgym/MonarchHover-v0 --algo sac --timesteps 50000 --seed 0 --out runs/sac-hover
+    python agents/train.py --env flapgym/MonarchHover-v0 --seed 0 --budget-min 30 --out runs/sac-hover
 
 Hyperparameters come from ``configs/agents/<algo>.yml`` (rl-zoo3 format, keyed by env
-id); command-line flags override. The output folder receives the resolved config
-(``config.yml``), periodic checkpoints (``checkpoints/``, with the replay buffer for
-off-policy algorithms), the best model (``best_model.zip``), the final model
-(``final_model.zip``), the evaluation logs and a ``train_summary.json``.
+id, including its ``callback`` key); command-line flags override. The output folder
+receives the resolved config (``config.yml``), checkpoints (``checkpoints/``, with the
+replay buffer for off-policy algorithms), the best model (``best_model.zip``), the final
+model (``final_model.zip``), the evaluation logs, SB3's log (``logs/progress.csv``) and a
+``train_summary.json``. Nothing is written outside ``--out``.
 
-Best model. Every ``--eval-freq`` steps the policy flies a deterministic
-``--steady-wingbeats`` rollout from the task's start (no reset noise) and its steady
-state (the last 10 wingbeats, as in ``agents/evaluate.py``) is logged to
-``steady_evals.jsonl``. ``best_model.zip`` is the policy with the lowest steady J among
-those whose steady state is periodic (|dv| <= ``--select-dv``, position drift per wingbeat
-<= ``--select-drift``, not terminated): the task's objective, where the env reward is a
-proxy for it. SB3's EvalCallback still runs (mean episode reward over
-``--eval-episodes`` episodes with reset noise, ``evaluations.npz``) and keeps its best
-model in ``best_by_reward/best_model.zip``. ``--resume`` continues from the
-newest checkpoint. Nothing is written outside ``--out``.
+Best model. Every ``--eval-freq`` steps and once at the end, the policy flies a
+deterministic ``--steady-wingbeats`` rollout from the task's start (no reset noise) and its
+steady state (the last 10 wingbeats) is logged to ``steady_evals.jsonl``.
+``best_model.zip`` is the policy with the lowest steady J among the evaluations that are
+periodic (|dv| <= ``--select-dv``, position drift per wingbeat <= ``--select-drift``, not
+terminated) and hold the start (within ``--select-position``): the task's objective, where
+the env reward is a proxy for it. If none qualifies (a short run), it is the final policy and
+``train_summary.json`` says so (``best_model.criteria_met`` false); the final policy's figures
+are reported beside the best one's (``final_model``). SB3's EvalCallback still runs (mean
+episode reward over ``--eval-episodes`` episodes with reset noise, ``evaluations.npz``) and
+keeps its best model in ``best_by_reward/best_model.zip``.
+
+Checkpoints every ``--checkpoint-freq`` steps, every ``--checkpoint-minutes`` of wall time
+and at the end, written atomically (flapgym.rl.AtomicCheckpoint); ``--resume`` continues
+from the newest readable one (a truncated one is skipped with a message). Bad arguments exit
+with status 2 and one line.
 """
 
 from __future__ import annotations
@@ -25,7 +32,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import sys
 import time
 from pathlib import Path
@@ -36,23 +42,35 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 ALGOS = ("ppo", "sac", "td3")
+DEFAULT_ALGO = "sac"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
              "callback", "vec_env_wrapper", "normalize_kwargs"}
 
 
+class TrainError(Exception):
+    """A bad argument or input: train.py prints ``train.py: error: <message>`` and exits 2."""
+
+
+def config_dir() -> Path:
+    """Where the shipped agent configs live (the source tree's configs/agents)."""
+    return ROOT / "configs" / "agents"
+
+
 def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[str, Any]:
     """The env id's entry of ``configs/agents/<algo>.yml`` (or ``conf``), YAML anchors resolved."""
-    path = conf or ROOT / "configs" / "agents" / f"{algo}.yml"
-    if not path.exists():
-        raise SystemExit(f"train.py: error: hyperparameter file {path} not found")
-    with open(path) as fh:
-        d = yaml.safe_load(fh)
+    path = conf or config_dir() / f"{algo}.yml"
+    try:
+        d = yaml.safe_load(path.read_text())
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
+        raise TrainError(f"hyperparameter file {path} cannot be read ({type(e).__name__})") from None
+    if not isinstance(d, dict):
+        raise TrainError(f"hyperparameter file {path} must be a mapping of env ids to settings")
     if env_id in d:
         return dict(d[env_id])
     if "default" in d:
         return dict(d["default"])
-    raise SystemExit(f"train.py: error: {path} has no entry for {env_id!r} (keys: {sorted(d)})")
+    raise TrainError(f"{path} has no entry for {env_id!r} (keys: {sorted(d)})")
 
 
 def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None):
@@ -64,19 +82,26 @@ def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]
     return sb3_make_vec_env(lambda **kw: gym.make(env_id, **(env_kwargs or {})), n_envs=n_envs, seed=seed)
 
 
-def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str | None, device: str = "cpu"):
+def algo_class(algo: str):
     import stable_baselines3 as sb3
+
+    return {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[algo]
+
+
+def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str | None, device: str = "cpu"):
     from stable_baselines3.common.noise import NormalActionNoise
 
-    cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[algo]
     kw = {k: v for k, v in hp.items() if k not in _ZOO_ONLY}
     policy = kw.pop("policy", "MlpPolicy")
     if algo == "td3" and hp.get("noise_type", "normal") == "normal":
         dim = env.action_space.shape[0]
         kw["action_noise"] = NormalActionNoise(np.zeros(dim), float(hp.get("noise_std", 0.1)) * np.ones(dim))
     if isinstance(kw.get("policy_kwargs"), str):
-        raise SystemExit("train.py: error: policy_kwargs must be a YAML mapping (flapgym never evaluates strings)")
-    return cls(policy, env, seed=seed, tensorboard_log=tensorboard, device=device, verbose=0, **kw)
+        raise TrainError("policy_kwargs must be a YAML mapping (flapgym never evaluates strings)")
+    try:
+        return algo_class(algo)(policy, env, seed=seed, tensorboard_log=tensorboard, device=device, verbose=0, **kw)
+    except (TypeError, ValueError) as e:
+        raise TrainError(f"hyperparameters for {algo}: {e}") from None
 
 
 def config_callbacks(hp: dict[str, Any]) -> list:
@@ -91,75 +116,23 @@ def config_callbacks(hp: dict[str, Any]) -> list:
     for item in spec if isinstance(spec, list) else [spec]:
         name, kwargs = (next(iter(item.items())) if isinstance(item, dict) and len(item) == 1 else (item, {}))
         if not isinstance(name, str) or "." not in name or not isinstance(kwargs, dict):
-            raise SystemExit(f"train.py: error: callback entries are 'module.Class' or {{'module.Class': {{kwargs}}}}, "
-                             f"got {item!r}")
+            raise TrainError(f"callback entries are 'module.Class' or {{'module.Class': {{kwargs}}}}, got {item!r}")
         mod, _, cls = name.rpartition(".")
         try:
             klass = getattr(importlib.import_module(mod), cls)
         except (ImportError, AttributeError) as e:
-            raise SystemExit(f"train.py: error: callback {name!r} cannot be imported ({e})") from None
+            raise TrainError(f"callback {name!r} cannot be imported ({e})") from None
         try:
-            out.append(klass(**kwargs))
+            out.append(klass(**(kwargs or {})))
         except (TypeError, ValueError) as e:
-            raise SystemExit(f"train.py: error: callback {name}: {e}") from None
+            raise TrainError(f"callback {name}: {e}") from None
     return out
-
-
-def steady_eval_callback(env_id: str, env_kwargs: dict[str, Any], out: Path, freq: int, wingbeats: int,
-                         dv_tol: float, drift_tol: float):
-    """The best-model callback described in the module docstring."""
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from evaluate import make_env, rollout, steady_figures
-
-    class SteadyEval(BaseCallback):
-        def __init__(self):
-            super().__init__()
-            self.log = out / "steady_evals.jsonl"
-            self.best = float("inf")
-            self.best_record: dict[str, Any] | None = None  # the evaluation best_model.zip is
-
-        def _init_callback(self) -> None:
-            self.env = make_env({"env_id": env_id, "env_kwargs": env_kwargs}, wingbeats)
-            if self.log.exists():  # a resumed run keeps the best found before
-                for line in self.log.read_text().splitlines():
-                    rec = json.loads(line)
-                    if rec["best"]:
-                        self.best, self.best_record = rec["J_mean"], rec
-
-        def _on_step(self) -> bool:
-            if self.n_calls % freq:
-                return True
-            s = steady_figures(rollout(self.model, self.env, seed=0))
-            periodic = bool(not s["terminated"] and s["dv_max"] <= dv_tol
-                            and s["position_drift_per_wingbeat_max"] <= drift_tol)
-            rec = {"timesteps": int(self.num_timesteps), "periodic": periodic, **s}
-            rec["best"] = periodic and s["J_mean"] < self.best
-            if rec["best"]:
-                self.best, self.best_record = s["J_mean"], rec
-                self.model.save(out / "best_model.zip")
-            with open(self.log, "a") as fh:
-                fh.write(json.dumps(rec) + "\n")
-            return True
-
-    return SteadyEval()
-
-
-def latest_checkpoint(out: Path) -> tuple[Path | None, int]:
-    ck = out / "checkpoints"
-    best, steps = None, -1
-    for p in ck.glob("model_*_steps.zip"):
-        m = re.match(r"model_(\d+)_steps\.zip", p.name)
-        if m and int(m.group(1)) > steps:
-            best, steps = p, int(m.group(1))
-    return best, max(steps, 0)
 
 
 def parse_args(argv=None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--env", default="flapgym/MonarchHover-v0", help="environment id")
-    p.add_argument("--algo", choices=ALGOS, default="sac")
+    p.add_argument("--algo", choices=ALGOS, default=DEFAULT_ALGO, help=f"algorithm (default {DEFAULT_ALGO})")
     p.add_argument("--timesteps", type=int, default=None, help="training wingbeats (default: the config's n_timesteps)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: the config's n_envs or 1)")
@@ -174,7 +147,10 @@ def parse_args(argv=None) -> argparse.Namespace:
                    help="periodic if the steady |dv| is at most this (m/s)")
     p.add_argument("--select-drift", type=float, default=1e-4,
                    help="periodic if the steady position drift per wingbeat is at most this (m)")
+    p.add_argument("--select-position", type=float, default=0.02,
+                   help="holds the start if the steady position error is at most this (m)")
     p.add_argument("--checkpoint-freq", type=int, default=10000, help="checkpoint every N steps (per env)")
+    p.add_argument("--checkpoint-minutes", type=float, default=5.0, help="and every this many minutes of wall time")
     p.add_argument("--budget-min", type=float, default=None, help="stop after this many minutes of training (wall)")
     p.add_argument("--tensorboard", action="store_true", help="log to OUT/tb")
     p.add_argument("--resume", action="store_true", help="continue from the newest checkpoint in OUT")
@@ -183,106 +159,164 @@ def parse_args(argv=None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def main(argv=None) -> int:
-    args = parse_args(argv)
+def check_args(args: argparse.Namespace) -> dict[str, Any]:
+    """Validate the arguments before any work; returns the env kwargs."""
     if args.timesteps is not None and args.timesteps <= 0:
-        raise SystemExit("train.py: error: --timesteps must be > 0")
+        raise TrainError(f"--timesteps must be > 0, got {args.timesteps}")
     if args.steady_wingbeats < 11:
-        raise SystemExit(f"train.py: error: --steady-wingbeats must be >= 11 (10 steady ones after a transient), "
+        raise TrainError(f"--steady-wingbeats must be >= 11 (10 steady ones after a transient), "
                          f"got {args.steady_wingbeats}")
-    for k in ("select_dv", "select_drift"):
+    for k in ("select_dv", "select_drift", "select_position", "checkpoint_minutes"):
         if not getattr(args, k) > 0:
-            raise SystemExit(f"train.py: error: --{k.replace('_', '-')} must be > 0, got {getattr(args, k)}")
+            raise TrainError(f"--{k.replace('_', '-')} must be > 0, got {getattr(args, k)}")
+    for k in ("eval_freq", "eval_episodes", "checkpoint_freq", "threads"):
+        if getattr(args, k) < 1:
+            raise TrainError(f"--{k.replace('_', '-')} must be >= 1, got {getattr(args, k)}")
+    if args.budget_min is not None and not args.budget_min > 0:
+        raise TrainError(f"--budget-min must be > 0, got {args.budget_min}")
     try:
         env_kwargs = json.loads(args.env_kwargs)
-        assert isinstance(env_kwargs, dict)
-    except (json.JSONDecodeError, AssertionError):
-        raise SystemExit(f"train.py: error: --env-kwargs must be a JSON object, got {args.env_kwargs!r}") from None
+    except json.JSONDecodeError:
+        env_kwargs = None
+    if not isinstance(env_kwargs, dict):
+        raise TrainError(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    import gymnasium as gym
 
+    import flapgym.envs  # noqa: F401  (registers the ids)
+
+    try:
+        gym.spec(args.env)
+    except gym.error.Error as e:
+        ids = sorted(k for k in gym.registry if k.startswith("flapgym/"))
+        raise TrainError(f"--env {args.env!r}: {e} (flapgym ids: {', '.join(ids)})") from None
+    out: Path = args.out
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        raise TrainError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
+    return env_kwargs
+
+
+def keep_temp_files_inside(out: Path) -> None:
+    """Point the caches torch opens in the temp dir (inductor, triton) inside ``out``; SB3's
+    logger is given ``out/logs`` in train() (by default it makes ``SB3-<time>`` in the temp dir)."""
+    cache = out / ".cache"
+    os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(cache / "torchinductor"))
+    os.environ.setdefault("TRITON_CACHE_DIR", str(cache / "triton"))
+
+
+def train(args: argparse.Namespace) -> dict[str, Any]:
+    env_kwargs = check_args(args)
+    out: Path = args.out
+    keep_temp_files_inside(out)
     import torch
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
+    from stable_baselines3.common.logger import configure
     from stable_baselines3.common.vec_env import VecNormalize
+
+    from flapgym.rl import AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, WallClockBudget
+    from flapgym.rl.callbacks import load_latest_checkpoint
 
     torch.set_num_threads(max(1, args.threads))
     hp = load_hyperparams(args.algo, args.env, args.conf)
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     total = int(args.timesteps or hp.get("n_timesteps", 100000))
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
     resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs, "n_timesteps": total,
                 "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
                 "torch_version": str(torch.__version__)}
+    callbacks = config_callbacks(hp)  # before any output: a bad entry is an argument error
     (out / "config.yml").write_text(yaml.safe_dump(resolved, sort_keys=False))
 
     env = make_vec_env(args.env, n_envs, args.seed, env_kwargs)
     eval_env = make_vec_env(args.env, 1, args.seed + 10_000, env_kwargs)
     norm = hp.get("normalize", False)
+    nk = norm if isinstance(norm, dict) else {}
     if norm:
-        nk = norm if isinstance(norm, dict) else {}
-        env = VecNormalize(env, **nk)
-        eval_env = VecNormalize(eval_env, training=False, norm_reward=False, **{k: v for k, v in nk.items() if k != "norm_reward"})
+        eval_env = VecNormalize(eval_env, training=False, norm_reward=False,
+                                **{k: v for k, v in nk.items() if k != "norm_reward"})
 
-    ckpt, done_steps = latest_checkpoint(out) if args.resume else (None, 0)
-    if ckpt is not None:
-        import stable_baselines3 as sb3
-
-        cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[args.algo]
-        model = cls.load(ckpt, env=env, device="cpu")
-        rb = ckpt.with_name(ckpt.name.replace("model_", "model_replay_buffer_").replace(".zip", ".pkl"))
-        if rb.exists() and hasattr(model, "load_replay_buffer"):
-            model.load_replay_buffer(rb)
-        print(f"resuming from {ckpt.name} ({done_steps} steps done)")
+    model, done_steps, ckpt = (None, 0, None)
+    if args.resume:
+        model, done_steps, ckpt = load_latest_checkpoint(out / "checkpoints", algo_class(args.algo), device="cpu",
+                                                         log=lambda m: print(m, flush=True))
+    if model is not None:
+        vn = ckpt.with_name(f"model_vecnormalize_{done_steps}_steps.pkl")
+        env = VecNormalize.load(str(vn), env) if norm and vn.exists() else (VecNormalize(env, **nk) if norm else env)
+        model.set_env(env)
+        print(f"resuming from {ckpt.name} ({done_steps} steps done)", flush=True)
     else:
         if args.resume:
-            print("no checkpoint found: starting afresh")
+            print("no checkpoint found: starting afresh", flush=True)
+        env = VecNormalize(env, **nk) if norm else env
         model = build_model(args.algo, env, hp, args.seed, str(out / "tb") if args.tensorboard else None)
+    model.set_logger(configure(str(out / "logs"), ["csv", "tensorboard"] if args.tensorboard else ["csv"]))
 
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class WallBudget(BaseCallback):
-        """Stop training when the wall-clock budget is spent (checked every step)."""
-
-        def __init__(self, seconds: float | None):
-            super().__init__()
-            self.seconds, self.t0 = seconds, time.time()
-
-        def _on_step(self) -> bool:
-            return self.seconds is None or time.time() - self.t0 < self.seconds
-
-    steady_eval = steady_eval_callback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs),
-                                       args.steady_wingbeats, args.select_dv, args.select_drift)
-    callbacks = CallbackList(config_callbacks(hp) + [
-        WallBudget(None if args.budget_min is None else 60.0 * args.budget_min),
-        CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs), save_path=str(out / "checkpoints"),
-                           name_prefix="model", save_replay_buffer=args.algo != "ppo",
-                           save_vecnormalize=bool(norm)),
+    budget = WallClockBudget(None if args.budget_min is None else 60.0 * args.budget_min)
+    steady = SteadyEvalCallback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
+                                args.select_dv, args.select_drift, args.select_position)
+    checkpoint = AtomicCheckpoint(out / "checkpoints", every_steps=max(1, args.checkpoint_freq // n_envs),
+                                  every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo != "ppo",
+                                  vecnormalize=bool(norm))
+    callbacks = CallbackList(callbacks + [
+        LearningStartsNotice(),
+        budget,
         EvalCallback(eval_env, best_model_save_path=str(out / "best_by_reward"), log_path=str(out),
                      eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
                      deterministic=True, verbose=0),
-        steady_eval,
+        steady,      # evaluates the final policy at the end of training
+        checkpoint,  # and the final checkpoint
     ])
     remaining = max(0, total - done_steps)
     t0 = time.time()
     model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=not args.quiet,
                 reset_num_timesteps=ckpt is None, tb_log_name=f"{args.algo}")
     wall = time.time() - t0
-    model.save(out / "final_model")
+    model.save(out / "final_model.zip")
     if norm:
         env.save(str(out / "vecnormalize.pkl"))
+    keys = ("timesteps", "J_mean", "dv_max", "position_drift_per_wingbeat_max", "position_error_max",
+            "criteria_met")
     summary = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "timesteps": int(model.num_timesteps),
-               "budget_min": args.budget_min,
+               "budget_min": args.budget_min, "budget_spent": budget.spent,
                "wall_s": wall, "steps_per_s": (model.num_timesteps - done_steps) / wall if wall > 0 else None,
-               "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count()}
-    best = steady_eval.best_record  # None before the first periodic evaluation
-    summary["best_model"] = (None if best is None else
-                             {k: best[k] for k in ("timesteps", "J_mean", "dv_max", "position_drift_per_wingbeat_max")})
+               "resumed_from": ckpt.name if ckpt else None, "machine_cpus": os.cpu_count(),
+               "selection": {"dv_max": args.select_dv, "drift_max": args.select_drift,
+                             "position_error_max": args.select_position},
+               "best_model": {k: steady.best_record.get(k) for k in keys},
+               "final_model": {k: steady.final_record.get(k) for k in keys},
+               "checkpoints": [f"model_{s}_steps.zip" for s in checkpoint.saved]}
     ev = out / "evaluations.npz"
     if ev.exists():
         z = np.load(ev)
         summary["eval_timesteps"] = z["timesteps"].tolist()
         summary["eval_mean_reward"] = z["results"].mean(1).tolist()
     (out / "train_summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def describe(summary: dict[str, Any]) -> str:
+    b, f = summary["best_model"], summary["final_model"]
+    why = ("the lowest steady J among evaluations that are periodic and hold the start" if b["criteria_met"] else
+           "no evaluation was periodic and within reach of the start: this is the final policy")
+    return "\n".join([
+        f"best_model.zip: step {b['timesteps']}, steady J {b['J_mean']:.5g} ({why})",
+        f"final_model.zip: step {f['timesteps']}, steady J {f['J_mean']:.5g}, max |dv| {f['dv_max']:.2g} m/s, "
+        f"drift {f['position_drift_per_wingbeat_max']:.2g} m/wingbeat, {f['position_error_max']:.3g} m from the start",
+    ])
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        summary = train(args)
+    except TrainError as e:
+        print(f"train.py: error: {e}", file=sys.stderr)
+        return 2
     print(json.dumps({k: v for k, v in summary.items() if not k.startswith("eval_")}, indent=2))
+    print(describe(summary))
     return 0
 
 

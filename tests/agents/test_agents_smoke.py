@@ -1,9 +1,12 @@
-"""End-to-end smoke test of the agents pipeline (issue 6, must-show 5): train a few
-hundred steps, evaluate, compare; reproducibility and resume."""
+"""End-to-end smoke test of the agents pipeline: train a few hundred steps, evaluate,
+compare; best-model selection, reproducibility, checkpoints and resume, clean failures."""
 
 import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -42,10 +45,12 @@ def test_best_model_is_the_lowest_steady_J_among_periodic_evaluations(tmp_path):
     import evaluate as E
 
     out = tmp_path / "sel"
-    train(out, steps=400, extra=("--select-dv", "1e9", "--select-drift", "1e9", "--steady-wingbeats", "12",
+    train(out, steps=400, extra=("--select-dv", "1e9", "--select-drift", "1e9", "--select-position", "1e9",
+                                 "--steady-wingbeats", "12",
                                  "--env-kwargs", '{"max_speed": 1e3, "max_position_error": 1e3}'))
     recs = [json.loads(x) for x in (out / "steady_evals.jsonl").read_text().splitlines()]
-    assert [r["timesteps"] for r in recs] == [200, 400]
+    assert [(r["timesteps"], r["final"]) for r in recs] == [(200, False), (400, False), (400, True)]
+    # the final evaluation is of the policy after the last gradient update, so it competes too
     ok = [r for r in recs if r["periodic"]]
     assert ok, recs
     best = min(ok, key=lambda r: r["J_mean"])
@@ -57,13 +62,44 @@ def test_best_model_is_the_lowest_steady_J_among_periodic_evaluations(tmp_path):
     assert again["J_mean"] == pytest.approx(best["J_mean"], rel=1e-12)
 
 
-def test_no_best_model_until_an_evaluation_is_periodic(tmp_path):
+def test_without_a_qualifying_evaluation_the_final_policy_is_the_best_model_and_says_so(tmp_path):
+    """Periodic but not holding the start (--select-position tiny): nothing qualifies, so
+    best_model.zip is the final policy, marked criteria_met false, and the final evaluation
+    (logged with final true) is reported beside it."""
     out = tmp_path / "strict"
-    train(out, steps=200, extra=("--select-dv", "1e-12", "--select-drift", "1e-12", "--steady-wingbeats", "12"))
+    assert train(out, steps=200, extra=("--select-dv", "1e9", "--select-drift", "1e9", "--select-position", "1e-12",
+                                        "--steady-wingbeats", "12",
+                                        "--env-kwargs", '{"max_speed": 1e3, "max_position_error": 1e3}')) == 0
     recs = [json.loads(x) for x in (out / "steady_evals.jsonl").read_text().splitlines()]
-    assert len(recs) == 1 and not recs[0]["periodic"] and not recs[0]["best"]
-    assert not (out / "best_model.zip").exists()
-    assert json.loads((out / "train_summary.json").read_text())["best_model"] is None
+    assert [(r["timesteps"], r["final"]) for r in recs] == [(200, False), (200, True)]
+    assert recs[0]["periodic"] and not recs[0]["holds_start"] and not recs[0]["best"]
+    assert recs[1]["best"] and not recs[1]["criteria_met"]
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["best_model"]["criteria_met"] is False and s["best_model"]["timesteps"] == 200
+    assert s["final_model"]["J_mean"] == s["best_model"]["J_mean"] == recs[1]["J_mean"]
+    assert (out / "best_model.zip").exists()
+
+
+def test_position_criterion_selects_among_periodic_evaluations(tmp_path):
+    """With a position tolerance between the two evaluations' steady distances from the
+    start, only the nearer one can be the best model."""
+    out = tmp_path / "pos"
+    kw = ("--select-dv", "1e9", "--select-drift", "1e9", "--steady-wingbeats", "12",
+          "--env-kwargs", '{"max_speed": 1e3, "max_position_error": 1e3}')
+    train(out, steps=400, extra=kw)
+    recs = [json.loads(x) for x in (out / "steady_evals.jsonl").read_text().splitlines()][:2]
+    near, far = sorted(recs, key=lambda r: r["position_error_max"])
+    assert near["position_error_max"] < far["position_error_max"]
+    tol = 0.5 * (near["position_error_max"] + far["position_error_max"])
+    out2 = tmp_path / "pos2"
+    train(out2, steps=400, extra=kw + ("--select-position", str(tol)))
+    recs2 = [json.loads(x) for x in (out2 / "steady_evals.jsonl").read_text().splitlines()]
+    assert [r["J_mean"] for r in recs2[:2]] == [r["J_mean"] for r in recs]  # same seed, same policies
+    assert [r["holds_start"] for r in recs2] == [r["position_error_max"] <= tol for r in recs2]
+    assert not recs2[recs.index(far)]["best"]
+    expect = min((r for r in recs2 if r["holds_start"]), key=lambda r: r["J_mean"])
+    s = json.loads((out2 / "train_summary.json").read_text())
+    assert s["best_model"]["J_mean"] == expect["J_mean"] and s["best_model"]["criteria_met"]
 
 
 def test_evaluate_and_compare_end_to_end(run, tmp_path):
@@ -78,6 +114,29 @@ def test_evaluate_and_compare_end_to_end(run, tmp_path):
         assert (tmp_path / "cmp" / f).stat().st_size > 5000
     assert np.isfinite(res["learned"]["J"]) and np.isfinite(res["yardstick"]["J"])
     assert abs(res["yardstick"]["J"] - 0.0298) < 0.003 * 0.0298 * 2
+    # the final model's figures beside the best model's
+    assert set(res["steady_final_model"]) == set(res["steady"])
+
+
+def test_compare_learned_gait_file_is_on_its_periodic_orbit(run, tmp_path):
+    """learned_gait.yaml carries the v0 of the gait's own periodic orbit: one simulated
+    wingbeat from it returns to that velocity (the closed-loop start velocity does not)."""
+    import compare as C
+
+    import flapgym
+    from flapgym.model.gait import load_gait
+
+    res = C.compare(run, tmp_path / "cmp", wingbeats=8, polish_maxiter=0)
+    orbit = res["learned_gait_orbit"]
+    assert orbit["converged"], orbit
+    g = load_gait(tmp_path / "cmp" / "learned_gait.yaml")
+    assert np.allclose(g.v0, orbit["v0"], rtol=0, atol=0)
+    # at flapgym simulate's default accuracy (rtol 2e-7) the optimizer's own gait returns to
+    # within 3e-7 m/s; the task's periodicity bar is 1e-4 m/s
+    r = flapgym.simulate("monarch", g, check_bounds=False)
+    assert np.linalg.norm(r.dv) < 1e-5
+    r_cl = flapgym.simulate("monarch", g, v0=orbit["v_closed_loop"], check_bounds=False)
+    assert np.linalg.norm(r_cl.dv) > 10 * np.linalg.norm(r.dv)
 
 
 def test_summarize_tables_the_runs_and_answers_the_abdomen_question(run, tmp_path):
@@ -116,7 +175,90 @@ def test_resume_continues_from_last_checkpoint(tmp_path):
     train(out, steps=200)
     assert train(out, steps=400, extra=("--resume",)) == 0
     s = json.loads((out / "train_summary.json").read_text())
-    assert s["resumed_from"] == "model_200_steps.zip" and s["timesteps"] >= 400
+    assert s["resumed_from"] == "model_200_steps.zip" and s["timesteps"] == 400
+
+
+def test_resume_falls_back_past_a_truncated_checkpoint(tmp_path, capsys):
+    out = tmp_path / "t"
+    train(out, steps=250, extra=("--checkpoint-freq", "100"))
+    ck = out / "checkpoints"
+    assert sorted(p.name for p in ck.glob("model_*_steps.zip")) == ["model_200_steps.zip", "model_250_steps.zip"]
+    newest = ck / "model_250_steps.zip"
+    newest.write_bytes(newest.read_bytes()[:1000])  # what a kill during a non-atomic save leaves
+    capsys.readouterr()
+    assert train(out, steps=300, extra=("--resume",)) == 0
+    text = capsys.readouterr().out
+    assert "model_250_steps.zip is unreadable" in text and "resuming from model_200_steps.zip" in text
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["resumed_from"] == "model_200_steps.zip" and s["timesteps"] == 300
+    assert not list(ck.glob(".*tmp"))  # no temporary file left behind
+
+
+def _script(*args, env=None, **kw):
+    return subprocess.Popen([sys.executable, str(ROOT / "agents" / "train.py"), *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, **(env or {})}, **kw)
+
+
+def test_quick_run_writes_nothing_outside_out_and_explains_itself(tmp_path):
+    """TMPDIR points at an empty folder: after the run it is still empty (SB3's logger and
+    torch's caches go inside --out); the output says when learning starts and names a best model."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    p = _script("--env", "flapgym/MonarchHover-v0", "--timesteps", "150", "--out", str(tmp_path / "q"), "--conf",
+                str(ROOT / "configs" / "agents" / "smoke.yml"), "--quiet", env={"TMPDIR": str(tmp)}, cwd=tmp_path)
+    so, se = p.communicate(timeout=300)
+    assert p.returncode == 0, se[-2000:]
+    assert list(tmp.iterdir()) == []
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["q", "tmp"]
+    assert "learning starts" in so and "best_model.zip: step 150" in so
+    assert json.loads((tmp_path / "q" / "train_summary.json").read_text())["best_model"]["timesteps"] == 150
+
+
+def test_killed_run_resumes_from_its_checkpoint(tmp_path):
+    out = tmp_path / "k"
+    p = _script("--timesteps", "100000", "--out", str(out), "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"),
+                "--quiet", "--checkpoint-freq", "150", "--eval-freq", "100000")
+    t0 = time.time()
+    while not list((out / "checkpoints").glob("model_*_steps.zip")) and time.time() - t0 < 240:
+        time.sleep(0.2)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=30)
+    done = max(int(x.name.split("_")[1]) for x in (out / "checkpoints").glob("model_*_steps.zip"))
+    assert done >= 150
+    assert train(out, steps=done + 50, extra=("--resume",)) == 0
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["resumed_from"] == f"model_{done}_steps.zip" and s["timesteps"] == done + 50
+
+
+@pytest.mark.parametrize("args,msg", [
+    (["--env", "flapgym/Nope-v0"], "--env 'flapgym/Nope-v0'"),
+    (["--timesteps", "0"], "--timesteps must be > 0"),
+    (["--env-kwargs", "[1]"], "--env-kwargs must be a JSON object"),
+])
+def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys, args, msg):
+    import train as T
+
+    assert T.main(["--out", str(tmp_path / "o"), "--quiet", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("train.py: error: ") and msg in err and err.count("\n") == 1
+    assert not (tmp_path / "o" / "config.yml").exists()
+
+
+def test_unwritable_out_exits_2_with_one_line(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    p = _script("--out", str(blocker / "sub"), "--quiet")
+    so, se = p.communicate(timeout=120)
+    assert p.returncode == 2 and se.startswith("train.py: error: --out") and se.count("\n") == 1, se
+
+
+def test_default_algorithm_is_the_shipped_sac_config():
+    import train as T
+
+    a = T.parse_args(["--env", "flapgym/MonarchHover-v0", "--seed", "100", "--budget-min", "30", "--out", "x"])
+    assert a.algo == "sac" and a.budget_min == 30
+    hp = T.load_hyperparams(a.algo, a.env)
+    assert hp["callback"][0]["flapgym.rl.SACAnneal"]["steps"] == 60000
 
 
 def test_rl_zoo3_reads_the_shipped_config(tmp_path):

@@ -1,4 +1,4 @@
-"""SACAnneal (flapgym.envs.sb3): the target-entropy / learning-rate schedule of the shipped
+"""SACAnneal (flapgym.rl): the target-entropy / learning-rate schedule of the shipped
 SAC config, and train.py reading it from the config's ``callback`` key as rl-zoo3 does."""
 
 import sys
@@ -11,7 +11,7 @@ pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "agents"))
 
-from flapgym.envs.sb3 import SACAnneal  # noqa: E402
+from flapgym.rl import SACAnneal  # noqa: E402
 
 KW = dict(target_entropy_start=-36.0, target_entropy_end=-90.0, learning_rate_start=5e-4,
           learning_rate_end=1e-4, steps=60000)
@@ -46,7 +46,7 @@ def test_train_applies_the_config_callback(tmp_path):
     import train as T
 
     kw = {**KW, "steps": 200}
-    conf = _conf(tmp_path, [{"flapgym.envs.sb3.SACAnneal": kw}])
+    conf = _conf(tmp_path, [{"flapgym.rl.SACAnneal": kw}])
     out = tmp_path / "run"
     assert T.main(["--timesteps", "150", "--out", str(out), "--conf", str(conf), "--quiet",
                    "--eval-freq", "1000", "--checkpoint-freq", "1000"]) == 0
@@ -62,10 +62,30 @@ def test_train_applies_the_config_callback(tmp_path):
         assert opt.param_groups[0]["lr"] == pytest.approx(lr_last)
 
 
-def test_bad_callback_entry_is_a_clear_error(tmp_path):
+def test_learning_rate_is_sb3s_linear_schedule_over_absolute_steps():
+    """The learning-rate half is SB3's LinearSchedule, end fraction steps / total, so the
+    rate at step n is the same however long the run (and after a resume)."""
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.utils import LinearSchedule
+
+    import flapgym.envs  # noqa: F401
+
+    for total in (100, 300):
+        m = sb3.SAC("MlpPolicy", "flapgym/MonarchHover-v0", learning_starts=10**6, policy_kwargs={"net_arch": [8]},
+                    buffer_size=1000, device="cpu")
+        cb = SACAnneal(**{**KW, "steps": 200})
+        m.learn(total, callback=cb)
+        assert isinstance(m.lr_schedule, LinearSchedule)
+        for n in (0, 50, 150, 200, 250):
+            assert m.lr_schedule(1 - n / total) == pytest.approx(cb.values(n)[1], rel=1e-12)
+        assert m.target_entropy == pytest.approx(cb.values(total)[0])
+
+
+def test_bad_callback_entry_is_a_clear_error(tmp_path, capsys):
     import train as T
 
-    for cb, msg in (([{"flapgym.envs.sb3.NoSuchThing": {}}], "cannot be imported"),
-                    ([{"flapgym.envs.sb3.SACAnneal": {**KW, "steps": -1}}], "steps must be")):
-        with pytest.raises(SystemExit, match=msg):
-            T.main(["--timesteps", "10", "--out", str(tmp_path / "x"), "--conf", str(_conf(tmp_path, cb)), "--quiet"])
+    for cb, msg in (([{"flapgym.rl.NoSuchThing": {}}], "cannot be imported"),
+                    ([{"flapgym.rl.SACAnneal": {**KW, "steps": -1}}], "steps must be")):
+        assert T.main(["--timesteps", "10", "--out", str(tmp_path / "x"), "--conf", str(_conf(tmp_path, cb)),
+                       "--quiet"]) == 2
+        assert msg in capsys.readouterr().err

@@ -1,0 +1,303 @@
+"""SB3 training callbacks for flapgym: SAC annealing, best model by the task's objective,
+atomic wall-time checkpoints, a wall-time budget and a notice when learning starts."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.utils import LinearSchedule
+
+__all__ = ["SACAnneal", "SteadyEvalCallback", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
+           "LearningStartsNotice"]
+
+
+class SACAnneal(BaseCallback):
+    """Anneal SAC's target entropy and learning rate linearly with the step count.
+
+    From ``target_entropy_start`` / ``learning_rate_start`` at step 0 to
+    ``target_entropy_end`` / ``learning_rate_end`` at step ``steps``, constant after.
+    The values are a function of ``model.num_timesteps`` only, so a resumed run
+    continues the same schedule and a fixed seed gives the same run. The learning rate
+    is SB3's own :class:`~stable_baselines3.common.utils.LinearSchedule` installed as
+    SAC's ``lr_schedule`` (it applies to the actor, critic and entropy-coefficient
+    optimizers); SB3 has no schedule for the target entropy, which this callback sets
+    every step. In an rl-zoo3 hyperparameter file::
+
+        callback:
+          - flapgym.rl.SACAnneal:
+              target_entropy_start: -36.0
+              target_entropy_end: -90.0
+              learning_rate_start: 0.0005
+              learning_rate_end: 0.0001
+              steps: 60000
+
+    Why: a SAC policy's mean settles where the entropy-smoothed Q is best; with the
+    exploration noise of early training that is not the energy optimum, and lowering
+    the noise late in training moves the deterministic gait closer to it (docs/agents.md).
+    """
+
+    def __init__(self, target_entropy_start: float, target_entropy_end: float, learning_rate_start: float,
+                 learning_rate_end: float, steps: int, verbose: int = 0):
+        super().__init__(verbose)
+        vals = dict(target_entropy_start=target_entropy_start, target_entropy_end=target_entropy_end,
+                    learning_rate_start=learning_rate_start, learning_rate_end=learning_rate_end)
+        for k, v in vals.items():
+            if not (isinstance(v, (int, float)) and np.isfinite(v)):
+                raise ValueError(f"SACAnneal: {k} must be a finite number, got {v!r}")
+        for k in ("learning_rate_start", "learning_rate_end"):
+            if vals[k] <= 0:
+                raise ValueError(f"SACAnneal: {k} must be > 0, got {vals[k]!r}")
+        if not (isinstance(steps, int) and steps >= 1):
+            raise ValueError(f"SACAnneal: steps must be an integer >= 1, got {steps!r}")
+        self.te0, self.te1 = float(target_entropy_start), float(target_entropy_end)
+        self.lr0, self.lr1 = float(learning_rate_start), float(learning_rate_end)
+        self.steps = steps
+
+    def values(self, num_timesteps: int) -> tuple[float, float]:
+        """(target entropy, learning rate) at ``num_timesteps``."""
+        frac = min(1.0, max(0.0, num_timesteps / self.steps))
+        return self.te0 + frac * (self.te1 - self.te0), self.lr0 + frac * (self.lr1 - self.lr0)
+
+    def _on_training_start(self) -> None:
+        if not hasattr(self.model, "target_entropy"):
+            raise TypeError(f"SACAnneal works with SAC, not {type(self.model).__name__}")
+        # SB3 evaluates lr_schedule at progress_remaining = 1 - num_timesteps / _total_timesteps,
+        # so reaching the end value at `steps` is an end fraction of steps / _total_timesteps
+        self.model.lr_schedule = LinearSchedule(self.lr0, self.lr1, self.steps / max(1, self.model._total_timesteps))
+        self.model.target_entropy = self.values(self.model.num_timesteps)[0]
+
+    def _on_step(self) -> bool:
+        self.model.target_entropy = self.values(self.model.num_timesteps)[0]
+        return True
+
+
+class WallClockBudget(BaseCallback):
+    """Stop training when ``seconds`` of wall time have passed since training started
+    (None: never)."""
+
+    def __init__(self, seconds: float | None):
+        super().__init__()
+        self.seconds = seconds
+        self.t0 = time.time()
+        self.spent = False
+
+    def _on_training_start(self) -> None:
+        self.t0 = time.time()
+
+    def _on_step(self) -> bool:
+        if self.seconds is not None and time.time() - self.t0 >= self.seconds:
+            self.spent = True
+            return False
+        return True
+
+
+class LearningStartsNotice(BaseCallback):
+    """Say when an off-policy algorithm's learning starts: before ``learning_starts`` the
+    steps are random actions and cheap, after it every step also trains the networks
+    (``gradient_steps`` updates), so the progress bar slows down by an order of magnitude."""
+
+    def __init__(self, stream=None):
+        super().__init__()
+        self.stream = stream
+        self.said = False
+
+    def _say(self, text: str) -> None:
+        print(text, file=self.stream or sys.stdout, flush=True)
+
+    def _on_training_start(self) -> None:
+        ls = getattr(self.model, "learning_starts", None)
+        if ls is None or self.model.num_timesteps >= ls:
+            self.said = True
+            return
+        self._say(f"steps 1-{ls}: random actions to fill the replay buffer (learning_starts {ls}); after them every "
+                  f"step also makes {self.model.gradient_steps} gradient update(s), so steps/s drops")
+
+    def _on_step(self) -> bool:
+        if not self.said and self.model.num_timesteps >= self.model.learning_starts:
+            self.said = True
+            self._say(f"step {self.model.num_timesteps}: learning starts (the networks train from now on)")
+        return True
+
+
+def _atomic_write(path: Path, write) -> None:
+    """``write(file_object)`` into a temporary file beside ``path``, then rename it onto ``path``."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            write(fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+_CKPT = re.compile(r"model_(\d+)_steps\.zip")
+
+
+def checkpoint_paths(folder: Path, steps: int) -> dict[str, Path]:
+    """The files of the checkpoint at ``steps`` (SB3's CheckpointCallback names)."""
+    return {"model": folder / f"model_{steps}_steps.zip",
+            "replay_buffer": folder / f"model_replay_buffer_{steps}_steps.pkl",
+            "vecnormalize": folder / f"model_vecnormalize_{steps}_steps.pkl"}
+
+
+def list_checkpoints(folder: Path) -> list[int]:
+    """Step counts of the checkpoints in ``folder``, newest first."""
+    if not folder.is_dir():
+        return []
+    return sorted((int(m.group(1)) for p in folder.iterdir() if (m := _CKPT.fullmatch(p.name))), reverse=True)
+
+
+class AtomicCheckpoint(BaseCallback):
+    """Checkpoint every ``every_steps`` calls, every ``every_seconds`` of wall time and at
+    the end of training, each file written to a temporary name and renamed into place (a
+    kill mid-save leaves the previous checkpoint intact). The replay buffer (off-policy
+    algorithms) and the VecNormalize statistics are written before the model, so a model
+    file marks a complete checkpoint; only the ``keep`` newest checkpoints are kept (replay
+    buffers are large)."""
+
+    def __init__(self, folder: Path, every_steps: int | None = None, every_seconds: float | None = 300.0,
+                 replay_buffer: bool = True, vecnormalize: bool = False, keep: int = 2, verbose: int = 0):
+        super().__init__(verbose)
+        self.folder = Path(folder)
+        self.every_steps, self.every_seconds = every_steps, every_seconds
+        self.replay_buffer, self.vecnormalize, self.keep = replay_buffer, vecnormalize, max(1, keep)
+        self.last_t = time.time()
+        self.last_steps = -1
+        self.saved: list[int] = []
+
+    def _on_training_start(self) -> None:
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.last_t = time.time()
+
+    def _on_step(self) -> bool:
+        due_steps = self.every_steps is not None and self.n_calls % self.every_steps == 0
+        due_time = self.every_seconds is not None and time.time() - self.last_t >= self.every_seconds
+        if due_steps or due_time:
+            self.save()
+        return True
+
+    def _on_training_end(self) -> None:
+        self.save()
+
+    def save(self) -> Path:
+        steps = int(self.model.num_timesteps)
+        paths = checkpoint_paths(self.folder, steps)
+        if steps != self.last_steps:
+            if self.replay_buffer and hasattr(self.model, "save_replay_buffer"):
+                _atomic_write(paths["replay_buffer"], self.model.save_replay_buffer)
+            venv = self.model.get_vec_normalize_env()
+            if self.vecnormalize and venv is not None:
+                import pickle
+
+                _atomic_write(paths["vecnormalize"], lambda fh: pickle.dump(venv, fh))
+            _atomic_write(paths["model"], self.model.save)
+            self.last_steps = steps
+            self.saved.append(steps)
+            if self.verbose:
+                print(f"checkpoint {paths['model'].name}", flush=True)
+            for old in list_checkpoints(self.folder)[self.keep:]:
+                for p in checkpoint_paths(self.folder, old).values():
+                    p.unlink(missing_ok=True)
+        self.last_t = time.time()
+        return paths["model"]
+
+
+def load_latest_checkpoint(folder: Path, algo_cls, env=None, device: str = "cpu", log=print):
+    """``(model, steps, path)`` of the newest readable checkpoint in ``folder`` (its replay
+    buffer loaded too), falling back past unreadable ones (a truncated file) with a message
+    through ``log``; ``(None, 0, None)`` if there is none."""
+    for steps in list_checkpoints(Path(folder)):
+        paths = checkpoint_paths(Path(folder), steps)
+        try:
+            model = algo_cls.load(paths["model"], env=env, device=device)
+            if paths["replay_buffer"].exists() and hasattr(model, "load_replay_buffer"):
+                model.load_replay_buffer(paths["replay_buffer"])
+        except Exception as e:  # noqa: BLE001  (a truncated zip or pickle raises many kinds)
+            log(f"checkpoint {paths['model'].name} is unreadable ({type(e).__name__}: {str(e)[:120]}): "
+                f"trying the previous one")
+            continue
+        return model, steps, paths["model"]
+    return None, 0, None
+
+
+class SteadyEvalCallback(BaseCallback):
+    """Keep the policy with the lowest steady J among periodic evaluations that hold the start.
+
+    Every ``eval_freq`` calls, and once at the end of training, the policy flies a
+    deterministic ``wingbeats``-wingbeat rollout from the task's start (no reset noise;
+    :func:`flapgym.rl.rollout`); its steady figures (:func:`flapgym.rl.steady_figures`) are
+    appended to ``out/steady_evals.jsonl``. An evaluation qualifies when it did not
+    terminate, is periodic (steady |dv| <= ``dv_tol`` m/s, position drift per wingbeat <=
+    ``drift_tol`` m) and holds the start (steady position error <= ``position_tol`` m);
+    ``out/best_model.zip`` is the qualifying one with the lowest steady J, the task's
+    objective (the env reward is a proxy for it). If none qualified by the end of training,
+    ``best_model.zip`` is the final policy and ``best_record["criteria_met"]`` is False, so a
+    short run still has a best model and says what it is. A resumed run restores the best
+    record from the log.
+    """
+
+    def __init__(self, env_id: str, env_kwargs: dict[str, Any] | None, out: Path, eval_freq: int, wingbeats: int,
+                 dv_tol: float = 1e-3, drift_tol: float = 1e-4, position_tol: float = 0.02, seed: int = 0):
+        super().__init__()
+        self.env_id, self.env_kwargs = env_id, dict(env_kwargs or {})
+        self.out, self.eval_freq, self.wingbeats, self.seed = Path(out), eval_freq, wingbeats, seed
+        self.dv_tol, self.drift_tol, self.position_tol = dv_tol, drift_tol, position_tol
+        self.log = self.out / "steady_evals.jsonl"
+        self.best = float("inf")
+        self.best_record: dict[str, Any] | None = None
+        self.final_record: dict[str, Any] | None = None
+        self.last_eval_steps = -1
+
+    def _init_callback(self) -> None:
+        from flapgym.rl.evaluation import make_eval_env
+
+        self.env = make_eval_env(self.env_id, self.env_kwargs, self.wingbeats)
+        if self.log.exists():  # a resumed run keeps the best found before
+            for line in self.log.read_text().splitlines():
+                rec = json.loads(line)
+                if rec.get("best"):
+                    self.best_record = rec
+                    self.best = rec["J_mean"] if rec.get("criteria_met", True) else float("inf")
+
+    def evaluate(self, final: bool = False) -> dict[str, Any]:
+        """Evaluate the current policy now, log it and keep it if it is the best."""
+        from flapgym.rl.evaluation import rollout, steady_figures
+
+        s = steady_figures(rollout(self.model, self.env, seed=self.seed))
+        periodic = bool(not s["terminated"] and s["dv_max"] <= self.dv_tol
+                        and s["position_drift_per_wingbeat_max"] <= self.drift_tol)
+        holds = bool(s["position_error_max"] <= self.position_tol)
+        rec = {"timesteps": int(self.num_timesteps), "final": final, "periodic": periodic, "holds_start": holds,
+               **s}
+        rec["best"] = periodic and holds and s["J_mean"] < self.best
+        rec["criteria_met"] = periodic and holds
+        if rec["best"]:
+            self.best = s["J_mean"]
+        elif final and (self.best_record is None or not self.best_record.get("criteria_met", True)):
+            rec["best"] = True  # nothing qualified: the final policy stands in, marked as such
+        if rec["best"]:
+            self.best_record = rec
+            self.model.save(self.out / "best_model.zip")
+        with open(self.log, "a") as fh:
+            fh.write(json.dumps(rec) + "\n")
+        self.last_eval_steps = int(self.num_timesteps)
+        return rec
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.eval_freq == 0:
+            self.evaluate()
+        return True
+
+    def _on_training_end(self) -> None:
+        self.final_record = self.evaluate(final=True)
