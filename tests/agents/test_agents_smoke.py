@@ -267,5 +267,6 @@ def test_rl_zoo3_reads_the_shipped_config(tmp_path):
                         "--gym-packages", "flapgym", "--conf-file", str(ROOT / "configs" / "agents" / "sac.yml"),
                         "-n", "200", "--log-folder", str(tmp_path / "zoo"), "--eval-freq", "-1", "--seed", "0",
                         "-params", "learning_starts:50"],
+                       env={**os.environ, "OMP_NUM_THREADS": "1"},
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-2000:]
