@@ -24,10 +24,10 @@ from flapgym.rl.evaluation import make_eval_env, rollout, steady_figures  # noqa
 def load_run(run: Path, which: str = "best"):
     """(model, resolved config) of a training run folder; ``which`` is "best" (the final
     model if the run has no best model) or "final"."""
-    import stable_baselines3 as sb3
+    from flapgym.rl.algos import algo_class
 
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    cls = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[cfg["algo"]]
+    cls = algo_class(cfg["algo"])
     path = run / ("best_model.zip" if which == "best" and (run / "best_model.zip").exists() else "final_model.zip")
     return cls.load(path, device="cpu"), cfg
 

@@ -41,7 +41,9 @@ import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-ALGOS = ("ppo", "sac", "td3")
+# flapgym.rl.algos.ALGOS, listed here so that --help and argument errors do not import torch
+ALGOS = ("ppo", "sac", "td3", "tqc", "crossq")
+
 DEFAULT_ALGO = "sac"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
@@ -83,9 +85,12 @@ def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]
 
 
 def algo_class(algo: str):
-    import stable_baselines3 as sb3
+    from flapgym.rl.algos import algo_class as cls
 
-    return {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[algo]
+    try:
+        return cls(algo)
+    except ImportError as e:
+        raise TrainError(f"--algo {algo}: {e}") from None
 
 
 def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str | None, device: str = "cpu"):

@@ -59,3 +59,17 @@ def test_old_import_path_is_a_deprecated_alias():
 
     assert SACAnneal is flapgym.rl.SACAnneal
     assert any(issubclass(x.category, DeprecationWarning) and "flapgym.rl" in str(x.message) for x in w)
+
+
+def test_train_lists_the_algorithms_flapgym_rl_offers():
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[2] / "agents"))
+    import train as T
+
+    from flapgym.rl.algos import ALGOS, algo_class
+
+    assert T.ALGOS == ALGOS
+    import stable_baselines3 as sb3
+
+    assert algo_class("sac") is sb3.SAC
+    with pytest.raises(ValueError, match="algorithm must be one of"):
+        algo_class("dqn")
