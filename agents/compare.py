@@ -68,7 +68,7 @@ def polish(insect: str, x_f, abdomen: bool, learned, maxiter: int = 150) -> dict
 
 def recovery(model, cfg, learned, learned_orbit_v0, opt_gait, opt_v0, insect: str, wingbeats: int = 20):
     """|v(kT) - v*| after a kick: the agent in closed loop vs the gait in open loop."""
-    from flapgym.sim.simulate import Simulator
+    from flapgym.sim import Simulator
 
     env = make_env(cfg, wingbeats)
     obs, _ = env.reset(seed=0)
@@ -95,7 +95,7 @@ def recovery(model, cfg, learned, learned_orbit_v0, opt_gait, opt_v0, insect: st
 
 def plots(out: Path, insect: str, gaits: list[tuple[str, Any, list]], rows, rec) -> list[str]:
     from flapgym.physics.kinematics import angle_series
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
 
     import flapgym
 
