@@ -48,7 +48,10 @@ def _check(category: str, tmp_path: Path) -> None:
     assert not d, f"{category}: {len(d)} numbers changed, first: " + "; ".join(d[:5])
 
 
-@pytest.mark.parametrize("category", G.FAST)
+# The envs category is compared by tests/envs/test_goldens_semantics.py: issue 18 asked for
+# SyncVectorEnv's info semantics and a new info["is_success"], and that test accepts exactly
+# those differences and checks every number else (and the moved step infos) against this file.
+@pytest.mark.parametrize("category", [c for c in G.FAST if c != "envs"])
 def test_fast_goldens_unchanged(category, tmp_path):
     _check(category, tmp_path)
 

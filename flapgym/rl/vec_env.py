@@ -96,7 +96,8 @@ class SB3VecEnv(VecEnv):
         return [False for _ in self._get_indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
-        return [self.venv.render()] + [None] * (self.num_envs - 1)
+        frames = self.venv.render()  # a tuple of frames, one per row, as Gymnasium's vector envs
+        return list(frames) if frames is not None else [None] * self.num_envs
 
 
 def make_sb3_vec_env(env_id: str, num_envs: int = 8, seed: int | None = None, **kwargs: Any) -> SB3VecEnv:
