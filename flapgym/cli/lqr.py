@@ -1,0 +1,75 @@
+"""``flapgym lqr``: discrete-time LQR on the wingbeat map of a gait (docs/closed_loop.md).
+
+Linearises the wingbeat-to-wingbeat map at the gait's periodic orbit (A the monodromy,
+B central differences over the corrected gait parameters), solves the LQR, and checks
+the gains: the closed-loop multipliers eig(A - B K) it predicts against the ones
+measured by central differences of the closed-loop wingbeat map through the simulator.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+__all__ = ["register", "run"]
+
+_HELP = "LQR on the wingbeat map: gains, predicted and measured closed-loop multipliers"
+
+
+def register(subparsers: Any) -> None:
+    from flapgym.baselines.lqr import DEFAULT_INPUTS, LQRWeights
+
+    w = LQRWeights()
+    p = subparsers.add_parser(
+        "lqr", help=_HELP,
+        description=(
+            "Discrete-time LQR on the wingbeat-to-wingbeat map linearised at the gait's periodic orbit "
+            "(state: position error and velocity error; inputs: corrections of gait parameters). Prints the "
+            "gain K, the open-loop multipliers eig(A), the predicted closed-loop multipliers eig(A - B K) and "
+            "the ones measured by central differences of the closed-loop map through the simulator. "
+            "See docs/closed_loop.md."
+        ),
+    )
+    p.add_argument("--gait", default=None,
+                   help="shipped gait name or gait file (default: the task's optimizer gait shipped with flapgym)")
+    p.add_argument("--task", default="monarch-hover", choices=("monarch-hover", "monarch-climb"),
+                   help="task whose optimizer gait is the default (monarch-hover)")
+    p.add_argument("--insect", default="monarch", help="insect name or file (default monarch)")
+    p.add_argument("--inputs", nargs="+", default=list(DEFAULT_INPUTS), metavar="PARAM",
+                   help=f"gait parameters the controller corrects (default {' '.join(DEFAULT_INPUTS)})")
+    p.add_argument("--position-scale", type=float, default=w.position_scale, metavar="M",
+                   help=f"Bryson scale of the position error, m (default {w.position_scale})")
+    p.add_argument("--velocity-scale", type=float, default=w.velocity_scale, metavar="M/S",
+                   help=f"Bryson scale of the velocity error, m/s (default {w.velocity_scale})")
+    p.add_argument("--input-scale", type=float, default=w.input_scale, metavar="RAD",
+                   help=f"Bryson scale of a gait correction, rad (default {w.input_scale})")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.set_defaults(func=run)
+
+
+def _fmt(m: Any) -> str:
+    return f"{m[0]:+.6f}{m[1]:+.6f}i" if isinstance(m, list) else f"{m:+.6f}"
+
+
+def run(args: argparse.Namespace) -> int:
+    from flapgym.baselines.lqr import LQRWeights, design_lqr
+    from flapgym.cli import print_json
+
+    weights = LQRWeights(position_scale=args.position_scale, velocity_scale=args.velocity_scale,
+                         input_scale=args.input_scale)
+    d = design_lqr(args.insect, args.gait, inputs=args.inputs, weights=weights, task=args.task)
+    out = d.to_dict(d.measured_multipliers())
+    if args.json:
+        print_json(out)
+        return 0
+    print(f"LQR on the wingbeat map of {out['gait']} ({out['insect']}), inputs {', '.join(out['inputs'])}")
+    print(f"orbit v* = {', '.join(f'{v:.6f}' for v in out['v_star'])} m/s (residual {out['orbit_residual']:.2g})")
+    print("K (rows: inputs; columns: x, y, z [rad/m], xdot, ydot, zdot [rad/(m/s)]):")
+    for n, row in zip(out["inputs"], out["K"]):
+        print(f"  {n:10s} " + " ".join(f"{v:+9.4f}" for v in row))
+    print(f"{'open loop':>22s} {'predicted':>22s} {'measured':>22s}")
+    for a, b, c in zip(out["open_loop_multipliers"], out["predicted_multipliers"], out["measured_multipliers"]):
+        print(f"{_fmt(a):>22s} {_fmt(b):>22s} {_fmt(c):>22s}")
+    print(f"max |predicted - measured| = {out['max_multiplier_difference']:.2e}; "
+          f"Riccati residual {out['riccati_residual']:.1e}")
+    return 0
