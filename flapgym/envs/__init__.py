@@ -59,6 +59,7 @@ def register_envs() -> None:
                 # every step terminates; a TimeLimit of 1 would also flag it truncated
                 kwargs={"task": task},
             )
+    from flapgym.evaluation import register_gust_envs; register_gust_envs()  # noqa: E702 (H16: gust ids)
 
 
 register_envs()
