@@ -1,0 +1,92 @@
+"""The robustness protocol: its statistics, its settling rule, and that it takes any controller."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from flapgym.errors import FlapgymValueError
+from flapgym.evaluation.robustness import SuccessCriterion, _settle, _trial_seeds, evaluate, wilson_interval
+
+
+def test_wilson_interval():
+    # k = 0: the upper end is z^2 / (n + z^2)
+    z2 = 1.959963984540054 ** 2
+    assert wilson_interval(0, 64) == pytest.approx((0.0, z2 / (64 + z2)), abs=1e-15)
+    lo, hi = wilson_interval(288, 320)  # the peers' 90 % of 320
+    assert lo == pytest.approx(0.8618, abs=5e-4) and hi == pytest.approx(0.9283, abs=5e-4)
+    a, b = wilson_interval(7, 20)
+    c, d = wilson_interval(13, 20)
+    assert a == pytest.approx(1 - d, abs=1e-14) and b == pytest.approx(1 - c, abs=1e-14)
+
+
+def test_settle_rule():
+    crit = SuccessCriterion()
+    K = 40
+    T = np.full(K, 0.1)
+    e = np.full(K, 0.001)
+    dv = np.full(K, 1e-4)
+    e[10:15] = 0.05  # kick at boundary 10 (index 9); out of the band at boundaries 11..15
+    assert _settle(e, dv, T, 10, crit) == (6.0, pytest.approx(0.6))  # settled at boundary 16
+    dv[30] = 2e-3  # leaving the band later moves the settle point past it
+    assert _settle(e, dv, T, 10, crit)[0] == 22.0
+    dv[-1] = 2e-3  # out of the band at the last boundary: never settled
+    assert np.isnan(_settle(e, dv, T, 10, crit)[0])
+
+
+def test_trial_seeds_distinct_across_protocol_seeds():
+    s = [x for seed in range(5) for x in _trial_seeds(seed, 64)]
+    assert len(set(s)) == len(s)
+
+
+def test_trials_do_not_depend_on_batch_size():
+    kw = dict(kick_window=(2, 4))
+    a = evaluate("open-loop", trials=3, seed=2, num_envs=3, steps=8, env_kwargs=kw)
+    b = evaluate("open-loop", trials=3, seed=2, num_envs=2, steps=8, env_kwargs=kw)
+    assert np.array_equal(a.position_error, b.position_error) and a.kicks == b.kicks
+
+
+def test_lqr_returns_to_the_target_where_open_loop_cannot():
+    """A velocity kick displaces the insect; open loop has translation multipliers exactly 1,
+    so the displacement stays, while the LQR brings it back."""
+    kw = dict(kicks=(1, 1), kick_window=(2, 2), kick_speed=(0.15, 0.15), gust_std=0.0)
+    ol = evaluate("open-loop", trials=2, seed=0, steps=40, env_kwargs=kw)
+    lq = evaluate("lqr", trials=2, seed=0, steps=40, env_kwargs=kw)
+    assert np.all(ol.position_error[:, -1] > 0.01)
+    assert np.all(lq.position_error[:, -1] < 0.1 * ol.position_error[:, -1])
+    assert lq.success.all() and not ol.success.any()
+
+
+def test_bad_arguments():
+    with pytest.raises(FlapgymValueError, match="trials"):
+        evaluate("open-loop", trials=0)
+    with pytest.raises(FlapgymValueError, match="unknown env id"):
+        evaluate("open-loop", env_id="flapgym/Nope-v0", trials=1)
+    with pytest.raises(FlapgymValueError, match="--controller"):
+        evaluate("pid", trials=1, steps=1)
+
+
+def test_protocol_accepts_an_sb3_model(tmp_path, capsys):
+    """Smoke test: a (barely trained) SAC model saved to a zip goes through the CLI."""
+    pytest.importorskip("stable_baselines3")
+    import gymnasium as gym
+    from stable_baselines3 import SAC
+
+    from flapgym.cli import main
+
+    env = gym.make("flapgym/MonarchHoverGust-v0")
+    model = SAC("MlpPolicy", env, learning_starts=20, batch_size=16, buffer_size=200,
+                policy_kwargs={"net_arch": [16, 16]}, seed=0, device="cpu")
+    model.learn(40)
+    path = tmp_path / "sac.zip"
+    model.save(path)
+    rc = main(["robustness", "--controller", str(path), "open-loop", "--trials", "2", "--num-envs", "2", "--json"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    r = out["results"]["sac.zip"]
+    for k in ("trials", "success_rate", "success_ci", "settle_wingbeats_median", "settle_s_median",
+              "position_error_rms", "position_error_mean", "J_ratio", "kick_magnitudes"):
+        assert k in r
+    assert r["trials"] == 2 and len(r["kick_magnitudes"]) == 2
