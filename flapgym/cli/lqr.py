@@ -17,9 +17,7 @@ _HELP = "LQR on the wingbeat map: gains, predicted and measured closed-loop mult
 
 
 def register(subparsers: Any) -> None:
-    from flapgym.baselines.lqr import DEFAULT_INPUTS, LQRWeights
-
-    w = LQRWeights()
+    # defaults of flapgym.baselines.lqr (not imported here: it loads the compiled simulator)
     p = subparsers.add_parser(
         "lqr", help=_HELP,
         description=(
@@ -35,14 +33,14 @@ def register(subparsers: Any) -> None:
     p.add_argument("--task", default="monarch-hover", choices=("monarch-hover", "monarch-climb"),
                    help="task whose optimizer gait is the default (monarch-hover)")
     p.add_argument("--insect", default="monarch", help="insect name or file (default monarch)")
-    p.add_argument("--inputs", nargs="+", default=list(DEFAULT_INPUTS), metavar="PARAM",
-                   help=f"gait parameters the controller corrects (default {' '.join(DEFAULT_INPUTS)})")
-    p.add_argument("--position-scale", type=float, default=w.position_scale, metavar="M",
-                   help=f"Bryson scale of the position error, m (default {w.position_scale})")
-    p.add_argument("--velocity-scale", type=float, default=w.velocity_scale, metavar="M/S",
-                   help=f"Bryson scale of the velocity error, m/s (default {w.velocity_scale})")
-    p.add_argument("--input-scale", type=float, default=w.input_scale, metavar="RAD",
-                   help=f"Bryson scale of a gait correction, rad (default {w.input_scale})")
+    p.add_argument("--inputs", nargs="+", default=None, metavar="PARAM",
+                   help="gait parameters the controller corrects (default beta phi_m theta_0)")
+    p.add_argument("--position-scale", type=float, default=None, metavar="M",
+                   help="Bryson scale of the position error, m (default 0.005)")
+    p.add_argument("--velocity-scale", type=float, default=None, metavar="M/S",
+                   help="Bryson scale of the velocity error, m/s (default 0.01)")
+    p.add_argument("--input-scale", type=float, default=None, metavar="RAD",
+                   help="Bryson scale of a gait correction, rad (default 0.05)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 
@@ -52,12 +50,13 @@ def _fmt(m: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from flapgym.baselines.lqr import LQRWeights, design_lqr
+    from flapgym.baselines.lqr import DEFAULT_INPUTS, LQRWeights, design_lqr
     from flapgym.cli import print_json
 
-    weights = LQRWeights(position_scale=args.position_scale, velocity_scale=args.velocity_scale,
-                         input_scale=args.input_scale)
-    d = design_lqr(args.insect, args.gait, inputs=args.inputs, weights=weights, task=args.task)
+    given = {k: getattr(args, k) for k in ("position_scale", "velocity_scale", "input_scale")
+             if getattr(args, k) is not None}
+    d = design_lqr(args.insect, args.gait, inputs=args.inputs or DEFAULT_INPUTS, weights=LQRWeights(**given),
+                   task=args.task)
     out = d.to_dict(d.measured_multipliers())
     if args.json:
         print_json(out)

@@ -156,36 +156,44 @@ def _check_task(task: Any) -> None:
         raise FlapgymValueError(f"the gust task is defined for the monarch tasks, got task {t.name!r} ({t.insect})")
 
 
+_GUST_ARGS = {"nominal_gait": None, "correction_scale": DEFAULT_CORRECTION_SCALE, "kicks": (1, 3),
+              "kick_window": (5, 60), "kick_speed": (0.02, 0.2)}
+_FLIGHT_DEFAULTS = {"gust_std": DEFAULT_GUST_STD, "gust_correlation": DEFAULT_GUST_CORRELATION,
+                    "reset_noise_scale": 0.0}
+
+
+def _split(task: Any, kwargs: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(the gust task's own arguments, validated; the flight env's, with the gust defaults)."""
+    _check_task(task)
+    own = {k: kwargs.pop(k, v) for k, v in _GUST_ARGS.items()}
+    own["disturbance"] = Disturbance(tuple(own.pop("kicks")), tuple(own.pop("kick_window")),
+                                     tuple(own.pop("kick_speed")))
+    for k, v in _FLIGHT_DEFAULTS.items():
+        kwargs.setdefault(k, v)
+    return own, kwargs
+
+
+def _install(env: Any, own: dict[str, Any]) -> None:
+    env.engine = DisturbedEngine(env.engine, own["disturbance"], own["nominal_gait"], own["correction_scale"])
+
+
 class GustEnv(FlightEnv):
     """The gust task, one flight (see :mod:`flapgym.evaluation.gust`). Arguments as
-    :class:`~flapgym.envs.flight.FlightEnv` plus ``nominal_gait``, ``correction_scale``,
-    ``kicks``, ``kick_window``, ``kick_speed``; ``gust_std`` defaults to 0.0005 m/s and
-    ``reset_noise_scale`` to 0."""
+    :class:`~flapgym.envs.flight.FlightEnv` plus ``nominal_gait`` (None: the task's shipped
+    optimizer gait), ``correction_scale`` (0.1), ``kicks`` ((1, 3)), ``kick_window``
+    ((5, 60)), ``kick_speed`` ((0.02, 0.2) m/s); ``gust_std`` defaults to 0.0005 m/s,
+    ``gust_correlation`` to 0.9 and ``reset_noise_scale`` to 0."""
 
-    def __init__(self, task: Any = "monarch-hover", *, nominal_gait: Any = None,
-                 correction_scale: float = DEFAULT_CORRECTION_SCALE, kicks: tuple[int, int] = (1, 3),
-                 kick_window: tuple[int, int] = (5, 60), kick_speed: tuple[float, float] = (0.02, 0.2),
-                 gust_std: float | Sequence[float] = DEFAULT_GUST_STD,
-                 gust_correlation: float = DEFAULT_GUST_CORRELATION, reset_noise_scale: float = 0.0,
-                 **kwargs: Any):
-        _check_task(task)
-        dist = Disturbance(tuple(kicks), tuple(kick_window), tuple(kick_speed))
-        super().__init__(task, gust_std=gust_std, gust_correlation=gust_correlation,
-                         reset_noise_scale=reset_noise_scale, **kwargs)
-        self.engine = DisturbedEngine(self.engine, dist, nominal_gait, correction_scale)
+    def __init__(self, task: Any = "monarch-hover", **kwargs: Any):
+        own, kw = _split(task, kwargs)
+        super().__init__(task, **kw)
+        _install(self, own)
 
 
 class GustVectorEnv(FlightVectorEnv):
-    """The gust task, N flights in one batched call (see :class:`GustEnv`)."""
+    """The gust task, N flights in one batched call (arguments as :class:`GustEnv`)."""
 
-    def __init__(self, num_envs: int = 1, task: Any = "monarch-hover", *, nominal_gait: Any = None,
-                 correction_scale: float = DEFAULT_CORRECTION_SCALE, kicks: tuple[int, int] = (1, 3),
-                 kick_window: tuple[int, int] = (5, 60), kick_speed: tuple[float, float] = (0.02, 0.2),
-                 gust_std: float | Sequence[float] = DEFAULT_GUST_STD,
-                 gust_correlation: float = DEFAULT_GUST_CORRELATION, reset_noise_scale: float = 0.0,
-                 **kwargs: Any):
-        _check_task(task)
-        dist = Disturbance(tuple(kicks), tuple(kick_window), tuple(kick_speed))
-        super().__init__(num_envs, task, gust_std=gust_std, gust_correlation=gust_correlation,
-                         reset_noise_scale=reset_noise_scale, **kwargs)
-        self.engine = DisturbedEngine(self.engine, dist, nominal_gait, correction_scale)
+    def __init__(self, num_envs: int = 1, task: Any = "monarch-hover", **kwargs: Any):
+        own, kw = _split(task, kwargs)
+        super().__init__(num_envs, task, **kw)
+        _install(self, own)

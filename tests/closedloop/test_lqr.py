@@ -80,3 +80,17 @@ def test_cli_json(capsys):
         assert k in out
     assert out["max_multiplier_difference"] < 1e-3
     assert len(out["K"]) == 3 and len(out["K"][0]) == 6
+
+
+def test_cli_help_defaults_are_the_library_defaults():
+    """The CLI states the defaults without importing the simulator; they must be the library's."""
+    from flapgym.baselines.lqr import DEFAULT_INPUTS
+    from flapgym.cli import build_parser
+
+    p = build_parser()
+    sub = next(a for a in p._actions if a.dest == "command").choices["lqr"]
+    helps = {a.dest: a.help for a in sub._actions}
+    w = LQRWeights()
+    assert f"default {' '.join(DEFAULT_INPUTS)})" in helps["inputs"]
+    for k in ("position_scale", "velocity_scale", "input_scale"):
+        assert f"(default {getattr(w, k)})" in helps[k]
