@@ -280,10 +280,11 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
                 DV[r, k] = np.linalg.norm(info["dv"][:m][live], axis=1)
                 JJ[r, k] = info["J"][:m][live]
                 TT[r, k] = 1.0 / info["gait_params"][:m][live, 0]
-                kick = np.linalg.norm(info["kick"][:m], axis=1)
-                for j in np.flatnonzero(live & (kick > 0)):
-                    kicks[rows[j]].append(float(kick[j]))
-                last[rows] = np.where(live, info["last_kick_wingbeat"][:m], last[rows])
+                if "kick" in info:  # the gust task; other flight envs have no kicks (last kick: the start)
+                    kick = np.linalg.norm(info["kick"][:m], axis=1)
+                    for j in np.flatnonzero(live & (kick > 0)):
+                        kicks[rows[j]].append(float(kick[j]))
+                    last[rows] = np.where(live, info["last_kick_wingbeat"][:m], last[rows])
                 newly = alive & (te | tr)
                 term[rows] |= (te[:m] & alive[:m])
                 alive &= ~newly
