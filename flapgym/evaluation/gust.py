@@ -38,6 +38,7 @@ over its last 30 wingbeats (64 of 64, seed 1; median largest |dv| 4e-4 m/s); at 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, Sequence
@@ -69,15 +70,21 @@ class Disturbance:
     kick_speed: tuple[float, float] = (0.02, 0.2)
 
     def __post_init__(self) -> None:
-        a, b = self.kicks
+        try:
+            (a, b), (w0, w1) = self.kicks, self.kick_window
+        except (TypeError, ValueError):
+            raise FlapgymValueError(f"kicks and kick_window must be pairs of integers, got {self.kicks!r}, "
+                                    f"{self.kick_window!r}") from None
         if not (isinstance(a, (int, np.integer)) and isinstance(b, (int, np.integer)) and 0 <= a <= b):
             raise FlapgymValueError(f"kicks must be two integers 0 <= min <= max, got {self.kicks!r}")
-        w0, w1 = self.kick_window
         if not (isinstance(w0, (int, np.integer)) and isinstance(w1, (int, np.integer)) and 1 <= w0 <= w1):
             raise FlapgymValueError(f"kick_window must be two integers 1 <= first <= last, got {self.kick_window!r}")
         if b > w1 - w0 + 1:
             raise FlapgymValueError(f"kicks max {b} exceeds the {w1 - w0 + 1} wingbeats of kick_window {self.kick_window}")
-        s0, s1 = self.kick_speed
+        try:
+            s0, s1 = (float(v) for v in self.kick_speed)
+        except (TypeError, ValueError):
+            raise FlapgymValueError(f"kick_speed must be two numbers (m/s), got {self.kick_speed!r}") from None
         if not (math.isfinite(s0) and math.isfinite(s1) and 0 <= s0 <= s1):
             raise FlapgymValueError(f"kick_speed must be two numbers 0 <= min <= max (m/s), got {self.kick_speed!r}")
         object.__setattr__(self, "kicks", (int(a), int(b)))
@@ -156,8 +163,8 @@ def _check_task(task: Any) -> None:
         raise FlapgymValueError(f"the gust task is defined for the monarch tasks, got task {t.name!r} ({t.insect})")
 
 
-_GUST_ARGS = {"nominal_gait": None, "correction_scale": DEFAULT_CORRECTION_SCALE, "kicks": (1, 3),
-              "kick_window": (5, 60), "kick_speed": (0.02, 0.2)}
+_GUST_ARGS = {"nominal_gait": None, "correction_scale": DEFAULT_CORRECTION_SCALE,
+              **{f.name: f.default for f in dataclasses.fields(Disturbance)}}
 _FLIGHT_DEFAULTS = {"gust_std": DEFAULT_GUST_STD, "gust_correlation": DEFAULT_GUST_CORRELATION,
                     "reset_noise_scale": 0.0}
 
@@ -166,8 +173,7 @@ def _split(task: Any, kwargs: dict[str, Any]) -> tuple[dict[str, Any], dict[str,
     """(the gust task's own arguments, validated; the flight env's, with the gust defaults)."""
     _check_task(task)
     own = {k: kwargs.pop(k, v) for k, v in _GUST_ARGS.items()}
-    own["disturbance"] = Disturbance(tuple(own.pop("kicks")), tuple(own.pop("kick_window")),
-                                     tuple(own.pop("kick_speed")))
+    own["disturbance"] = Disturbance(own.pop("kicks"), own.pop("kick_window"), own.pop("kick_speed"))
     for k, v in _FLIGHT_DEFAULTS.items():
         kwargs.setdefault(k, v)
     return own, kwargs

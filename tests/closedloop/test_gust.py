@@ -93,3 +93,7 @@ def test_bad_disturbance():
         gym.make("flapgym/MonarchHoverGust-v0", kick_speed=(0.3, 0.1))
     with pytest.raises(FlapgymValueError, match="kick_window"):
         gym.make("flapgym/MonarchHoverGust-v0", kicks=(1, 5), kick_window=(5, 7))
+    with pytest.raises(FlapgymValueError, match="pairs of integers"):
+        gym.make("flapgym/MonarchHoverGust-v0", kicks=2)
+    with pytest.raises(FlapgymValueError, match="kick_speed must be two numbers"):
+        gym.make("flapgym/MonarchHoverGust-v0", kick_speed=("a", 0.1))
