@@ -168,16 +168,13 @@ class LQRDesign:
     def closed_loop_map(self, S: np.ndarray) -> np.ndarray:
         """One closed-loop wingbeat from each state row S (N, 6) -> next states (N, 6),
         through the simulator at rel :data:`LQR_RTOL`."""
-        from flapgym.sim.simulate import ModelOptions, simulate_batch
-
         S = np.atleast_2d(np.asarray(S, dtype=float))
         P = self.gait_params(S)
         kins = np.stack([Gait.from_params(p).kin() for p in P])
-        r = simulate_batch(self.insect, kins, S[:, 3:] + self.v_star, x0s=S[:, :3],
-                           options=self.settings.get("options", ModelOptions()).tight(LQR_RTOL), objective=False)
-        if np.any(r.status != 0):
-            raise FlapgymValueError("a closed-loop wingbeat failed to simulate (status "
-                                    f"{sorted(set(r.status.tolist()))}); the state is too far from the orbit")
+        r = self.settings["simulator"].run(kins, np.hstack([S[:, :3], S[:, 3:] + self.v_star]), objective=False)
+        if not r.ok.all():
+            raise FlapgymValueError(f"a closed-loop wingbeat failed to simulate ({r.message(int(np.argmin(r.ok)))}); "
+                                    "the state is too far from the orbit")
         return np.hstack([r.x_T - self.x_f, r.v_T - self.v_star])
 
     def measured_jacobian(self, step: float = STATE_STEP) -> np.ndarray:
@@ -242,7 +239,7 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
 
     from flapgym.envs.tasks import load_task
     from flapgym.model.insect import load_insect
-    from flapgym.sim.simulate import ModelOptions, simulate_batch
+    from flapgym.sim import ModelOptions, Simulator
     from flapgym.stability import find_orbit, floquet
 
     inputs = tuple(inputs)
@@ -275,9 +272,9 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
             p = p0.copy()
             p[_IDX[n]] += sgn * param_step
             rows.append(Gait.from_params(p).kin())
-    r = simulate_batch(ins, np.stack(rows), np.tile(orb.v0, (len(rows), 1)), options=opts.tight(LQR_RTOL),
-                       objective=False)
-    if np.any(r.status != 0):
+    sim = Simulator(ins, opts, rtol=LQR_RTOL)
+    r = sim.run(np.stack(rows), np.tile(np.r_[0.0, 0.0, 0.0, orb.v0], (len(rows), 1)), objective=False)
+    if not r.ok.all():
         raise FlapgymValueError(f"gait {source!r}: a perturbed wingbeat failed to simulate")
     Y = np.hstack([r.x_T, r.v_T])
     B = (Y[0::2] - Y[1::2]).T / (2.0 * param_step)
@@ -292,7 +289,8 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
     K[:, LONGITUDINAL] = K4
     return LQRDesign(insect=ins, gait=g, inputs=inputs, weights=weights, A=A, B=B, K=K, P=P, Q=Q, R=R,
                      orbit_residual=float(orb.residual),
-                     settings={"options": opts, "gait_source": str(source), "param_step": param_step})
+                     settings={"options": opts, "simulator": sim, "gait_source": str(source),
+                               "param_step": param_step})
 
 
 class LQRController:

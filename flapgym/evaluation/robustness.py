@@ -252,9 +252,10 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
         if eng.mode != "flight":
             raise FlapgymValueError(f"{env_id} is not a flight env (the protocol flies episodes of many wingbeats)")
         name, ctrl = load_controller(controller, venv)
-        from flapgym.sim.simulate import simulate
+        from flapgym.sim import Simulator
 
-        J_nom = float(simulate(eng.insect, eng.ref_gait, n_samples=eng.n_samples, options=eng.options).J)
+        g = eng.ref_gait
+        J_nom = float(Simulator(eng.insect, eng.options, n_samples=eng.n_samples).run(g.kin(), [0, 0, 0, *g.v0]).J[0])
         E = np.full((trials, K), np.nan)
         DV = np.full((trials, K), np.nan)
         JJ = np.full((trials, K), np.nan)
