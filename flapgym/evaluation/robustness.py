@@ -97,12 +97,12 @@ def _sb3_class(path: Path):
         with zipfile.ZipFile(path) as z:
             data = json.loads(z.read("data"))
     except (OSError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as e:
-        raise FlapgymValueError(f"--controller {path}: not a Stable-Baselines3 model zip ({e})") from None
+        raise FlapgymValueError(f"controller {path}: not a Stable-Baselines3 model zip ({e})") from None
     text = json.dumps(data.get("policy_class", ""))
     for name in ("SAC", "TD3", "DDPG", "PPO", "A2C"):
         if f"stable_baselines3.{name.lower()}" in text or f"{name.lower()}.policies" in text:
             return getattr(sb3, name)
-    raise FlapgymValueError(f"--controller {path}: cannot tell the SB3 algorithm from the zip (SAC, TD3, DDPG, PPO, A2C)")
+    raise FlapgymValueError(f"controller {path}: cannot tell the SB3 algorithm from the zip (SAC, TD3, DDPG, PPO, A2C)")
 
 
 def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
@@ -126,10 +126,10 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
         want = (eng.obs_dim,)
         if tuple(model.observation_space.shape) != want or tuple(model.action_space.shape) != (eng.action_dim,):
             raise FlapgymValueError(
-                f"--controller {p}: the model's spaces (obs {tuple(model.observation_space.shape)}, action "
+                f"controller {p}: the model's spaces (obs {tuple(model.observation_space.shape)}, action "
                 f"{tuple(model.action_space.shape)}) do not match the env's (obs {want}, action ({eng.action_dim},))")
         return p.name, model
-    raise FlapgymValueError(f"--controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
+    raise FlapgymValueError(f"controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -307,7 +307,7 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
 def plot_results(results: Sequence[RobustnessResult], out_dir: str | Path, n_bins: int = 6) -> Path:
     """Success rate against the trial's largest kick, and recovery after the last kick
     (median |e| and |dv| with 10-90 % bands), one line per controller. Returns the path."""
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.plotting import require_matplotlib, save_figure
 
     plt = require_matplotlib()
     out = Path(out_dir)

@@ -64,7 +64,7 @@ def test_bad_arguments():
         evaluate("open-loop", trials=0)
     with pytest.raises(FlapgymValueError, match="unknown env id"):
         evaluate("open-loop", env_id="flapgym/Nope-v0", trials=1)
-    with pytest.raises(FlapgymValueError, match="--controller"):
+    with pytest.raises(FlapgymValueError, match="controller must be"):
         evaluate("pid", trials=1, steps=1)
 
 
