@@ -69,6 +69,7 @@ def register_envs() -> None:
                 reward_threshold=REWARD_THRESHOLDS[env_id],
                 kwargs={"task": task},
             )
+    from flapgym.evaluation import register_gust_envs; register_gust_envs()  # noqa: E702 (H16: gust ids)
 
 
 register_envs()
