@@ -52,40 +52,16 @@ def __dir__() -> list[str]:
     return __all__
 
 
-# Gymnasium >= 1.0 loads no entry-point plugins, so `gymnasium.make("flapgym:flapgym/...")`
-# and rl-zoo3's `--gym-packages flapgym` rely on this import registering the ids. Do it only
-# when Gymnasium is already loaded, so that a plain `import flapgym` stays cheap.
-import sys as _sys
+# Gymnasium >= 1.0 loads no entry-point plugins: `_flapgym_hook` registers the flapgym/... ids
+# when gymnasium is (or already was) imported, without importing gymnasium itself, so that a
+# plain `import flapgym` stays cheap. An installed flapgym also runs it at interpreter start
+# (flapgym-gymnasium.pth), which is what fresh worker processes rely on.
+try:
+    import _flapgym_hook
+except ImportError:  # flapgym/ copied somewhere without its top-level hook module
+    import sys as _sys
 
-
-class _RegisterEnvsAfterGymnasium:
-    """Meta-path hook: when gymnasium is imported after flapgym, register the env ids as soon
-    as gymnasium has finished loading (then remove itself)."""
-
-    def find_spec(self, name, path=None, target=None):
-        if name != "gymnasium":
-            return None
-        _sys.meta_path.remove(self)
-        from importlib.util import find_spec
-
-        spec = find_spec(name)
-        if spec is None or spec.loader is None:
-            return spec
-        loader = spec.loader
-
-        class _Loader:
-            def create_module(self, s):
-                return loader.create_module(s)
-
-            def exec_module(self, module):
-                loader.exec_module(module)
-                import flapgym.envs  # noqa: F401  (registers the flapgym/... ids)
-
-        spec.loader = _Loader()
-        return spec
-
-
-if "gymnasium" in _sys.modules:
-    import flapgym.envs  # noqa: E402,F401  (registers the flapgym/... ids)
+    if "gymnasium" in _sys.modules:
+        import flapgym.envs  # noqa: F401  (registers the flapgym/... ids)
 else:
-    _sys.meta_path.insert(0, _RegisterEnvsAfterGymnasium())
+    _flapgym_hook.install()

@@ -9,11 +9,11 @@ is imported until an env is made)::
     venv = gym.make_vec("flapgym/MonarchHover-v0", num_envs=64)  # one batched call per step
 
 See :class:`flapgym.envs.flight.FlightEnv` for the spaces, rewards and arguments,
-and ``docs/envs.md``. Gymnasium >= 1.0 does not load the ``gymnasium.envs`` entry point
-that pyproject declares, so something must import this module before ``gym.make``:
-``import flapgym`` does it when Gymnasium is already loaded (which the
-``"flapgym:..."`` form of ``gym.make`` ensures); if flapgym was imported first, import
-``flapgym.envs`` explicitly.
+and ``docs/envs.md``. An installed flapgym registers the ids whenever gymnasium is
+imported, also in fresh worker processes that never import flapgym (``_flapgym_hook``, run at
+interpreter start by the ``flapgym-gymnasium.pth`` the wheel installs; Gymnasium >= 1.0 reads
+no entry-point plugins). From a source tree on ``PYTHONPATH``, ``import flapgym`` (before or
+after gymnasium) or the ``"flapgym:..."`` form of ``gym.make`` registers them in that process.
 """
 
 from __future__ import annotations

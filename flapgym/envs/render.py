@@ -5,8 +5,16 @@ wingbeat (the reference gait's before the first step) at ``PHASES`` of the perio
 thorax and abdomen as segments, both wings as their chord outlines (leading and
 trailing edge), and the total aerodynamic force on the wings as an arrow from the
 thorax (length: force / (m g) times two wing lengths). Successive phases are drawn
-3 wing lengths apart along x (on top of the flown displacement) so they do not overlap. The x axis points forward, the
-vertical axis up (-z of NED).
+3 wing lengths apart along x (on top of the flown displacement) so they do not overlap. The x axis
+points forward, the vertical axis up (-z of NED); both axes have the same scale. The right wing
+is an orange fill, the left wing a blue outline drawn over it (in this side view the two wings
+of a symmetric stroke project onto each other, so two fills would blend into one colour).
+
+Frame rate: one frame is one wingbeat, so a video plays in real time at the wingbeat frequency
+f of the task's reference gait: :func:`render_fps` (monarch hover 12 fps, hawkmoth 30,
+bumblebee 127, fruit fly 285; ``env.metadata["render_fps"]``). Players show at most their
+refresh rate and drop the rest; for slow motion record with
+``gymnasium.wrappers.RecordVideo(env, folder, fps=4)``.
 """
 
 from __future__ import annotations
@@ -20,10 +28,25 @@ from flapgym.physics import layout as L
 from flapgym.physics.kinematics import frames
 from flapgym.sim.simulate import Simulator
 
-__all__ = ["Renderer", "PHASES"]
+__all__ = ["Renderer", "PHASES", "render_fps", "WING_COLOURS"]
 
 PHASES = (0.0, 0.25, 0.5, 0.75)
 _SIZE = (640, 360)  # pixels
+_AXES_BOX = (0.11, 0.13, 0.86, 0.79)  # left, bottom, width, height (figure fractions)
+#: (right wing, left wing): fill and edge colours, distinct in hue and lightness
+WING_COLOURS = ("tab:orange", "tab:blue")
+
+
+def render_fps(task: Any) -> int:
+    """Frames per second for real-time playback, one frame per wingbeat: the wingbeat frequency
+    f (Hz) of ``task``'s reference gait (a :class:`flapgym.envs.tasks.Task` or a task name),
+    rounded, at least 1."""
+    from flapgym.envs.tasks import load_task
+    from flapgym.model.gait import load_gait
+
+    if isinstance(task, str):
+        task = load_task(task)
+    return max(1, int(round(float(load_gait(task.gait).f))))
 
 
 def _m(t: tuple) -> np.ndarray:
@@ -59,7 +82,9 @@ class Renderer:
             from matplotlib.backends.backend_agg import FigureCanvasAgg
 
             FigureCanvasAgg(self.fig)
-        self.ax = self.fig.add_subplot(1, 1, 1)
+        # a fixed axes box (no tight_layout per frame: it moved the box between frames and warned
+        # when an arrow left the axes); the margins fit the tick labels, title and axis labels
+        self.ax = self.fig.add_axes(_AXES_BOX)
 
     def _points(self, kin: np.ndarray, t: float, x: np.ndarray) -> dict[str, Any]:
         ins = self.engine.insect
@@ -104,23 +129,33 @@ class Renderer:
                 p = self._points(kin, t_grid[k], x)
                 ax.plot(p["thorax"][:, 0], -p["thorax"][:, 2], color="k", lw=3)
                 ax.plot(p["abdomen"][:, 0], -p["abdomen"][:, 2], color="0.35", lw=2.5)
-                for w, col in zip(p["wings"], ("tab:orange", "tab:blue")):
-                    ax.fill(w[:, 0], -w[:, 2], color=col, alpha=0.35, lw=0.8, ec=col)
+                # in this side view the two wings of a symmetric stroke project onto each other:
+                # the right wing is filled, the left one only outlined on top, so both stay visible
+                # (two translucent fills blended into one grey)
+                (w_r, w_l), (c_r, c_l) = p["wings"], WING_COLOURS
+                ax.fill(w_r[:, 0], -w_r[:, 2], fc=c_r, alpha=0.75, lw=0, zorder=1)
+                ax.fill(w_l[:, 0], -w_l[:, 2], fill=False, ec=c_l, lw=1.6, zorder=2)
                 F = p["RQR"] @ outs[k, L.O_FR : L.O_FR + 3] + p["RQL"] @ outs[k, L.O_FL : L.O_FL + 3]
                 d = F / mg * 2.0 * ins.l
-                ax.annotate("", xy=(x[0] + d[0], -(x[2] + d[2])), xytext=(x[0], -x[2]),
-                            arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.5))
-                ax.text(x[0], -x[2] - 1.6 * ins.l, f"t = {ph:g} T", ha="center", fontsize=8)
+                tip = x + d
+                ann = ax.annotate("", xy=(tip[0], -tip[2]), xytext=(x[0], -x[2]),
+                                  arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.5), zorder=3)
+                ann.set_in_layout(False)
+                lab = ax.text(x[0], -x[2] - 1.6 * ins.l, f"t = {ph:g} T", ha="center", fontsize=8)
+                lab.set_in_layout(False)
+                pts_all.append(np.vstack([tip[None, :], x[None, :] - [0.0, 0.0, -1.8 * ins.l]]))
                 pts_all.append(np.vstack([p["thorax"], p["abdomen"], *p["wings"]]))
             P = np.vstack(pts_all)
             pad = 2.0 * ins.l
-            ax.set_xlim(P[:, 0].min() - pad, P[:, 0].max() + pad)
-            ax.set_ylim(-P[:, 2].max() - pad, -P[:, 2].min() + pad)
-        ax.set_aspect("equal", adjustable="datalim")
+            self._xlim = (P[:, 0].min() - pad, P[:, 0].max() + pad)
+            self._ylim = (-P[:, 2].max() - pad, -P[:, 2].min() + pad)
         ax.set_xlabel("x forward (m)")
         ax.set_ylabel("up, -z (m)")
-        ax.set_title(f"{eng.task.name}: wingbeat {int(eng.k[row])}, T = {T * 1e3:.1f} ms; red: aerodynamic force")
-        self.fig.tight_layout()
+        ax.set_title(f"{eng.task.name}: wingbeat {int(eng.k[row])}, T = {T * 1e3:.1f} ms", fontsize=10)
+        ax.text(0.01, 0.01, "right wing: orange fill, left wing: blue outline, red: aerodynamic force",
+                transform=ax.transAxes, fontsize=7, va="bottom")
+        if res["status"] == 0:
+            self._equal_scale_limits()
         if self.human:
             import matplotlib.pyplot as plt
 
@@ -130,6 +165,25 @@ class Renderer:
         self.fig.canvas.draw()
         buf = np.asarray(self.fig.canvas.buffer_rgba())
         return np.ascontiguousarray(buf[:, :, :3])
+
+    def _equal_scale_limits(self) -> None:
+        """Widen the shorter of the two data ranges so that one metre is as long on both axes of
+        the laid-out axes box. Matplotlib's own ``set_aspect("equal", adjustable="datalim")``
+        does that too, but with both limits fixed it logs "Ignoring fixed x limits" on every
+        frame; with the ranges already in proportion to the fixed box, ``adjustable="box"`` has
+        nothing to do."""
+        (x0, x1), (y0, y1) = self._xlim, self._ylim
+        w_px, h_px = _SIZE[0] * _AXES_BOX[2], _SIZE[1] * _AXES_BOX[3]
+        ratio = (h_px / w_px) if w_px > 0 else 1.0  # wanted (y range) / (x range)
+        if (y1 - y0) < ratio * (x1 - x0):
+            half = 0.5 * ratio * (x1 - x0)
+            y0, y1 = 0.5 * (y0 + y1) - half, 0.5 * (y0 + y1) + half
+        else:
+            half = 0.5 * (y1 - y0) / ratio
+            x0, x1 = 0.5 * (x0 + x1) - half, 0.5 * (x0 + x1) + half
+        self.ax.set_xlim(x0, x1)
+        self.ax.set_ylim(y0, y1)
+        self.ax.set_aspect("equal", adjustable="box")
 
     def close(self) -> None:
         if self.human:
