@@ -1,25 +1,24 @@
-"""A built wheel, installed in a new venv, makes the env from a script outside the repo.
+"""The built wheel, installed in a new venv, used from outside the repo as a pip user would.
 
-    pytest -m slow tests/envs/test_wheel_install.py
+    python -m pytest -m slow tests/envs/test_wheel_install.py
 
-By default the new venv borrows the dependencies (numpy, numba, gymnasium, ...) of the
-running interpreter through a ``.pth`` line, so the test needs no network; flapgym
-itself comes only from the wheel (the test checks ``flapgym.__file__``). Set
-``FLAPGYM_WHEEL_TEST_FULL=1`` to let pip install the dependencies into the venv too.
+The wheel is built with the lowest setuptools that pyproject allows (and a build with the
+version below it must fail: the floor is neither too low nor arbitrary). The venv borrows the
+dependencies of the running interpreter (tests/_packaging.py), so only setuptools is fetched;
+flapgym comes only from the wheel (each script checks ``flapgym.__file__``).
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
 import sys
-import sysconfig
+import zipfile
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from _packaging import ROOT, build_wheel, clean_env, make_venv, run, setuptools_floor
+
+pytestmark = pytest.mark.slow
 
 SCRIPT = r"""
 import sys, numpy as np, gymnasium
@@ -33,44 +32,57 @@ print("OK", flapgym.__file__, float(info["J"]))
 """
 
 
-def _build_wheel(tmp: Path) -> Path:
-    src = tmp / "src"
-    src.mkdir()
-    for name in ("pyproject.toml", "README.md", "LICENSE"):
-        shutil.copy(ROOT / name, src / name)
-    shutil.copytree(ROOT / "flapgym", src / "flapgym",
-                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc"))
-    dist = tmp / "dist"
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-                    "-w", str(dist), str(src)], check=True, cwd=tmp)
-    wheels = list(dist.glob("flapgym-*.whl"))
-    assert len(wheels) == 1, wheels
-    return wheels[0]
-
-
-@pytest.mark.slow
-def test_wheel_in_new_venv(tmp_path):
-    wheel = _build_wheel(tmp_path)
-    venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
-    py = venv / "bin" / "python"
-    full = os.environ.get("FLAPGYM_WHEEL_TEST_FULL") == "1"
-    if full:
-        subprocess.run([str(py), "-m", "pip", "install", "-q", str(wheel)], check=True)
-    else:
-        site = subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                              check=True, capture_output=True, text=True).stdout.strip()
-        Path(site, "_borrowed_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-        subprocess.run([str(py), "-m", "pip", "install", "-q", "--no-deps", str(wheel)], check=True)
-    outside = tmp_path / "elsewhere"
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("wheel")
+    wheel = build_wheel(tmp, f"setuptools~={setuptools_floor()}.0")
+    py = make_venv(tmp / "venv")
+    run([py, "-m", "pip", "install", "-q", "--no-deps", wheel])
+    outside = tmp / "elsewhere"
     outside.mkdir()
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
-    for env_id in ("flapgym.envs:flapgym/MonarchHover-v0", "flapgym:flapgym/MonarchHover-v0"):
-        r = subprocess.run([str(py), "-c", SCRIPT.format(env_id=env_id, venv=str(venv))], cwd=outside,
-                           capture_output=True, text=True, env=env)
-        assert r.returncode == 0, (
-            f"gymnasium.make({env_id!r}) failed outside the repo:\n{r.stderr[-3000:]}\n"
-            "(the 'flapgym:' form needs `import flapgym` to register the ids; Gymnasium >= 1.0 "
-            "no longer loads the pyproject `gymnasium.envs` entry point)"
-        )
-        assert r.stdout.startswith("OK")
+    return wheel, py, tmp / "venv", outside
+
+
+def test_setuptools_below_the_floor_fails(tmp_path):
+    below = int(setuptools_floor()) - 1
+    with pytest.raises(AssertionError, match="license"):
+        build_wheel(tmp_path, f"setuptools~={below}.0")
+
+
+def test_wheel_contents(installed):
+    wheel = installed[0]
+    names = set(zipfile.ZipFile(wheel).namelist())
+    assert {"flapgym-gymnasium.pth", "_flapgym_hook.py"} <= names
+    shipped = {n.rsplit("/", 1)[1] for n in names if n.startswith("flapgym/data/agents/")}
+    assert shipped == {p.name for p in (ROOT / "configs" / "agents").glob("*.yml")}
+    assert not any(n.endswith((".nbi", ".nbc")) for n in names)
+
+
+@pytest.mark.parametrize("env_id", ["flapgym/MonarchHover-v0", "flapgym:flapgym/MonarchHover-v0",
+                                    "flapgym.envs:flapgym/MonarchHover-v0"])
+def test_make_outside_the_repo(installed, env_id):
+    _, py, venv, outside = installed
+    r = run([py, "-c", SCRIPT.format(env_id=env_id, venv=venv)], cwd=outside, env=clean_env())
+    assert r.stdout.startswith("OK")
+
+
+def test_plain_id_in_fresh_workers(installed):
+    _, py, _, outside = installed
+    modes = ["sb3-forkserver", "sb3-spawn", "async-spawn", "async-forkserver"]
+    r = run([py, ROOT / "tests" / "envs" / "workers_script.py", *modes], cwd=outside, env=clean_env(), timeout=1800)
+    assert r.stdout.split("\n")[:-1] == [f"OK {m}" for m in modes]
+
+
+def test_rl_zoo3_trains_with_the_shipped_config(installed):
+    pytest.importorskip("rl_zoo3")
+    _, py, venv, outside = installed
+    flapgym_cli = venv / "bin" / "flapgym"
+    conf = run([flapgym_cli, "agents-config", "--algo", "sac"], cwd=outside, env=clean_env()).stdout.strip()
+    assert conf.startswith(str(venv)) and conf.endswith("flapgym/data/agents/sac.yml"), conf
+    logs = outside / "zoo"
+    run([py, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "flapgym/MonarchHover-v0", "--gym-packages", "flapgym",
+         "--conf-file", conf, "-n", "300", "--log-folder", logs, "--eval-freq", "-1", "--seed", "0",
+         "-params", "learning_starts:100"], cwd=outside, env=clean_env(), timeout=1800)
+    # rl-zoo3 saves the final model as <log folder>/sac/<env name>_<run>/<env name>.zip
+    models = [p for p in logs.glob("sac/*/*.zip") if "MonarchHover-v0" in p.name]
+    assert len(models) == 1, sorted(str(p.relative_to(logs)) for p in logs.rglob("*"))

@@ -1,0 +1,58 @@
+"""Ray RLlib PPO on flapgym/MonarchHover-v0 on a local two-CPU Ray (docs/scale.md, section 3).
+
+    python -m pytest -m slow tests/scale/test_rllib.py
+
+RLlib pins Gymnasium (Ray 2.61: gymnasium==1.2.2) while SB3/rl-zoo3 run on the current one, so
+the test makes a venv of its own: flapgym's wheel plus ``ray[rllib]`` (pip installs the pinned
+Gymnasium into that venv; torch and the rest are borrowed from the running interpreter, see
+tests/_packaging.py). The env runner is a Ray worker process that never imports flapgym: the
+plain id works there only through the installed Gymnasium hook. ``FLAPGYM_RLLIB_SPEC``
+overrides the requirement (default ``ray[rllib]==2.61.0``, the Ray this was tested with).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from _packaging import build_wheel, clean_env, make_venv, run, setuptools_floor
+
+pytestmark = pytest.mark.slow
+
+ITERATIONS = 12  # x 500 wingbeats
+
+SCRIPT = r"""
+import json, ray
+from ray.rllib.algorithms.ppo import PPOConfig
+
+ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+config = (
+    PPOConfig()
+    .environment("flapgym/MonarchHover-v0")
+    .env_runners(num_env_runners=1, num_envs_per_env_runner=1, rollout_fragment_length=500)
+    .training(train_batch_size_per_learner=500, minibatch_size=100, num_epochs=10, lr=1e-3, gamma=0.9)
+    .debugging(seed=0)
+)
+algo = config.build_algo()
+for i in range({iterations}):
+    r = algo.train()["env_runners"]
+    print(json.dumps({{"return": r["episode_return_mean"], "len": r["episode_len_mean"]}}), flush=True)
+algo.stop()
+ray.shutdown()
+"""
+
+
+def test_rllib_ppo_reward_rises(tmp_path):
+    wheel = build_wheel(tmp_path, f"setuptools~={setuptools_floor()}.0")
+    py = make_venv(tmp_path / "venv")
+    run([py, "-m", "pip", "install", "-q", os.environ.get("FLAPGYM_RLLIB_SPEC", "ray[rllib]==2.61.0")], timeout=1800)
+    run([py, "-m", "pip", "install", "-q", "--no-deps", wheel])
+    r = run([py, "-c", SCRIPT.format(iterations=ITERATIONS)], cwd=tmp_path, env=clean_env(), timeout=3600)
+    rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
+    assert len(rows) == ITERATIONS, r.stdout[-2000:]
+    first = rows[0]["return"]
+    last = sum(row["return"] for row in rows[-3:]) / 3
+    # the random initial policy ends its episodes within a few wingbeats; PPO learns to stay up
+    assert last > 1.5 * first, rows
