@@ -37,8 +37,8 @@ config = (
 )
 algo = config.build_algo()
 for i in range({iterations}):
-    r = algo.train()["env_runners"]
-    print(json.dumps({{"return": r["episode_return_mean"], "len": r["episode_len_mean"]}}), flush=True)
+    r = algo.train().get("env_runners") or {{}}
+    print(json.dumps({{"return": r.get("episode_return_mean"), "len": r.get("episode_len_mean")}}), flush=True)
 algo.stop()
 ray.shutdown()
 """
@@ -52,6 +52,7 @@ def test_rllib_ppo_reward_rises(tmp_path):
     r = run([py, "-c", SCRIPT.format(iterations=ITERATIONS)], cwd=tmp_path, env=clean_env(), timeout=3600)
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
     assert len(rows) == ITERATIONS, r.stdout[-2000:]
+    assert all(row["return"] is not None for row in rows), rows  # every iteration finished episodes
     first = rows[0]["return"]
     last = sum(row["return"] for row in rows[-3:]) / 3
     # the random initial policy ends its episodes within a few wingbeats; PPO learns to stay up
