@@ -37,7 +37,7 @@ def installed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wheel")
     wheel = build_wheel(tmp, f"setuptools~={setuptools_floor()}.0")
     py = make_venv(tmp / "venv")
-    run([py, "-m", "pip", "install", "-q", "--no-deps", wheel])
+    run([py, "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed", wheel])
     outside = tmp / "elsewhere"
     outside.mkdir()
     return wheel, py, tmp / "venv", outside

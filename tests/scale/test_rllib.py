@@ -24,8 +24,15 @@ pytestmark = pytest.mark.slow
 ITERATIONS = 12  # x 500 wingbeats
 
 SCRIPT = r"""
-import json, ray
+import json, gymnasium, ray
 from ray.rllib.algorithms.ppo import PPOConfig
+
+# compile the simulator into the new venv's cache first (what `flapgym warmup` is for): an env
+# runner compiling on its first step misses RLlib's sample timeout and samples nothing
+env = gymnasium.make("flapgym/MonarchHover-v0")
+env.reset(seed=0)
+env.step(env.action_space.sample())
+env.close()
 
 ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
 config = (
@@ -48,7 +55,7 @@ def test_rllib_ppo_reward_rises(tmp_path):
     wheel = build_wheel(tmp_path, f"setuptools~={setuptools_floor()}.0")
     py = make_venv(tmp_path / "venv")
     run([py, "-m", "pip", "install", "-q", os.environ.get("FLAPGYM_RLLIB_SPEC", "ray[rllib]==2.61.0")], timeout=1800)
-    run([py, "-m", "pip", "install", "-q", "--no-deps", wheel])
+    run([py, "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed", wheel])
     r = run([py, "-c", SCRIPT.format(iterations=ITERATIONS)], cwd=tmp_path, env=clean_env(), timeout=3600)
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
     assert len(rows) == ITERATIONS, r.stdout[-2000:]
