@@ -22,7 +22,7 @@ default: &sac_default
   # lower the exploration noise and the learning rate over the first 60k wingbeats
   # (~17 minutes on one core): the deterministic gait moves closer to the energy optimum
   callback:
-    - flapgym.envs.sb3.SACAnneal:
+    - flapgym.rl.SACAnneal:
         target_entropy_start: -36.0
         target_entropy_end: -90.0
         learning_rate_start: 0.0005
