@@ -207,6 +207,8 @@ class FlightEnv(gym.Env):
                  options: EnvOptions | None = None, **kwargs: Any):
         super().__init__()
         self.engine = FlightEngine(task, 1, options=options, kind=self.task_class, **kwargs)
+        # one frame per wingbeat in real time: the reference gait's wingbeat frequency
+        self.metadata = dict(self.metadata, render_fps=max(1, int(round(float(self.engine.task.ref_gait.f)))))
         self.action_space = spaces.Box(-1.0, 1.0, (self.engine.action_dim,), np.float32)
         lo, hi = self.engine.obs_bounds()
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)

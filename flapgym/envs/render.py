@@ -41,12 +41,13 @@ def render_fps(task: Any) -> int:
     """Frames per second for real-time playback, one frame per wingbeat: the wingbeat frequency
     f (Hz) of ``task``'s reference gait (a :class:`flapgym.envs.tasks.Task` or a task name),
     rounded, at least 1."""
-    from flapgym.envs.tasks import load_task
     from flapgym.model.gait import load_gait
+    from flapgym.model.task import load_task_spec
 
     if isinstance(task, str):
-        task = load_task(task)
-    return max(1, int(round(float(load_gait(task.gait).f))))
+        task = load_task_spec(task)
+    gait = task.ref_gait if hasattr(task, "ref_gait") else load_gait(task.gait)
+    return max(1, int(round(float(gait.f))))
 
 
 def _m(t: tuple) -> np.ndarray:

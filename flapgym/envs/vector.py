@@ -68,7 +68,8 @@ class FlightVectorEnv(VectorEnv):
         self.num_envs = int(num_envs)
         self.engine = FlightEngine(task, self.num_envs, options=options, kind=self.task_class, **kwargs)
         self.autoreset_mode = AutoresetMode(self._default_autoreset if autoreset_mode is None else autoreset_mode)
-        self.metadata = dict(self.metadata, autoreset_mode=self.autoreset_mode)
+        self.metadata = dict(self.metadata, autoreset_mode=self.autoreset_mode,
+                             render_fps=max(1, int(round(float(self.engine.task.ref_gait.f)))))
         if max_episode_steps is not None and int(max_episode_steps) < 1:
             raise FlapgymValueError(f"max_episode_steps must be >= 1 or None, got {max_episode_steps!r}")
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)

@@ -66,3 +66,18 @@ def test_wings_have_distinct_colours(frames):
 def test_render_fps_is_the_wingbeat_frequency(task, gait):
     assert render_fps(task) == round(load_gait(gait).f)
     assert {"monarch-hover": 12, "hawkmoth-hover": 30, "bumblebee-hover": 127, "fruitfly-hover": 285}[task] == render_fps(task)
+
+
+def test_env_metadata_carries_the_insects_frame_rate():
+    """One frame per wingbeat in real time: render_fps is the reference gait's f (rounded)."""
+    import gymnasium as gym
+
+    from flapgym.envs.render import render_fps
+    from flapgym.model.gait import load_gait
+
+    for env_id, gait in (("flapgym/MonarchHover-v0", "monarch-hover"), ("flapgym/FruitflyHover-v0", "fruitfly-hover")):
+        f = round(load_gait(gait).f)
+        env = gym.make(env_id)
+        assert env.unwrapped.metadata["render_fps"] == f == render_fps(env.unwrapped.task)
+        venv = gym.make_vec(env_id, num_envs=2)
+        assert venv.unwrapped.metadata["render_fps"] == f
