@@ -35,6 +35,13 @@ import numpy as np
 
 RTOL = 1e-9
 ATOL = 1e-14
+#: Central-difference Floquet figures ("... fd" entries): the monodromy is (y_T(v + h) - y_T(v - h)) / 2h
+#: with h = 1e-5 m/s from flights at rel 1e-12, so a last-bit change in the compiled code (which
+#: numba specialisation runs depends on the compile cache's history: a fresh cache and a warm
+#: one can pick different ones) can flip an accepted step and moves them by up to rtol / h ~ 1e-7.
+#: They are compared at this tolerance, relative or absolute (the translation exponents are 0
+#: up to that noise; monodromy entries and exponents are O(1-20)); every other number at RTOL.
+FD_RTOL = 1e-6
 #: keys that are not behaviour (wall times, version strings) and are not compared
 IGNORED = {"wall_s", "flapgym_version"}
 FAST = ("envs", "simulate", "floquet")
@@ -250,7 +257,9 @@ def diff(a: Any, b: Any, path: str = "", rtol: float = RTOL, atol: float = ATOL,
             if k not in a or k not in b:
                 out.append(f"{path}/{k}: only in {'new' if k not in a else 'old'}")
             else:
-                diff(a[k], b[k], f"{path}/{k}", rtol, atol, out)
+                fd = k.endswith(" fd")
+                diff(a[k], b[k], f"{path}/{k}", max(rtol, FD_RTOL) if fd else rtol,
+                     max(atol, FD_RTOL) if fd else atol, out)
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             out.append(f"{path}: length {len(a)} -> {len(b)}")

@@ -67,3 +67,7 @@ def test_diff_detects_a_change():
     assert G.diff({"a": [1.0, 2.0]}, {"a": [1.0, 2.0 * (1 + 1e-8)]})
     assert G.diff({"a": 1}, {"b": 1})
     assert G.diff({"t": True}, {"t": False})
+    # central-difference figures carry their own (documented) tolerance, nothing else does
+    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-7}}) == []
+    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-5}})
+    assert G.diff({"x": {"m": 1.0}}, {"x": {"m": 1.0 + 1e-7}})
