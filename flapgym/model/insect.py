@@ -16,6 +16,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
+from flapgym.physics.aero import aero_kind
 
 __all__ = [
     "AeroModel",
@@ -40,7 +41,8 @@ RHO = 1.225
 
 @dataclass(frozen=True)
 class AeroModel:
-    """Lift and drag coefficient model.
+    """Lift and drag coefficient model: one of the registered kinds
+    (:data:`flapgym.physics.aero.AERO_KINDS`) and its parameters.
 
     ``kind="monarch"``: paper eqs 9-10 (alpha in degrees inside), no further parameters.
     ``kind="sinusoidal"``: ``C_L = C_T sin(2 alpha)``,
@@ -53,22 +55,17 @@ class AeroModel:
     C_Dpi2: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.kind not in ("monarch", "sinusoidal"):
-            raise FlapgymValueError(
-                f"aero.kind must be 'monarch' or 'sinusoidal', got {self.kind!r}"
-            )
+        aero_kind(self.kind)  # FlapgymValueError naming the registered kinds
+
+    @property
+    def code(self) -> int:
+        """The model's code in the packed insect (``ins[I_AERO]``)."""
+        return aero_kind(self.kind).code
 
     def coefficients(self, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """C_L, C_D at angle of attack ``alpha`` (rad, any shape)."""
         alpha = np.asarray(alpha, dtype=float)
-        if self.kind == "monarch":
-            a = np.degrees(alpha)
-            CL = 0.225 + 1.58 * np.sin(np.radians(2.13 * a - 7.2))
-            CD = 1.92 - 1.55 * np.cos(np.radians(2.04 * a - 9.82))
-        else:
-            CL = self.C_T * np.sin(2 * alpha)
-            CD = self.C_D0 * np.cos(alpha) ** 2 + self.C_Dpi2 * np.sin(alpha) ** 2
-        return CL, CD
+        return aero_kind(self.kind).coefficients(alpha, C_T=self.C_T, C_D0=self.C_D0, C_Dpi2=self.C_Dpi2)
 
 
 def _polyfit(r: np.ndarray, y: np.ndarray, deg: int = 6) -> np.ndarray:

@@ -10,20 +10,39 @@ drag ``dD = -1/2 rho C_D |U| U c dr``; stations and weights ``c_k dr`` come from
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 from numba import njit
 
+from flapgym.errors import FlapgymValueError
+
 from flapgym.physics.layout import (
-    AERO_MONARCH, I_AERO, I_BODYRATE, I_CD0, I_CDPI2, I_CT, I_NST, I_RHO, I_ST,
+    AERO_MONARCH, AERO_SINUSOIDAL, I_AERO, I_BODYRATE, I_CD0, I_CDPI2, I_CT, I_NST, I_RHO, I_ST,
 )
 from flapgym.physics.so3 import add, cross, mtv, mv
 
-__all__ = ["wing_velocity_terms", "wing_force", "station_force", "station_force_changes", "classify_wing", "coefficients", "atan2_series"]
+__all__ = [
+    "wing_velocity_terms", "wing_force", "station_force", "station_force_changes", "classify_wing",
+    "coefficients", "coefficient_slopes", "station_jacobian", "atan2_series",
+    "AeroKind", "AERO_KINDS", "aero_kind", "aero_kind_names",
+]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 # the station loop: reassociation lets LLVM vectorise the sums over stations
 _JIT_LOOP = dict(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract", "nsz", "arcp"})
 DEG = np.pi / 180.0
+
+# ---- the monarch's coefficients (paper eqs 9-10), their one home ---------------------
+# C_L = CL_MEAN + CL_AMP sin(CL_FREQ alpha - CL_PHASE_DEG deg),
+# C_D = CD_MEAN - CD_AMP cos(CD_FREQ alpha - CD_PHASE_DEG deg). The frequencies are
+# written as 2 + a remainder (2.0 + 0.13 is the double nearest 2.13): the compiled
+# coefficients split 2.13 alpha = 2 alpha + 0.13 alpha.
+CL_MEAN, CL_AMP, CL_FREQ_REM, CL_PHASE_DEG = 0.225, 1.58, 0.13, 7.2
+CD_MEAN, CD_AMP, CD_FREQ_REM, CD_PHASE_DEG = 1.92, 1.55, 0.04, 9.82
+CL_FREQ = 2.0 + CL_FREQ_REM
+CD_FREQ = 2.0 + CD_FREQ_REM
 
 
 _TAN_PI8 = 0.41421356237309503
@@ -106,9 +125,9 @@ def _coefficients(monarch, CT, CD0, CDP, cu, su):
         a = atan2_series(su, cu)
         s2 = 2.0 * su * cu
         c2 = cu * cu - su * su
-        sx, cx = _sincos_small(0.13 * a - 7.2 * DEG)
-        sz, cz = _sincos_small(0.04 * a - 9.82 * DEG)
-        return 0.225 + 1.58 * (s2 * cx + c2 * sx), 1.92 - 1.55 * (c2 * cz - s2 * sz)
+        sx, cx = _sincos_small(CL_FREQ_REM * a - CL_PHASE_DEG * DEG)
+        sz, cz = _sincos_small(CD_FREQ_REM * a - CD_PHASE_DEG * DEG)
+        return CL_MEAN + CL_AMP * (s2 * cx + c2 * sx), CD_MEAN - CD_AMP * (c2 * cz - s2 * sz)
     return CT * 2.0 * su * cu, CD0 * cu * cu + CDP * su * su
 
 
@@ -121,6 +140,53 @@ def coefficients(ins, cu, su):
     past 0 and pi/2.
     """
     return _coefficients(ins[I_AERO] == AERO_MONARCH, ins[I_CT], ins[I_CD0], ins[I_CDPI2], cu, su)
+
+
+@njit(**_JIT)
+def coefficient_slopes(ins, cu, su):
+    """(dC_L/dalpha, dC_D/dalpha) (per radian) at cos(alpha) = cu, sin(alpha) = su: the
+    derivatives of :func:`coefficients`, for the linearisation (paper eq 24)."""
+    if ins[I_AERO] == AERO_MONARCH:
+        a = np.arctan2(su, cu)
+        dCL = CL_AMP * CL_FREQ * np.cos(CL_FREQ * a - CL_PHASE_DEG * np.pi / 180.0)
+        dCD = CD_AMP * CD_FREQ * np.sin(CD_FREQ * a - CD_PHASE_DEG * np.pi / 180.0)
+        return dCL, dCD
+    # C_L = C_T sin 2a, C_D = C_D0 cos^2 a + C_Dpi2 sin^2 a
+    dCL = 2.0 * ins[I_CT] * (cu * cu - su * su)
+    dCD = (ins[I_CDPI2] - ins[I_CD0]) * 2.0 * su * cu
+    return dCL, dCD
+
+
+@njit(**_JIT)
+def station_jacobian(ins, U1, U3, s1, s3, w):
+    """Derivative of one blade element's force (dF1, dF3) (:func:`station_force`) with
+    respect to (U1, U3) at the signs (s1, s3): returns (G11, G13, G31, G33),
+    G_ij = d dF_i / d U_j.
+
+    With |U| = sqrt(U1^2 + U3^2), alpha = atan2(s3 U3, s1 U1) (so dalpha/dU1 =
+    -s1 s3 U3 / |U|^2, dalpha/dU3 = s1 s3 U1 / |U|^2) and k = rho w / 2:
+    dF1 = k |U| (C_L s U3 - C_D U1), dF3 = k |U| (-C_L s U1 - C_D U3), s = s1 s3.
+    """
+    UU2 = U1 * U1 + U3 * U3
+    if UU2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    UU = np.sqrt(UU2)
+    iu = 1.0 / UU
+    cu = s1 * U1 * iu
+    su = s3 * U3 * iu
+    CL, CD = coefficients(ins, cu, su)
+    dCL, dCD = coefficient_slopes(ins, cu, su)
+    sg = s1 * s3
+    k = 0.5 * ins[I_RHO] * w
+    da1 = -sg * U3 / UU2
+    da3 = sg * U1 / UU2
+    f1 = CL * sg * U3 - CD * U1
+    f3 = -CL * sg * U1 - CD * U3
+    G11 = k * (U1 * iu * f1 + UU * (dCL * da1 * sg * U3 - dCD * da1 * U1 - CD))
+    G13 = k * (U3 * iu * f1 + UU * (dCL * da3 * sg * U3 + CL * sg - dCD * da3 * U1))
+    G31 = k * (U1 * iu * f3 + UU * (-dCL * da1 * sg * U1 - CL * sg - dCD * da1 * U3))
+    G33 = k * (U3 * iu * f3 + UU * (-dCL * da3 * sg * U1 - dCD * da3 * U3 - CD))
+    return G11, G13, G31, G33
 
 
 @njit(**_JIT)
@@ -261,3 +327,52 @@ def classify_wing(ins, a1, a3, b1, b3, sign, aux, off):
         r = ins[I_ST + k]
         aux[1 + off + k] = _sgn(a1 + sign * r * b1)
         aux[1 + off + n + k] = _sgn(a3 + sign * r * b3)
+
+
+# ---- the registry of aerodynamic models ---------------------------------------------
+def _monarch_np(alpha: np.ndarray, C_T: float = 0.0, C_D0: float = 0.0, C_Dpi2: float = 0.0):
+    a = np.degrees(alpha)
+    CL = CL_MEAN + CL_AMP * np.sin(np.radians(CL_FREQ * a - CL_PHASE_DEG))
+    CD = CD_MEAN - CD_AMP * np.cos(np.radians(CD_FREQ * a - CD_PHASE_DEG))
+    return CL, CD
+
+
+def _sinusoidal_np(alpha: np.ndarray, C_T: float = 0.0, C_D0: float = 0.0, C_Dpi2: float = 0.0):
+    return C_T * np.sin(2 * alpha), C_D0 * np.cos(alpha) ** 2 + C_Dpi2 * np.sin(alpha) ** 2
+
+
+@dataclass(frozen=True)
+class AeroKind:
+    """One aerodynamic model: its name in insect files (``aero: {kind: NAME, ...}``), its code in
+    the packed insect (``ins[I_AERO]``), the parameters it reads (packed into ``ins[I_CT]``,
+    ``ins[I_CD0]``, ``ins[I_CDPI2]`` in this order), and its (C_L, C_D) in NumPy
+    (``coefficients(alpha, **params)``, alpha in rad). The compiled force and its
+    derivatives are :func:`coefficients` / :func:`coefficient_slopes` above, side by side."""
+
+    name: str
+    code: int
+    params: tuple[str, ...]
+    coefficients: Callable[..., tuple[np.ndarray, np.ndarray]]
+    description: str
+
+
+#: The aerodynamic models by name.
+AERO_KINDS: dict[str, AeroKind] = {
+    "monarch": AeroKind("monarch", AERO_MONARCH, (), _monarch_np,
+                        "the monarch's fitted coefficients (paper eqs 9-10)"),
+    "sinusoidal": AeroKind("sinusoidal", AERO_SINUSOIDAL, ("C_T", "C_D0", "C_Dpi2"), _sinusoidal_np,
+                           "C_L = C_T sin 2 alpha, C_D = C_D0 cos^2 alpha + C_Dpi2 sin^2 alpha (paper section 4.6)"),
+}
+
+
+def aero_kind_names() -> tuple[str, ...]:
+    return tuple(AERO_KINDS)
+
+
+def aero_kind(name: str) -> AeroKind:
+    """The registered model ``name`` (FlapgymValueError naming the allowed ones otherwise)."""
+    try:
+        return AERO_KINDS[name]
+    except (KeyError, TypeError):
+        raise FlapgymValueError(
+            f"aero.kind must be one of {', '.join(repr(k) for k in AERO_KINDS)}, got {name!r}") from None

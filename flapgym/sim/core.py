@@ -15,15 +15,14 @@ Everything here is private to :mod:`flapgym.sim`; the public entry is
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import literally, njit, prange
 
-from flapgym.physics.dynamics import sample_outputs
 from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
-from flapgym.physics.passive import sample_outputs_passive
+from flapgym.sim._compile import _compile_notice, read_only
 from flapgym.sim.integrate import dp5
-from flapgym.sim.models import MODEL_PASSIVE
+from flapgym.sim.models import sample_outputs_at
 
 __all__ = ["run_wingbeats", "run_batch", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
@@ -48,7 +47,7 @@ def objective(eint, tint, w1=W1, w2=W2):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+def _run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
     """Simulate ``periods`` wingbeats of period T from y0 (x0 is taken as the origin for E).
 
@@ -57,6 +56,7 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
     ``outs`` (m, O_LEN) (only filled when ``want_outputs``; the objective scalars need
     them). Returns nothing; ``scal`` receives the scalars (``S_*``).
     """
+    literally(model)  # one compiled version per model (its hooks chosen at compile time)
     m = periods * (n_samples - 1) + 1
     dt = T / (n_samples - 1)
     for k in range(m):
@@ -80,10 +80,7 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
     for k in range(m):
         x = (y_grid[k, 0] - x0[0], y_grid[k, 1] - x0[1], y_grid[k, 2] - x0[2])
         v = (y_grid[k, 3], y_grid[k, 4], y_grid[k, 5])
-        if model == MODEL_PASSIVE:
-            sample_outputs_passive(t_grid[k], x, v, y_grid[k, 6], y_grid[k, 7], kin, ins, outs[k])
-        else:
-            sample_outputs(t_grid[k], x, v, kin, ins, outs[k])
+        sample_outputs_at(model, t_grid[k], x, v, y_grid[k], kin, ins, outs[k])
     # first-wingbeat integrals (trapezoid) and means over all wingbeats
     eint = 0.0
     tint = 0.0
@@ -110,13 +107,14 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+def _run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
               w1, w2, want_outputs, y_ends, scals):
     """N gaits at once (rows of ``kins``, ``y0s``), in parallel threads.
 
     Each row goes through :func:`run_wingbeats` unchanged, so results equal the single
     path's bit for bit. Returns nothing; ``y_ends`` (N, n) and ``scals`` (N, S_LEN).
     """
+    literally(model)
     N = kins.shape[0]
     n = y0s.shape[1]
     m = periods * (n_samples - 1) + 1
@@ -125,18 +123,19 @@ def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_s
         t_grid = np.empty(m)
         y_grid = np.empty((m, n))
         outs = np.empty((m if want_outputs else 1, O_LEN))
-        run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
+        _run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
                       h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
                       y_ends[i], scals[i])
 
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+def _run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
     """N gaits at once like :func:`run_batch`; also ``y_firsts`` (N, n), the state at the
     end of the first wingbeat, and with ``keep`` every row's grid in ``t_grids`` (N, m),
     ``y_grids`` (N, m, n) and ``outss`` (N, m or 1, O_LEN) (unused when not ``keep``)."""
+    literally(model)
     N = kins.shape[0]
     n = y0s.shape[1]
     m = periods * (n_samples - 1) + 1
@@ -150,8 +149,34 @@ def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_st
             t_grid = np.empty(m)
             y_grid = np.empty((m, n))
             outs = np.empty((m if want_outputs else 1, O_LEN))
-        run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
+        _run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
                       h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
                       y_ends[i], scals[i])
         for q in range(n):
             y_firsts[i, q] = y_grid[n_samples - 1, q]
+
+
+_compile_notice()
+
+
+def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                  w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
+    """:func:`_run_wingbeats` (arguments and results there) with ``ins`` passed read-only:
+    one compiled version whether the caller holds the cached read-only array or a
+    writable copy of it (a deep-copied or unpickled env), not one compile for each."""
+    _run_wingbeats(model, kin, read_only(ins), y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
+
+
+def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+              w1, w2, want_outputs, y_ends, scals):
+    """:func:`_run_batch` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
+    _run_batch(model, kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+               w1, w2, want_outputs, y_ends, scals)
+
+
+def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+             w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
+    """:func:`_run_rows` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
+    _run_rows(model, kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)

@@ -13,12 +13,13 @@ objective is sampled on its 1001-point grid without forcing the step size.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from flapgym.physics.dynamics import switch_values
 from flapgym.sim.models import (
-    classify_state, is_variational, derivative_after_switches, jacobian, jacobian_max_age, jumps, partner, jump_correction, n_active_switch, n_switch, node_at, rhs,
-    saltation_apply, saltation_terms,
+    classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
+    jump_correction, jumps, n_active_switch, n_switch, node_at, partner, rhs, saltation_apply,
+    switch_saltation,
 )
 
 __all__ = ["dp5", "STATUS_MESSAGES", "C", "A", "B", "E", "P"]
@@ -51,6 +52,7 @@ P = np.array(
 )
 
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 STATUS_MESSAGES = {
     0: "The integration reached the end of the interval.",
@@ -60,7 +62,7 @@ STATUS_MESSAGES = {
 }
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(**_JIT, inline="always")
 def _dense(y, K, h, th, out):
     """out = y(t + th h) from the step's stages (4th-order continuous extension)."""
     th2 = th * th
@@ -75,7 +77,7 @@ def _dense(y, K, h, th, out):
         out[i] = y[i] + h * acc
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(**_JIT, inline="always")
 def _dense_accel(K, th):
     """d/dt of the dense output's velocity components (3..5) at step fraction th."""
     d0 = 1.0
@@ -96,12 +98,12 @@ _V = np.array([[1.0, sv, sv * sv, sv**3] for sv in (0.0, 1 / 3, 2 / 3, 1.0)])
 VINV = np.linalg.inv(_V)
 
 
-@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@njit(**_JIT, inline="always")
 def _poly(c0, c1, c2, c3, x):
     return c0 + x * (c1 + x * (c2 + x * c3))
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(**_JIT)
 def _cubic_roots(u0, u1, u2, u3, roots):
     """Roots in (0, 1] of the cubic through (0, u0), (1/3, u1), (2/3, u2), (1, u3),
     in increasing order, written to ``roots``; returns their number (<= 3).
@@ -177,7 +179,121 @@ def _cubic_roots(u0, u1, u2, u3, roots):
     return nr
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(**_JIT)
+def dp5_step(model, t, t1, h, y, K, kin, ins, aux, atol, rtol, tmp, ynew):
+    """One Dormand-Prince 5(4) step of size h from (t, y) with stage 0 in ``K[0]`` and the
+    signs frozen in ``aux``: the stages ``K[1..6]`` (``K[6]`` at the new point, FSAL),
+    ``ynew``; returns (tn, err, finite), err the RMS scaled error estimate."""
+    n = y.shape[0]
+    for s in range(1, 6):
+        for i in range(n):
+            acc = 0.0
+            for q in range(s):
+                acc += A[s, q] * K[q, i]
+            tmp[i] = y[i] + h * acc
+        rhs(model, t + C[s] * h, tmp, kin, ins, aux, K[s])
+    for i in range(n):
+        acc = 0.0
+        for q in range(6):
+            acc += B[q] * K[q, i]
+        ynew[i] = y[i] + h * acc
+    tn = t + h if t + h < t1 else t1
+    rhs(model, tn, ynew, kin, ins, aux, K[6])
+    err = 0.0
+    for i in range(n):
+        if not (np.isfinite(ynew[i]) and np.isfinite(K[6, i])):
+            return tn, np.inf, False
+        e = 0.0
+        for q in range(7):
+            e += E[q] * K[q, i]
+        sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+        r = h * e / sc
+        err += r * r
+    return tn, np.sqrt(err / n), True
+
+
+@njit(**_JIT)
+def locate_switches(model, t, tn, h, y, ynew, K, kin, ins, aux, ns, y13, y23, sv, roots,
+                    flips, sfrom, sto, sstar):
+    """The sign changes of the switching functions inside an accepted step (t, tn].
+
+    Each function is evaluated at the step's four nodes s = 0, 1/3, 2/3, 1 (dense output
+    between), fitted by the cubic through them and its roots in (0, 1] found
+    (:func:`_cubic_roots`). Writes flip k's function ``flips[k]``, its signs before and after
+    ``sfrom[k]``, ``sto[k]`` and its step fraction ``sstar[k]``; returns (nf, nq, nodes),
+    nq the number of functions watched and nodes the four (frames, basis) of
+    :func:`flapgym.sim.models.node_at` (the jumps need them)."""
+    nd0 = node_at(model, t, y, kin, ins)
+    nd3 = node_at(model, tn, ynew, kin, ins)
+    _dense(y, K, h, 1.0 / 3.0, y13)
+    nd1 = node_at(model, t + h / 3.0, y13, kin, ins)
+    _dense(y, K, h, 2.0 / 3.0, y23)
+    nd2 = node_at(model, t + 2.0 * h / 3.0, y23, kin, ins)
+    nq = n_active_switch(model, ns, y)
+    switch_values(ins, nd0[1], nq, sv[0])
+    switch_values(ins, nd1[1], nq, sv[1])
+    switch_values(ins, nd2[1], nq, sv[2])
+    switch_values(ins, nd3[1], nq, sv[3])
+    nf = 0
+    for q in range(nq):
+        u0 = sv[0, q]
+        u1 = sv[1, q]
+        u2 = sv[2, q]
+        u3 = sv[3, q]
+        # cheap exclusion: four values of one sign, far from zero compared with
+        # their variation, leave no room for a crossing within the step
+        if u0 > 0.0 and u1 > 0.0 and u2 > 0.0 and u3 > 0.0 or u0 < 0.0 and u1 < 0.0 and u2 < 0.0 and u3 < 0.0:
+            dmax = max(abs(u1 - u0), abs(u2 - u1), abs(u3 - u2))
+            if min(abs(u0), abs(u1), abs(u2), abs(u3)) > 2.0 * dmax:
+                continue
+        sgn = aux[1 + q]
+        if u0 == 0.0:
+            # starts exactly on the surface: it takes the sign it moves to
+            sgn = 1.0 if u1 > 0.0 else -1.0
+            flips[nf] = q
+            sfrom[nf] = aux[1 + q]
+            sto[nf] = sgn
+            sstar[nf] = 0.0
+            nf += 1
+        nr = _cubic_roots(u0, u1, u2, u3, roots)
+        for k in range(nr):
+            flips[nf] = q
+            sfrom[nf] = sgn
+            sgn = -sgn
+            sto[nf] = sgn
+            sstar[nf] = roots[k]
+            nf += 1
+    return nf, nq, (nd0, nd1, nd2, nd3)
+
+
+@njit(**_JIT)
+def dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, Zs, dAs, tmp, tmp2, ystar, cwk):
+    """Write the dense output at the eval points ``t_eval[j:]`` in (t, tn] into ``y_eval``:
+    the step's continuous extension (:func:`_dense`) plus each earlier switch's state
+    correction (:func:`flapgym.sim.models.jump_correction`) and the model's own (the
+    variational model's saltation, :func:`flapgym.sim.models.saltation_apply`).
+    Returns the index of the first eval point after tn."""
+    n = y.shape[0]
+    m_eval = t_eval.shape[0]
+    while j < m_eval and t_eval[j] <= tn:
+        _dense(y, K, h, (t_eval[j] - t) / h, tmp)
+        sp = (t_eval[j] - t) / h
+        for f in range(nf):
+            if sp > sstar[f]:
+                jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2, cwk)
+        if is_variational(model):
+            for i in range(n):
+                ystar[i] = tmp[i]
+            for f in range(nf):
+                if sp > sstar[f]:
+                    saltation_apply(model, Zs[f], dAs[f], Ajac, (sp - sstar[f]) * h, ystar, tmp)
+        for i in range(n):
+            y_eval[j, i] = tmp[i]
+        j += 1
+    return j
+
+
+@njit(**_JIT)
 def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
     """Integrate ``model`` from t0 to t1 (t1 > t0).
 
@@ -196,12 +312,17 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
     left in the step), in the dense output as well. Without this, each of the ~200
     small jumps per wingbeat costs an error the embedded estimate cannot see.
 
-    Variational model (``MODEL_VARIATIONAL``, states 6..41 the fundamental matrix Psi):
-    each located switch also applies its saltation to Psi (the jump of Psi caused by the
-    perturbation of the switching time, plus the change of A at the switch; see
-    :func:`flapgym.sim.models.saltation_terms`), at the step's end and in the dense
-    output. Other models do not enter these branches.
+    The loop is :func:`dp5_step` (one step), :func:`locate_switches` (the sign changes
+    inside an accepted step), the jump corrections (:func:`flapgym.sim.models.jumps`,
+    :func:`flapgym.sim.models.jump_correction`) and :func:`dense_output`; what differs
+    between models is in their hooks (:mod:`flapgym.sim.models`), chosen when the kernel
+    is compiled for a model. The variational model (``MODEL_VARIATIONAL``, states 6..41
+    the fundamental matrix Psi) adds the saltation of Psi at each switch
+    (:func:`flapgym.sim.models.switch_saltation`, :func:`flapgym.sim.models.end_saltation`;
+    the jump of Psi caused by the perturbation of the switching time, plus the change of
+    A there), at the step's end and in the dense output.
     """
+    literally(model)  # one compiled version per model (its hooks chosen at compile time)
     n = y0.shape[0]
     K = np.empty((7, n))
     y = y0.copy()
@@ -267,33 +388,8 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
             return -3, nfev, nacc, nrej
         if t + 1.01 * h > t1:
             h = t1 - t
-        for s in range(1, 6):
-            for i in range(n):
-                acc = 0.0
-                for q in range(s):
-                    acc += A[s, q] * K[q, i]
-                tmp[i] = y[i] + h * acc
-            rhs(model, t + C[s] * h, tmp, kin, ins, aux, K[s])
-        for i in range(n):
-            acc = 0.0
-            for q in range(6):
-                acc += B[q] * K[q, i]
-            ynew[i] = y[i] + h * acc
-        tn = t + h if t + h < t1 else t1
-        rhs(model, tn, ynew, kin, ins, aux, K[6])
+        tn, err, finite = dp5_step(model, t, t1, h, y, K, kin, ins, aux, atol, rtol, tmp, ynew)
         nfev += 6
-        err = 0.0
-        finite = True
-        for i in range(n):
-            if not (np.isfinite(ynew[i]) and np.isfinite(K[6, i])):
-                finite = False
-                break
-            e = 0.0
-            for q in range(7):
-                e += E[q] * K[q, i]
-            sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
-            r = h * e / sc
-            err += r * r
         if not finite:
             if h > 1e-6 * (t1 - t0):
                 h *= 0.25
@@ -302,53 +398,14 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 continue
             y_end[:] = y
             return -2, nfev, nacc, nrej
-        err = np.sqrt(err / n)
         if err >= 1.0:
             h *= max(MIN_FACTOR, SAFETY * err ** -0.2)
             rejected = True
             nrej += 1
             continue
         # ---- accepted: locate the switches inside the step -------------------------
-        nd0 = node_at(model, t, y, kin, ins)
-        nd3 = node_at(model, tn, ynew, kin, ins)
-        _dense(y, K, h, 1.0 / 3.0, y13)
-        nd1 = node_at(model, t + h / 3.0, y13, kin, ins)
-        _dense(y, K, h, 2.0 / 3.0, y23)
-        nd2 = node_at(model, t + 2.0 * h / 3.0, y23, kin, ins)
-        nq = n_active_switch(model, ns, y)
-        switch_values(ins, nd0[1], nq, sv[0])
-        switch_values(ins, nd1[1], nq, sv[1])
-        switch_values(ins, nd2[1], nq, sv[2])
-        switch_values(ins, nd3[1], nq, sv[3])
-        nf = 0
-        for q in range(nq):
-            u0 = sv[0, q]
-            u1 = sv[1, q]
-            u2 = sv[2, q]
-            u3 = sv[3, q]
-            # cheap exclusion: four values of one sign, far from zero compared with
-            # their variation, leave no room for a crossing within the step
-            if u0 > 0.0 and u1 > 0.0 and u2 > 0.0 and u3 > 0.0 or u0 < 0.0 and u1 < 0.0 and u2 < 0.0 and u3 < 0.0:
-                dmax = max(abs(u1 - u0), abs(u2 - u1), abs(u3 - u2))
-                if min(abs(u0), abs(u1), abs(u2), abs(u3)) > 2.0 * dmax:
-                    continue
-            sgn = aux[1 + q]
-            if u0 == 0.0:
-                # starts exactly on the surface: it takes the sign it moves to
-                sgn = 1.0 if u1 > 0.0 else -1.0
-                flips[nf] = q
-                sfrom[nf] = aux[1 + q]
-                sto[nf] = sgn
-                sstar[nf] = 0.0
-                nf += 1
-            nr = _cubic_roots(u0, u1, u2, u3, roots)
-            for k in range(nr):
-                flips[nf] = q
-                sfrom[nf] = sgn
-                sgn = -sgn
-                sto[nf] = sgn
-                sstar[nf] = roots[k]
-                nf += 1
+        nf, nq, nodes = locate_switches(model, t, tn, h, y, ynew, K, kin, ins, aux, ns, y13, y23, sv, roots,
+                                        flips, sfrom, sto, sstar)
         if nf > 0:
             for i in range(n):
                 corr[i] = 0.0
@@ -367,15 +424,15 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                         tbest = sstar[g]
                         so = sto[g]
                 sother[f] = so
-            jumps(model, ins, (nd0, nd1, nd2, nd3), (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
+            jumps(model, ins, nodes, (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
             for f in range(nf):
                 jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr, cwk)
                 if variational:
+                    # the model's own effect of the switch (the variational model: saltation of Psi)
                     _dense(y, K, h, sstar[f], ystar)
-                    acc = _dense_accel(K, sstar[f])
-                    saltation_terms(model, kin, ins, t + sstar[f] * h, ystar, acc, flips[f], sfrom[f], sto[f], sother[f],
-                                    y[4] == 0.0, Zs[f], dAs[f])
-                    saltation_apply(model, Zs[f], dAs[f], Ajac, (1.0 - sstar[f]) * h, ynew, corr)
+                    switch_saltation(model, kin, ins, t + sstar[f] * h, ystar, _dense_accel(K, sstar[f]), flips[f],
+                                     sfrom[f], sto[f], sother[f], y[4] == 0.0, Zs[f], dAs[f], Ajac,
+                                     (1.0 - sstar[f]) * h, ynew, corr)
             # the switch corrections' neglected terms count as step error
             e2 = 0.0
             for i in range(n):
@@ -388,22 +445,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 nrej += 1
                 continue
             err = max(err, e2)
-        # dense output for eval points in (t, tn]
-        while j < m_eval and t_eval[j] <= tn:
-            _dense(y, K, h, (t_eval[j] - t) / h, tmp)
-            sp = (t_eval[j] - t) / h
-            for f in range(nf):
-                if sp > sstar[f]:
-                    jump_correction(model, Dn[f], sstar[f], sp, h, Ajac, tmp, tmp2, cwk)
-            if variational:
-                for i in range(n):
-                    ystar[i] = tmp[i]
-                for f in range(nf):
-                    if sp > sstar[f]:
-                        saltation_apply(model, Zs[f], dAs[f], Ajac, (sp - sstar[f]) * h, ystar, tmp)
-            for i in range(n):
-                y_eval[j, i] = tmp[i]
-            j += 1
+        j = dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, Zs, dAs, tmp, tmp2, ystar, cwk)
         if err == 0.0:
             factor = MAX_FACTOR
         else:
@@ -425,21 +467,14 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                 if aux_chk[1 + q] != aux[1 + q]:
                     same = False
                     break
-            if same and not variational and derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0]):
+            if same and derivative_after_switches(model, y, K[6], Dn, nf, Ajac, corr, K[0]):
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
             else:
                 if variational:
-                    # a sign that changed without a located crossing (the crossing
-                    # fell at the step's very end, e.g. moved there by the correction):
-                    # its saltation applies at the end of the step
-                    acc = (K[6, 3], K[6, 4], K[6, 5])
-                    for q in range(nq):
-                        if aux_chk[1 + q] != aux[1 + q] and aux[1 + q] != 0.0 and aux_chk[1 + q] != 0.0:
-                            qp = partner(model, ins, q)
-                            saltation_terms(model, kin, ins, t, y, acc, q, aux[1 + q], aux_chk[1 + q],
-                                            aux_chk[1 + qp], y[4] == 0.0, Zs[0], dAs[0])
-                            saltation_apply(model, Zs[0], dAs[0], Ajac, 0.0, y, y)
+                    # signs that changed without a located crossing (the crossing fell at
+                    # the step's very end): the model's effect applies at the step's end
+                    end_saltation(model, kin, ins, t, y, K[6], nq, aux, aux_chk, Zs[0], dAs[0], Ajac)
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
                 rhs(model, t, y, kin, ins, aux, K[0])

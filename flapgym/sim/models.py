@@ -1,8 +1,13 @@
 """Right-hand sides the integrator knows, selected by an integer model code.
 
-``MODEL_PRESCRIBED`` (0): 6 states (x, xdot), all attitudes prescribed (paper eq 18).
-Further models (variational equations, passive abdomen) add a code here and a branch
-in each function below; the integrator itself does not change.
+``MODEL_PRESCRIBED`` (0): 6 states (x, xdot), all attitudes prescribed (paper eq 18);
+``MODEL_VARIATIONAL`` (1, 2): plus the fundamental matrix (Floquet); ``MODEL_PASSIVE`` (3):
+plus the free abdomen pitch. What differs between models are the hooks at the end of this
+file (``model_rhs``, ``model_frames``, ``model_jump_accel``, ``jacobian``,
+``saltation_terms``, ``sample_outputs_at``): each is a table from model code to a compiled
+function, and the choice is made when a kernel is compiled for one model (the code is a
+compile-time constant, ``numba.literally``), so a kernel compiles only its model's code.
+A new model adds a code and its entries in these tables; the integrator does not change.
 
 The models are *switched* systems: the blade-element lift flips direction where a
 station's airflow component U1 or U3 changes sign (SPEC 8), so the right-hand side
@@ -16,21 +21,22 @@ functions here supply the switching functions and the jumps.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import literally, njit, types
+from numba.extending import overload
 
-from flapgym.physics.aero import coefficients, station_force, station_force_changes, wing_velocity_terms
-from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, switch_basis
+from flapgym.physics.aero import station_force, station_force_changes, station_jacobian, wing_velocity_terms
+from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sample_outputs, switch_basis
 from flapgym.physics.kinematics import frames
-from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive
+from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive, sample_outputs_passive
 from flapgym.physics.layout import (
-    AERO_MONARCH, I_AERO, I_BODYRATE, I_CD0, I_CDPI2, I_CT, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
+    I_BODYRATE, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
 )
 from flapgym.physics.so3 import add, cross, mm, mtv, mv
 
 __all__ = [
     "rhs", "n_switch", "classify_state", "node_at", "jumps", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
-    "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply",
-    "is_variational", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
+    "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply", "switch_saltation", "end_saltation",
+    "is_variational", "model_rhs", "model_frames", "model_jump_accel", "sample_outputs_at", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
 
 MODEL_PRESCRIBED = 0
@@ -46,6 +52,43 @@ MODEL_VARIATIONAL_PLAIN = 2
 MODEL_PASSIVE = 3
 MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8}
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
+
+
+def _by_model(name, nargs, table, default=None, pass_model=False):
+    """A compiled function ``name(model, a0, ..., a{nargs-1})`` that calls
+    ``table[model](a0, ...)`` (``default`` for codes not in the table), the choice made
+    when the caller is compiled: ``model`` must be a compile-time constant (the entry
+    kernels take it with ``numba.literally``), so a kernel compiled for one model
+    contains, and compiles, only that model's code. ``pass_model`` passes ``model`` on
+    as the first argument. (Generated with explicit arguments: numba's overloads need the
+    typing and implementation signatures equal, and do not bind ``fn(model, *args)``.)"""
+    names = ", ".join(f"a{i}" for i in range(nargs))
+    ns = {"literally": literally, "NotImplementedError": NotImplementedError}
+    exec(f"def {name}(model, {names}):\n    raise NotImplementedError({name!r})\n", ns)
+    stub = ns[name]
+    stub.__module__ = __name__
+    ns["stub"] = stub
+    exec(f"def force(model, {names}):\n    return stub(literally(model), {names})\n", ns)
+    force = ns["force"]
+    impls = {}
+
+    def select(model, *args):
+        if not isinstance(model, types.IntegerLiteral):
+            return force  # the caller recompiles with its model argument literal
+        fn = table.get(model.literal_value, default)
+        if fn is None:
+            raise ValueError(f"{name}: unknown model code {model.literal_value}")
+        if fn not in impls:
+            call = f"fn(model, {names})" if pass_model else f"fn({names})"
+            d = {"fn": fn}
+            exec(f"def impl(model, {names}):\n    return {call}\n", d)
+            impls[fn] = d["impl"]
+        return impls[fn]
+
+    ns["select"] = select
+    exec(f"def typing(model, {names}):\n    return select(model, {names})\n", ns)
+    overload(stub, prefer_literal=True, jit_options=dict(nogil=True, error_model="numpy"))(ns["typing"])
+    return stub
 
 
 @njit(**_JIT)
@@ -75,14 +118,7 @@ def pos_index(model, i):
 @njit(**_JIT)
 def rhs(model, t, y, kin, ins, aux, dy):
     """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``."""
-    if model == MODEL_PRESCRIBED:
-        rhs_prescribed(t, y, kin, ins, aux, dy)
-    elif model == MODEL_VARIATIONAL or model == MODEL_VARIATIONAL_PLAIN:
-        rhs_variational(t, y, kin, ins, aux, dy)
-    elif model == MODEL_PASSIVE:
-        rhs_passive(t, y, kin, ins, aux, dy)
-    else:
-        raise ValueError("unknown model code")
+    model_rhs(literally(model), t, y, kin, ins, aux, dy)
 
 
 @njit(**_JIT)
@@ -109,10 +145,7 @@ def classify_state(model, t, y, kin, ins, aux):
 @njit(**_JIT)
 def node_at(model, t, y, kin, ins):
     """(frames, switching basis) at (t, y): what :func:`flapgym.physics.dynamics.switch_values` and :func:`jumps` read."""
-    if model == MODEL_PASSIVE:
-        fr = passive_frames(kin, t, y[6], y[7])
-    else:
-        fr = frames(kin, t)
+    fr = model_frames(model, kin, t, y)
     return fr, switch_basis(ins, fr, (y[3], y[4], y[5]))
 
 
@@ -153,16 +186,7 @@ def _jump_map(model, ins, fr, sym, M):
                 q = (QL[col], QL[3 + col], QL[6 + col])
             g = mv(R, q)
             da = (g[0] * im, g[1] * im, g[2] * im)
-            if model == MODEL_PASSIVE:
-                dx, dth = passive_jump(ins, fr, da)
-                M[w, c, 3] = dx[0]
-                M[w, c, 4] = dx[1]
-                M[w, c, 5] = dx[2]
-                M[w, c, 7] = dth
-            else:
-                M[w, c, 3] = da[0]
-                M[w, c, 4] = da[1]
-                M[w, c, 5] = da[2]
+            model_jump_accel(model, ins, fr, da, M[w, c])
 
 
 @njit(**_JIT)
@@ -226,7 +250,7 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
     (new signs) and A times the velocity correction; positions' derivative is the
     corrected velocity itself. First order in the correction (~1e-5 m/s). Returns False
     (nothing written) for models where a fresh evaluation is needed instead."""
-    if model == MODEL_PASSIVE:
+    if model == MODEL_PASSIVE or is_variational(model):
         return False
     for i in range(6):
         acc = K6[i]
@@ -249,17 +273,20 @@ def jacobian_max_age(model, kin):
 
 
 @njit(**_JIT)
-def jacobian(model, t, y, kin, ins, aux, f0, A, tmp, dy):
+def _jacobian_analytic(model, t, y, kin, ins, aux, f0, A, tmp, dy):
+    """:func:`jacobian` of the variational models: the analytic A (:func:`velocity_jacobian`)."""
+    Av = velocity_jacobian(ins, frames(kin, t), (y[3], y[4], y[5]), aux)
+    for r in range(3):
+        for c in range(3):
+            A[r, c] = Av[3 * r + c]
+    return 1
+
+
+@njit(**_JIT)
+def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
     """A = d(xddot)/d(xdot) (3x3) at (t, y) with the signs in ``aux`` (forward differences
     about ``f0`` = dy/dt there). With zero lateral velocity the lateral column and row
-    vanish by symmetry and are not evaluated. Returns the number of evaluations.
-    The variational model has the analytic A (:func:`velocity_jacobian`)."""
-    if is_variational(model):
-        Av = velocity_jacobian(ins, frames(kin, t), (y[3], y[4], y[5]), aux)
-        for r in range(3):
-            for c in range(3):
-                A[r, c] = Av[3 * r + c]
-        return 1
+    vanish by symmetry and are not evaluated. Returns the number of evaluations."""
     sym = y[4] == 0.0
     nv = n_vel(model)
     for c in range(nv):
@@ -361,53 +388,6 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err, wk):
 
 
 @njit(**_JIT)
-def _coefficient_slopes(ins, cu, su):
-    """(dC_L/dalpha, dC_D/dalpha) at cos(alpha) = cu, sin(alpha) = su (per radian)."""
-    if ins[I_AERO] == AERO_MONARCH:
-        a = np.arctan2(su, cu)
-        # C_L = 0.225 + 1.58 sin(2.13 a - 7.2 deg), C_D = 1.92 - 1.55 cos(2.04 a - 9.82 deg)
-        dCL = 1.58 * 2.13 * np.cos(2.13 * a - 7.2 * np.pi / 180.0)
-        dCD = 1.55 * 2.04 * np.sin(2.04 * a - 9.82 * np.pi / 180.0)
-        return dCL, dCD
-    # C_L = C_T sin 2a, C_D = C_D0 cos^2 a + C_Dpi2 sin^2 a
-    dCL = 2.0 * ins[I_CT] * (cu * cu - su * su)
-    dCD = (ins[I_CDPI2] - ins[I_CD0]) * 2.0 * su * cu
-    return dCL, dCD
-
-
-@njit(**_JIT)
-def station_jacobian(ins, U1, U3, s1, s3, w):
-    """Derivative of one blade element's force (dF1, dF3) (see
-    :func:`flapgym.physics.aero.station_force`) with respect to (U1, U3) at the signs
-    (s1, s3): returns (G11, G13, G31, G33), G_ij = d dF_i / d U_j.
-
-    With |U| = sqrt(U1^2 + U3^2), alpha = atan2(s3 U3, s1 U1) (so dalpha/dU1 =
-    -s1 s3 U3 / |U|^2, dalpha/dU3 = s1 s3 U1 / |U|^2) and k = rho w / 2:
-    dF1 = k |U| (C_L s U3 - C_D U1), dF3 = k |U| (-C_L s U1 - C_D U3), s = s1 s3.
-    """
-    UU2 = U1 * U1 + U3 * U3
-    if UU2 == 0.0:
-        return 0.0, 0.0, 0.0, 0.0
-    UU = np.sqrt(UU2)
-    iu = 1.0 / UU
-    cu = s1 * U1 * iu
-    su = s3 * U3 * iu
-    CL, CD = coefficients(ins, cu, su)
-    dCL, dCD = _coefficient_slopes(ins, cu, su)
-    sg = s1 * s3
-    k = 0.5 * ins[I_RHO] * w
-    da1 = -sg * U3 / UU2
-    da3 = sg * U1 / UU2
-    f1 = CL * sg * U3 - CD * U1
-    f3 = -CL * sg * U1 - CD * U3
-    G11 = k * (U1 * iu * f1 + UU * (dCL * da1 * sg * U3 - dCD * da1 * U1 - CD))
-    G13 = k * (U3 * iu * f1 + UU * (dCL * da3 * sg * U3 + CL * sg - dCD * da3 * U1))
-    G31 = k * (U1 * iu * f3 + UU * (-dCL * da1 * sg * U1 - CL * sg - dCD * da1 * U3))
-    G33 = k * (U3 * iu * f3 + UU * (-dCL * da3 * sg * U1 - dCD * da3 * U3 - CD))
-    return G11, G13, G31, G33
-
-
-@njit(**_JIT)
 def _wing_G(ins, a1, a3, b1, b3, sign, aux, off):
     """Sum over the stations of one wing of :func:`station_jacobian` (signs as in wing_force)."""
     n = int(ins[I_NST])
@@ -497,7 +477,17 @@ def rhs_variational(t, y, kin, ins, aux, dy):
 
 
 @njit(**_JIT)
-def saltation_terms(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA):
+def _no_saltation(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA):
+    """:func:`saltation_terms` of the models without saltation: Z = 0, dA = 0."""
+    for r in range(3):
+        for c in range(6):
+            Z[r, c] = 0.0
+        for c in range(3):
+            dA[r, c] = 0.0
+
+
+@njit(**_JIT)
+def _saltation_terms(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA):
     """The effect of switch ``j`` (at time ``ts``) on the variations.
 
     At a switch the state is continuous but xddot jumps by Delta a, so a perturbation
@@ -517,8 +507,6 @@ def saltation_terms(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym,
             Z[r, c] = 0.0
         for c in range(3):
             dA[r, c] = 0.0
-    if model != MODEL_VARIATIONAL:
-        return
     n = int(ins[I_NST])
     wing = j // (2 * n)
     comp = (j // n) % 2
@@ -608,3 +596,85 @@ def saltation_apply(model, Z, dA, A, tau, yp, out):
             AZ = A[q, 0] * Z[0, c] + A[q, 1] * Z[1, c] + A[q, 2] * Z[2, c]
             out[6 + 18 + 6 * q + c] += Z[q, c] + tau * (AZ + dAP)
             out[6 + 6 * q + c] += tau * Z[q, c] + 0.5 * tau * tau * dAP
+
+
+@njit(**_JIT)
+def switch_saltation(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA, A, tau, yp, out):
+    """The variational model's effect of a located switch ``j`` at time ``ts`` (state ``ys``,
+    acceleration ``acc`` there): its saltation terms Z, dA (:func:`saltation_terms`) and
+    their change of Psi a time ``tau`` later added to ``out`` (:func:`saltation_apply`)."""
+    saltation_terms(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA)
+    saltation_apply(model, Z, dA, A, tau, yp, out)
+
+
+@njit(**_JIT)
+def end_saltation(model, kin, ins, t, y, K6, nq, aux, aux_chk, Z, dA, A):
+    """The variational model's effect of the sign changes found at the end of a step
+    without a located crossing (``aux`` the integrated signs, ``aux_chk`` the true ones
+    at (t, y)): each one's saltation applied to ``y`` at once."""
+    acc = (K6[3], K6[4], K6[5])
+    for q in range(nq):
+        if aux_chk[1 + q] != aux[1 + q] and aux[1 + q] != 0.0 and aux_chk[1 + q] != 0.0:
+            qp = partner(model, ins, q)
+            saltation_terms(model, kin, ins, t, y, acc, q, aux[1 + q], aux_chk[1 + q],
+                            aux_chk[1 + qp], y[4] == 0.0, Z, dA)
+            saltation_apply(model, Z, dA, A, 0.0, y, y)
+
+
+# ---- the model hooks: one implementation per model, chosen at compile time ------------
+
+
+@njit(**_JIT)
+def _frames_plain(kin, t, y):
+    return frames(kin, t)
+
+
+@njit(**_JIT)
+def _frames_passive(kin, t, y):
+    return passive_frames(kin, t, y[6], y[7])
+
+
+@njit(**_JIT)
+def _jump_accel_plain(ins, fr, da, row):
+    row[3] = da[0]
+    row[4] = da[1]
+    row[5] = da[2]
+
+
+@njit(**_JIT)
+def _jump_accel_passive(ins, fr, da, row):
+    dx, dth = passive_jump(ins, fr, da)
+    row[3] = dx[0]
+    row[4] = dx[1]
+    row[5] = dx[2]
+    row[7] = dth
+
+
+@njit(**_JIT)
+def _sample_plain(t, x, v, y, kin, ins, out):
+    sample_outputs(t, x, v, kin, ins, out)
+
+
+@njit(**_JIT)
+def _sample_passive(t, x, v, y, kin, ins, out):
+    sample_outputs_passive(t, x, v, y[6], y[7], kin, ins, out)
+
+
+#: dy/dt of ``model`` (``model_rhs(model, t, y, kin, ins, aux, dy)``).
+model_rhs = _by_model("model_rhs", 6, {
+    MODEL_PRESCRIBED: rhs_prescribed, MODEL_VARIATIONAL: rhs_variational,
+    MODEL_VARIATIONAL_PLAIN: rhs_variational, MODEL_PASSIVE: rhs_passive,
+})
+#: The frames (attitudes and rates) at (t, y): the passive model takes the abdomen's from the state.
+model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive}, default=_frames_plain)
+#: Write the jump of the velocity-like derivatives for a jump ``da`` of the aerodynamic
+#: acceleration into ``row`` (n,) (the passive model through its mass matrix).
+model_jump_accel = _by_model("model_jump_accel", 4, {MODEL_PASSIVE: _jump_accel_passive}, default=_jump_accel_plain)
+#: The sampled outputs at one grid point ``y`` (the passive model's abdomen from the state).
+sample_outputs_at = _by_model("sample_outputs_at", 7, {MODEL_PASSIVE: _sample_passive}, default=_sample_plain)
+jacobian = _by_model("jacobian", 9, {
+    MODEL_VARIATIONAL: _jacobian_analytic, MODEL_VARIATIONAL_PLAIN: _jacobian_analytic,
+}, default=_jacobian_fd, pass_model=True)
+jacobian.__doc__ = _jacobian_fd.__doc__ + "\n    The variational models have the analytic A (:func:`velocity_jacobian`)."
+saltation_terms = _by_model("saltation_terms", 12, {MODEL_VARIATIONAL: _saltation_terms}, default=_no_saltation, pass_model=True)
+saltation_terms.__doc__ = _saltation_terms.__doc__

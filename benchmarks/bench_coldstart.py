@@ -1,0 +1,102 @@
+"""Cold-start CPU times: what a fresh install, container or CI job pays before its first step.
+
+    python benchmarks/bench_coldstart.py                 # this tree
+    python benchmarks/bench_coldstart.py --tree /other   # another checkout, same machine
+
+Each figure is the CPU time (user + system, ``resource.getrusage`` of the child) of a fresh
+Python subprocess with ``NUMBA_CACHE_DIR`` pointed at a new empty folder, so nothing is
+loaded from a compile cache:
+
+- ``env``: import flapgym + gymnasium, ``make("flapgym/MonarchHover-v0")``, reset, one step;
+- ``vector``: in the same process after ``env``, ``make_vec(..., num_envs=4)``, reset, one
+  step (the batched kernel), reported as the extra CPU;
+- ``simulate``: ``flapgym simulate --gait monarch-hover`` (the CLI);
+- ``warm``: ``env`` again with the cache the first run filled;
+- ``copy``: with that warm cache, the first step of a ``copy.deepcopy`` of a stepped env and of
+  a pickled-and-unpickled one (no compile: both reuse the loaded kernels).
+
+CPU seconds, not wall time: the machine may be shared. Prints one JSON object last.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+_ENV = r"""
+import resource, sys, json
+def cpu():
+    r = resource.getrusage(resource.RUSAGE_SELF); return r.ru_utime + r.ru_stime
+import gymnasium as gym, flapgym
+env = gym.make("flapgym/MonarchHover-v0"); env.reset(seed=0); env.step(env.action_space.sample())
+out = {"env": cpu()}
+if "vector" in sys.argv:
+    v = gym.make_vec("flapgym/MonarchHover-v0", num_envs=4); v.reset(seed=0); v.step(v.action_space.sample())
+    out["vector"] = cpu() - out["env"]
+if "copy" in sys.argv:
+    import copy, pickle
+    e = gym.make("flapgym/MonarchHover-v0").unwrapped; e.reset(seed=0); e.step(e.action_space.sample())
+    for how in ("deepcopy", "pickle"):
+        c = copy.deepcopy(e) if how == "deepcopy" else pickle.loads(pickle.dumps(e))
+        t0 = cpu(); c.step(c.action_space.sample()); out[how] = cpu() - t0
+print("RESULT " + json.dumps(out))
+"""
+
+
+def _child(args: list[str], cache: str, tree: Path) -> tuple[float, dict]:
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(tree))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p = subprocess.run([sys.executable, *args], env=env, capture_output=True, text=True, cwd=tempfile.gettempdir())
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed:\n{p.stderr[-3000:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    res = {}
+    for line in p.stdout.splitlines():
+        if line.startswith("RESULT "):
+            res = json.loads(line[7:])
+    return cpu, res
+
+
+def measure(tree: Path = ROOT) -> dict[str, float]:
+    out: dict[str, float] = {}
+    with tempfile.TemporaryDirectory(prefix="flapgym-cold-") as tmp:
+        c1 = os.path.join(tmp, "env")
+        total, r = _child(["-c", _ENV, "vector"], c1, tree)
+        out["env"] = r["env"]
+        out["vector"] = r["vector"]
+        out["env_process_total"] = total
+        _, r = _child(["-c", _ENV, "copy"], c1, tree)
+        out["warm_env"] = r["env"]
+        out["deepcopy_first_step"] = r["deepcopy"]
+        out["unpickled_first_step"] = r["pickle"]
+        out["simulate"], _ = _child(["-m", "flapgym", "simulate", "--gait", "monarch-hover"],
+                                    os.path.join(tmp, "sim"), tree)
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--tree", type=Path, default=ROOT, help="flapgym checkout to measure (default: this one)")
+    a = ap.parse_args()
+    r = measure(a.tree.resolve())
+    print(f"cold start, CPU seconds ({a.tree.resolve()}; fresh NUMBA_CACHE_DIR per run):")
+    print(f"  import + make + reset + first step, MonarchHover-v0   {r['env']:7.1f}")
+    print(f"  + first step of the batched vector env (4 envs)       {r['vector']:7.1f}")
+    print(f"  flapgym simulate --gait monarch-hover                 {r['simulate']:7.1f}")
+    print(f"  warm cache: import + make + reset + first step        {r['warm_env']:7.1f}")
+    print(f"  warm cache: first step of a deep-copied env           {r['deepcopy_first_step']:7.2f}")
+    print(f"  warm cache: first step of an unpickled env            {r['unpickled_first_step']:7.2f}")
+    print(json.dumps(r))
+
+
+if __name__ == "__main__":
+    main()

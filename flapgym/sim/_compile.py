@@ -1,0 +1,132 @@
+"""First-use compilation: the one-line notice, the cache location, and ``warmup``.
+
+The simulator's kernels are compiled by numba on first use and cached on disk
+(``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
+an empty cache the first simulation compiles for a while; :func:`_compile_notice`
+makes that visible: the first compilation of any flapgym kernel in a process prints one
+line to stderr saying so and how long it usually takes. :func:`warmup` compiles every
+kernel ahead of time (``flapgym warmup``: for container images and CI caches).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba.core import event
+
+__all__ = ["read_only", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
+
+#: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
+#: ``benchmarks/bench_coldstart.py``); quoted by the notice.
+TYPICAL_COMPILE_CPU_S = 60
+
+_state = {"listener": None, "shown": False}
+
+
+def read_only(a: np.ndarray) -> np.ndarray:
+    """``a`` itself if read-only, else a read-only view of it (no copy): the kernels are
+    compiled for read-only ``ins`` only, so a writable copy does not compile them again."""
+    if not a.flags.writeable:
+        return a
+    v = a.view()
+    v.setflags(write=False)
+    return v
+
+
+def cache_dir() -> str:
+    """Where numba keeps flapgym's compiled kernels."""
+    d = os.environ.get("NUMBA_CACHE_DIR")
+    if d:
+        return str(Path(d).resolve())
+    return str(Path(__file__).resolve().parent.parent) + os.sep + "**" + os.sep + "__pycache__"
+
+
+class _Notice(event.Listener):
+    def on_start(self, ev):
+        if _state["shown"]:
+            return
+        disp = ev.data.get("dispatcher")
+        mod = getattr(getattr(disp, "py_func", None), "__module__", "") or ""
+        if not mod.startswith("flapgym."):
+            return
+        _state["shown"] = True
+        print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
+              f"usually about {TYPICAL_COMPILE_CPU_S} s of CPU, once; cached in {cache_dir()}; "
+              f"`flapgym warmup` does this ahead of time)", file=sys.stderr, flush=True)
+
+    def on_end(self, ev):
+        pass
+
+
+def _compile_notice() -> None:
+    """Print one line to stderr when a flapgym kernel starts compiling (once per process).
+
+    Idempotent; :mod:`flapgym.sim.core` calls it on import, so every simulation entry
+    has it."""
+    if _state["listener"] is None:
+        _state["listener"] = _Notice()
+        event.register("numba:compile", _state["listener"])
+
+
+def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive"), *,
+           verbose: bool = True) -> dict[str, float]:
+    """Compile every kernel (loading them from the cache where they are already there).
+
+    Returns the CPU seconds each took in this process (near 0 for a warm cache)."""
+    import flapgym
+    from flapgym.physics import layout as L
+    from flapgym.sim import core
+    from flapgym.sim.integrate import dp5
+    from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
+    from flapgym.sim.simulate import ModelOptions, _atol, pack_insect
+
+    g = flapgym.load_gait("monarch-hover")
+    opts = ModelOptions()
+    ins = pack_insect(flapgym.load_insect("monarch"), opts)
+    kin = g.kin()
+    T = 1.0 / g.f
+    ns = 5
+    took: dict[str, float] = {}
+
+    def run(model, n_state, kin_row):
+        y0 = np.zeros(n_state)
+        y0[3:6] = g.v0
+        y_end = np.empty(n_state)
+        scal = np.empty(core.S_LEN)
+        core.run_wingbeats(model, kin_row, ins, y0, T, 1, ns, opts.rtol, _atol(ins, opts, n_state), T / 40.0,
+                           opts.max_steps, 1.0, 1.0, True, np.empty(ns), np.empty((ns, n_state)),
+                           np.empty((ns, L.O_LEN)), y_end, scal)
+
+    for name in models:
+        t0 = time.process_time()
+        if name == "prescribed":
+            run(MODEL_PRESCRIBED, 6, kin)
+        elif name == "batch":
+            kins = np.ascontiguousarray(np.tile(kin, (2, 1)))
+            y0s = np.zeros((2, 6))
+            y0s[:, 3:] = g.v0
+            core.run_batch(MODEL_PRESCRIBED, kins, ins, y0s, 1, ns, opts.rtol,
+                           np.ascontiguousarray(np.tile(_atol(ins, opts), (2, 1))), np.full(2, T / 40.0),
+                           opts.max_steps, 1.0, 1.0, True, np.empty((2, 6)), np.empty((2, core.S_LEN)))
+        elif name == "variational":
+            for model in (MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN):
+                y0 = np.zeros(42)
+                y0[3:6] = g.v0
+                y0[6:] = np.eye(6).ravel()
+                te = np.empty(0)
+                dp5(model, kin, ins, 0.0, T, y0, opts.rtol, _atol(ins, opts, 42), T / 40.0, opts.max_steps,
+                    te, np.empty((0, 42)), np.empty(42))
+        elif name == "passive":
+            pk = kin.copy()
+            pk[L.K_SPRING_K] = 1e-4
+            run(MODEL_PASSIVE, 8, pk)
+        else:
+            raise ValueError(f"unknown kernel group {name!r}")
+        took[name] = time.process_time() - t0
+        if verbose:
+            print(f"  {name:12s} {took[name]:7.1f} s CPU", file=sys.stderr, flush=True)
+    return took
