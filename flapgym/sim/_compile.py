@@ -74,56 +74,43 @@ def _compile_notice() -> None:
 
 def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive"), *,
            verbose: bool = True) -> dict[str, float]:
-    """Compile every kernel (loading them from the cache where they are already there).
-
-    Returns the CPU seconds each took in this process (near 0 for a warm cache)."""
+    """Compile every kernel (loading them from the cache where they are already there),
+    through the simulator entry (:class:`flapgym.sim.simulate.Simulator`) and, for the
+    envs' batched step, the batched driver, so that exactly the compiled versions later
+    calls use are made. Returns the CPU seconds each group took in this process (near 0
+    for a warm cache)."""
     import flapgym
     from flapgym.physics import layout as L
     from flapgym.sim import core
-    from flapgym.sim.integrate import dp5
-    from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
-    from flapgym.sim.simulate import ModelOptions, _atol, pack_insect
+    from flapgym.sim.simulate import ModelOptions, Simulator, _atol, pack_insect
 
     g = flapgym.load_gait("monarch-hover")
-    opts = ModelOptions()
-    ins = pack_insect(flapgym.load_insect("monarch"), opts)
+    sim = Simulator("monarch")
     kin = g.kin()
     T = 1.0 / g.f
-    ns = 5
+    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
     took: dict[str, float] = {}
-
-    def run(model, n_state, kin_row):
-        y0 = np.zeros(n_state)
-        y0[3:6] = g.v0
-        y_end = np.empty(n_state)
-        scal = np.empty(core.S_LEN)
-        core.run_wingbeats(model, kin_row, ins, y0, T, 1, ns, opts.rtol, _atol(ins, opts, n_state), T / 40.0,
-                           opts.max_steps, 1.0, 1.0, True, np.empty(ns), np.empty((ns, n_state)),
-                           np.empty((ns, L.O_LEN)), y_end, scal)
-
     for name in models:
         t0 = time.process_time()
         if name == "prescribed":
-            run(MODEL_PRESCRIBED, 6, kin)
+            sim.run(kin, y0, n_samples=5)
         elif name == "batch":
+            sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)
+            # the envs' batched step
+            opts = ModelOptions()
+            ins = pack_insect(flapgym.load_insect("monarch"), opts)
             kins = np.ascontiguousarray(np.tile(kin, (2, 1)))
-            y0s = np.zeros((2, 6))
-            y0s[:, 3:] = g.v0
-            core.run_batch(MODEL_PRESCRIBED, kins, ins, y0s, 1, ns, opts.rtol,
+            core.run_batch(0, kins, ins, np.ascontiguousarray(np.tile(y0, (2, 1))), 1, 5, opts.rtol,
                            np.ascontiguousarray(np.tile(_atol(ins, opts), (2, 1))), np.full(2, T / 40.0),
-                           opts.max_steps, 1.0, 1.0, True, np.empty((2, 6)), np.empty((2, core.S_LEN)))
+                           opts.max_steps, core.W1, core.W2, True, np.empty((2, 6)), np.empty((2, core.S_LEN)))
         elif name == "variational":
-            for model in (MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN):
-                y0 = np.zeros(42)
-                y0[3:6] = g.v0
-                y0[6:] = np.eye(6).ravel()
-                te = np.empty(0)
-                dp5(model, kin, ins, 0.0, T, y0, opts.rtol, _atol(ins, opts, 42), T / 40.0, opts.max_steps,
-                    te, np.empty((0, 42)), np.empty(42))
+            z0 = np.concatenate([y0, np.eye(6).ravel()])
+            for model in ("variational", "variational-plain"):
+                sim.flow(kin, z0, 0.0, T, model=model)
         elif name == "passive":
             pk = kin.copy()
             pk[L.K_SPRING_K] = 1e-4
-            run(MODEL_PASSIVE, 8, pk)
+            sim.run(pk, np.r_[y0, 0.0, 0.0], n_samples=5, model="passive")
         else:
             raise ValueError(f"unknown kernel group {name!r}")
         took[name] = time.process_time() - t0
