@@ -21,8 +21,8 @@ from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
 from flapgym.sim._compile import _compile_notice, read_only
-from flapgym.sim.integrate import dp5
-from flapgym.sim.models import sample_outputs_at
+from flapgym.sim.integrate import dp5_kernel
+from flapgym.sim.models import MODEL_STATE_SIZE, sample_outputs_at
 
 __all__ = ["run_wingbeats", "run_batch", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
@@ -62,7 +62,7 @@ def _run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, m
     for k in range(m):
         t_grid[k] = k * dt
     t_grid[m - 1] = periods * T
-    status, nfev, nacc, nrej = dp5(model, kin, ins, 0.0, periods * T, y0, rtol, atol, h0,
+    status, nfev, nacc, nrej = dp5_kernel(model, kin, ins, 0.0, periods * T, y0, rtol, atol, h0,
                                    max_steps, t_grid, y_grid, y_end)
     scal[S_STATUS] = status
     scal[S_NFEV] = nfev
@@ -159,24 +159,53 @@ def _run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_s
 _compile_notice()
 
 
+def _entries(code):
+    """Compiled entries with the model code fixed: a Python call of a kernel that takes the
+    code as a compile-time constant (``numba.literally``) would go through numba's slow
+    dispatch on every call; these have plain signatures."""
+
+    @njit(cache=True, nogil=True, error_model="numpy")
+    def wingbeats(kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                  w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
+        _run_wingbeats(code, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                       w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
+
+    @njit(cache=True, error_model="numpy")
+    def batch(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+              w1, w2, want_outputs, y_ends, scals):
+        _run_batch(code, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+                   w1, w2, want_outputs, y_ends, scals)
+
+    @njit(cache=True, error_model="numpy")
+    def rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+             w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
+        _run_rows(code, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+                  w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
+
+    return wingbeats, batch, rows
+
+
+_ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
+
+
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
     """:func:`_run_wingbeats` (arguments and results there) with ``ins`` passed read-only:
     one compiled version whether the caller holds the cached read-only array or a
     writable copy of it (a deep-copied or unpickled env), not one compile for each."""
-    _run_wingbeats(model, kin, read_only(ins), y0, T, periods, n_samples, rtol, atol, h0, max_steps,
-                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
+    _ENTRY[int(model)][0](kin, read_only(ins), y0, T, periods, n_samples, rtol, atol, h0, max_steps,
+                          w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
 
 
 def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
               w1, w2, want_outputs, y_ends, scals):
     """:func:`_run_batch` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
-    _run_batch(model, kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-               w1, w2, want_outputs, y_ends, scals)
+    _ENTRY[int(model)][1](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+                          w1, w2, want_outputs, y_ends, scals)
 
 
 def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
     """:func:`_run_rows` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
-    _run_rows(model, kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
+    _ENTRY[int(model)][2](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+                          w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)

@@ -18,11 +18,11 @@ from numba import literally, njit
 from flapgym.physics.dynamics import switch_values
 from flapgym.sim.models import (
     classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
-    jump_correction, jumps, n_active_switch, n_switch, node_at, partner, rhs, saltation_apply,
+    jump_correction, jumps, MODEL_STATE_SIZE, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
     switch_saltation,
 )
 
-__all__ = ["dp5", "STATUS_MESSAGES", "C", "A", "B", "E", "P"]
+__all__ = ["dp5", "dp5_kernel", "dp5_step", "locate_switches", "dense_output", "STATUS_MESSAGES", "C", "A", "B", "E", "P"]
 
 C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0])
 A = np.array(
@@ -191,14 +191,14 @@ def dp5_step(model, t, t1, h, y, K, kin, ins, aux, atol, rtol, tmp, ynew):
             for q in range(s):
                 acc += A[s, q] * K[q, i]
             tmp[i] = y[i] + h * acc
-        rhs(model, t + C[s] * h, tmp, kin, ins, aux, K[s])
+        model_rhs(model, t + C[s] * h, tmp, kin, ins, aux, K[s])
     for i in range(n):
         acc = 0.0
         for q in range(6):
             acc += B[q] * K[q, i]
         ynew[i] = y[i] + h * acc
     tn = t + h if t + h < t1 else t1
-    rhs(model, tn, ynew, kin, ins, aux, K[6])
+    model_rhs(model, tn, ynew, kin, ins, aux, K[6])
     err = 0.0
     for i in range(n):
         if not (np.isfinite(ynew[i]) and np.isfinite(K[6, i])):
@@ -293,8 +293,20 @@ def dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, 
     return j
 
 
-@njit(**_JIT)
 def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
+    """:func:`dp5_kernel` called from Python (arguments and results there)."""
+    return _DP5_ENTRY[int(model)](kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end)
+
+
+def _dp5_entry(code):
+    @njit(**_JIT)
+    def entry(kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
+        return dp5_kernel(code, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end)
+    return entry
+
+
+@njit(**_JIT)
+def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
     """Integrate ``model`` from t0 to t1 (t1 > t0).
 
     Parameters: ``y0`` (n,) initial state; ``rtol`` scalar; ``atol`` (n,) absolute
@@ -367,7 +379,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
         j += 1
     t = t0
     classify_state(model, t, y, kin, ins, aux)
-    rhs(model, t, y, kin, ins, aux, K[0])
+    model_rhs(model, t, y, kin, ins, aux, K[0])
     nfev = 1
     for i in range(n):
         if not np.isfinite(K[0, i]):
@@ -477,7 +489,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
                     end_saltation(model, kin, ins, t, y, K[6], nq, aux, aux_chk, Zs[0], dAs[0], Ajac)
                 for q in range(ns):
                     aux[1 + q] = aux_chk[1 + q]
-                rhs(model, t, y, kin, ins, aux, K[0])
+                model_rhs(model, t, y, kin, ins, aux, K[0])
                 nfev += 1
         else:
             for i in range(n):
@@ -492,3 +504,7 @@ def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, 
         j += 1
     y_end[:] = y
     return 0, nfev, nacc, nrej
+
+
+#: compiled entries with the model code fixed (see :func:`dp5`)
+_DP5_ENTRY = {code: _dp5_entry(code) for code in MODEL_STATE_SIZE}

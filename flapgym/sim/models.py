@@ -115,10 +115,17 @@ def pos_index(model, i):
     return i if i < 3 else 6
 
 
-@njit(**_JIT)
 def rhs(model, t, y, kin, ins, aux, dy):
-    """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``."""
-    model_rhs(literally(model), t, y, kin, ins, aux, dy)
+    """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``
+    (from Python; compiled code calls :data:`model_rhs`)."""
+    _RHS_ENTRY[int(model)](t, y, kin, ins, aux, dy)
+
+
+def _rhs_entry(code):
+    @njit(**_JIT)
+    def entry(t, y, kin, ins, aux, dy):
+        model_rhs(code, t, y, kin, ins, aux, dy)
+    return entry
 
 
 @njit(**_JIT)
@@ -299,7 +306,7 @@ def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
         ic = vel_index(model, c)
         eps = 1e-7 * max(1.0, abs(y[ic]))
         tmp[ic] += eps
-        rhs(model, t, tmp, kin, ins, aux, dy)
+        model_rhs(model, t, tmp, kin, ins, aux, dy)
         for r in range(nv):
             ir = vel_index(model, r)
             A[r, c] = (dy[ir] - f0[ir]) / eps
@@ -678,3 +685,7 @@ jacobian = _by_model("jacobian", 9, {
 jacobian.__doc__ = _jacobian_fd.__doc__ + "\n    The variational models have the analytic A (:func:`velocity_jacobian`)."
 saltation_terms = _by_model("saltation_terms", 12, {MODEL_VARIATIONAL: _saltation_terms}, default=_no_saltation, pass_model=True)
 saltation_terms.__doc__ = _saltation_terms.__doc__
+
+#: compiled entries with the model code fixed (a Python call of a kernel that takes the
+#: code as a compile-time constant would go through numba's slow dispatch every time)
+_RHS_ENTRY = {code: _rhs_entry(code) for code in MODEL_STATE_SIZE}
