@@ -29,8 +29,8 @@ def test_a_yaml_insect_flies_like_the_shipped_one(tmp_path):
     p.write_text(TEST_MOTH)
     moth = flapgym.load_insect(p)
     assert moth.name == "test-moth"
-    r = flapgym.simulate(p, "hawkmoth-hover", outputs=False)
-    ref = flapgym.simulate("hawkmoth", "hawkmoth-hover", outputs=False)
+    r = flapgym.simulate(p, "hawkmoth-hover")
+    ref = flapgym.simulate("hawkmoth", "hawkmoth-hover")
     assert r.status == 0
     # the same numbers as the shipped hawkmoth: the file is all an insect is
     assert r.J == ref.J

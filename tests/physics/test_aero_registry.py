@@ -73,7 +73,7 @@ def test_station_jacobian_is_the_derivative_of_the_station_force(kind):
 def test_an_insect_with_each_model_flies(kind):
     ins, aero = _ins(kind)
     ins_obj = dataclasses.replace(flapgym.load_insect("monarch"), aero=aero)
-    r = flapgym.simulate(ins_obj, "monarch-hover", outputs=False)
+    r = flapgym.simulate(ins_obj, "monarch-hover")
     assert r.status == 0 and np.isfinite(r.J) and r.J > 0
 
 
