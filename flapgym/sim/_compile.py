@@ -1,0 +1,119 @@
+"""First-use compilation: the one-line notice, the cache location, and ``warmup``.
+
+The simulator's kernels are compiled by numba on first use and cached on disk
+(``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
+an empty cache the first simulation compiles for a while; :func:`_compile_notice`
+makes that visible: the first compilation of any flapgym kernel in a process prints one
+line to stderr saying so and how long it usually takes. :func:`warmup` compiles every
+kernel ahead of time (``flapgym warmup``: for container images and CI caches).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba.core import event
+
+__all__ = ["read_only", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
+
+#: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
+#: ``benchmarks/bench_coldstart.py``); quoted by the notice.
+TYPICAL_COMPILE_CPU_S = 60
+
+_state = {"listener": None, "shown": False}
+
+
+def read_only(a: np.ndarray) -> np.ndarray:
+    """``a`` itself if read-only, else a read-only view of it (no copy): the kernels are
+    compiled for read-only ``ins`` only, so a writable copy does not compile them again."""
+    if not a.flags.writeable:
+        return a
+    v = a.view()
+    v.setflags(write=False)
+    return v
+
+
+def cache_dir() -> str:
+    """Where numba keeps flapgym's compiled kernels."""
+    d = os.environ.get("NUMBA_CACHE_DIR")
+    if d:
+        return str(Path(d).resolve())
+    return str(Path(__file__).resolve().parent.parent) + os.sep + "**" + os.sep + "__pycache__"
+
+
+class _Notice(event.Listener):
+    def on_start(self, ev):
+        if _state["shown"]:
+            return
+        disp = ev.data.get("dispatcher")
+        mod = getattr(getattr(disp, "py_func", None), "__module__", "") or ""
+        if not mod.startswith("flapgym."):
+            return
+        _state["shown"] = True
+        print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
+              f"usually about {TYPICAL_COMPILE_CPU_S} s of CPU, once; cached in {cache_dir()}; "
+              f"`flapgym warmup` does this ahead of time)", file=sys.stderr, flush=True)
+
+    def on_end(self, ev):
+        pass
+
+
+def _compile_notice() -> None:
+    """Print one line to stderr when a flapgym kernel starts compiling (once per process).
+
+    Idempotent; :mod:`flapgym.sim.core` calls it on import, so every simulation entry
+    has it."""
+    if _state["listener"] is None:
+        _state["listener"] = _Notice()
+        event.register("numba:compile", _state["listener"])
+
+
+def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive"), *,
+           verbose: bool = True) -> dict[str, float]:
+    """Compile every kernel (loading them from the cache where they are already there),
+    through the simulator entry (:class:`flapgym.sim.simulate.Simulator`) and, for the
+    envs' batched step, the batched driver, so that exactly the compiled versions later
+    calls use are made. Returns the CPU seconds each group took in this process (near 0
+    for a warm cache)."""
+    import flapgym
+    from flapgym.physics import layout as L
+    from flapgym.sim import core
+    from flapgym.sim.simulate import ModelOptions, Simulator, _atol, pack_insect
+
+    g = flapgym.load_gait("monarch-hover")
+    sim = Simulator("monarch")
+    kin = g.kin()
+    T = 1.0 / g.f
+    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
+    took: dict[str, float] = {}
+    for name in models:
+        t0 = time.process_time()
+        if name == "prescribed":
+            sim.run(kin, y0, n_samples=5)
+        elif name == "batch":
+            sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)
+            # the envs' batched step
+            opts = ModelOptions()
+            ins = pack_insect(flapgym.load_insect("monarch"), opts)
+            kins = np.ascontiguousarray(np.tile(kin, (2, 1)))
+            core.run_batch(0, kins, ins, np.ascontiguousarray(np.tile(y0, (2, 1))), 1, 5, opts.rtol,
+                           np.ascontiguousarray(np.tile(_atol(ins, opts), (2, 1))), np.full(2, T / 40.0),
+                           opts.max_steps, core.W1, core.W2, True, np.empty((2, 6)), np.empty((2, core.S_LEN)))
+        elif name == "variational":
+            z0 = np.concatenate([y0, np.eye(6).ravel()])
+            for model in ("variational", "variational-plain"):
+                sim.flow(kin, z0, 0.0, T, model=model)
+        elif name == "passive":
+            pk = kin.copy()
+            pk[L.K_SPRING_K] = 1e-4
+            sim.run(pk, np.r_[y0, 0.0, 0.0], n_samples=5, model="passive")
+        else:
+            raise ValueError(f"unknown kernel group {name!r}")
+        took[name] = time.process_time() - t0
+        if verbose:
+            print(f"  {name:12s} {took[name]:7.1f} s CPU", file=sys.stderr, flush=True)
+    return took
