@@ -142,7 +142,7 @@ def _pack(insect: Insect, options: "ModelOptions") -> np.ndarray:
     a[L.I_MUR : L.I_MUR + 3] = insect.mu_R
     a[L.I_MUL : L.I_MUL + 3] = insect.mu_L
     a[L.I_MUA : L.I_MUA + 3] = insect.mu_A
-    a[L.I_AERO] = L.AERO_MONARCH if insect.aero.kind == "monarch" else L.AERO_SINUSOIDAL
+    a[L.I_AERO] = insect.aero.code  # from the aerodynamic-model registry (physics.aero.AERO_KINDS)
     a[L.I_CT], a[L.I_CD0], a[L.I_CDPI2] = insect.aero.C_T, insect.aero.C_D0, insect.aero.C_Dpi2
     a[L.I_BODYRATE] = 0.0 if options.body_rate_frame == "paper" else 1.0
     a[L.I_L] = insect.l
