@@ -27,9 +27,11 @@ discrete algebraic Riccati equation (``scipy.linalg.solve_discrete_are``),
 K = (R + B' P B)^-1 B' P A.
 
 Saturation. The correction u = -K s is added to the nominal gait's parameters and the
-result projected into the admissible set (paper Table 1 bounds and the two nonlinear
-constraints, :func:`flapgym.evaluation.nominal.project_admissible`); bound to an env
-with corrections around a nominal gait it is also clipped to the env's correction range.
+result saturated into the admissible set (paper Table 1 bounds and the two nonlinear
+constraints) by the env's action map: bound to an env, the gait's action in that map
+(:meth:`flapgym.envs.action.GaitMap.params_to_action`, clipped to [-1, 1], so on the gust
+task also to its correction range); unbound, a :class:`~flapgym.envs.action.NominalGaitMap`
+over the whole admissible set (``scale=1``) around the nominal gait.
 
 Inputs. By default the stroke-plane angle beta, the flapping amplitude phi_m and the
 pitch offset theta_0: the parameters of the monarch optimizer gait that move the end
@@ -50,7 +52,6 @@ from typing import Any, Sequence
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.evaluation.nominal import admissible_box, nominal_gait, project_admissible
 from flapgym.model.gait import PARAM_NAMES, Gait, load_gait
 
 __all__ = ["LQRWeights", "LQRDesign", "LQRController", "design_lqr", "DEFAULT_INPUTS", "LONGITUDINAL",
@@ -152,18 +153,17 @@ class LQRDesign:
     # -- the saturated correction ------------------------------------------------------
     def gait_params(self, s: np.ndarray) -> np.ndarray:
         """Gait parameter rows (N, 19) the controller flies for states s (N, 6):
-        nominal + (-K s) on the inputs, projected into the admissible set."""
+        nominal + (-K s) on the inputs, saturated into the admissible set."""
+        m = self.settings["full_map"]
+        return m(m.params_to_action(self.raw_params(s)))[0]
+
+    def raw_params(self, s: np.ndarray) -> np.ndarray:
+        """Gait parameter rows (N, 19): nominal + (-K s) on the inputs, not saturated."""
         s = np.atleast_2d(np.asarray(s, dtype=float))
         P = np.tile(self.gait.params(), (s.shape[0], 1))
         cols = [_IDX[n] for n in self.inputs]
         P[:, cols] -= s @ self.K.T
-        lo, hi = admissible_box(self._f_n(), self.gait)
-        return project_admissible(P, lo, hi)
-
-    def _f_n(self) -> float:
-        from flapgym.model.insect import load_insect
-
-        return load_insect(self.insect).f_n
+        return P
 
     def closed_loop_map(self, S: np.ndarray) -> np.ndarray:
         """One closed-loop wingbeat from each state row S (N, 6) -> next states (N, 6),
@@ -237,7 +237,8 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
     """
     import scipy.linalg
 
-    from flapgym.envs.tasks import load_task
+    from flapgym.envs.action import NominalGaitMap
+    from flapgym.envs.gust import optimizer_gait
     from flapgym.model.insect import load_insect
     from flapgym.sim import ModelOptions, Simulator
     from flapgym.stability import find_orbit, floquet
@@ -252,7 +253,7 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
         raise FlapgymValueError(f"LQR inputs repeat: {list(inputs)}")
     ins = load_insect(insect)
     source = gait
-    g = nominal_gait(load_task(task), None) if gait is None else load_gait(gait)
+    g = optimizer_gait(task) if gait is None else load_gait(gait)
     if source is None:
         source = g.name or task
     opts = options or ModelOptions()
@@ -290,6 +291,7 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
     return LQRDesign(insect=ins, gait=g, inputs=inputs, weights=weights, A=A, B=B, K=K, P=P, Q=Q, R=R,
                      orbit_residual=float(orb.residual),
                      settings={"options": opts, "simulator": sim, "gait_source": str(source),
+                               "full_map": NominalGaitMap(ins.f_n, inputs, g, scale=1.0),
                                "param_step": param_step})
 
 
@@ -311,7 +313,9 @@ class LQRController:
             eng = getattr(env, "engine", None) or getattr(getattr(env, "unwrapped", None), "engine", None)
             if eng is None:
                 raise FlapgymValueError("the LQR controller needs a flapgym flight env (one with an engine)")
-            if eng.mode != "flight":
+            from flapgym.envs.task import FlightTask
+
+            if not isinstance(eng.task, FlightTask):
                 raise FlapgymValueError("the LQR controller flies flight envs, not the one-shot gait env")
             self.engine = eng
 
@@ -327,11 +331,5 @@ class LQRController:
         else:
             eng = self.engine
             s = np.hstack([o[:, 3:6] * eng.l, o[:, 0:3] * eng.v_ref - d.v_star])
-            P = d.gait_params(s)
-            m = eng.map
-            if hasattr(m, "params_to_action"):
-                out = m.params_to_action(P)
-            else:
-                out = np.stack([m.to_action(Gait.from_params(p)) for p in P])
-            out = out.astype(np.float32)
+            out = eng.map.params_to_action(d.raw_params(s)).astype(np.float32)
         return (out[0] if single else out), state

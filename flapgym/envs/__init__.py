@@ -18,7 +18,8 @@ after gymnasium) or the ``"flapgym:..."`` form of ``gym.make`` registers them in
 
 from __future__ import annotations
 
-__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS"]
+__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS", "GUST_IDS", "GUST_DEFAULTS",
+           "GUST_EPISODE_STEPS"]
 
 #: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
@@ -41,6 +42,16 @@ REWARD_THRESHOLDS = {
     "flapgym/MonarchHover-v0": 71.4, "flapgym/MonarchClimb-v0": 75.6, "flapgym/HawkmothHover-v0": 72.3,
     "flapgym/BumblebeeHover-v0": 72.1, "flapgym/FruitflyHover-v0": 71.8, "flapgym/MonarchHoverGait-v0": 0.71,
 }
+
+#: The gust task (:mod:`flapgym.envs.gust`): id -> its task class (not in ENV_IDS: the
+#: goldens and the reward thresholds cover the paper's tasks)
+GUST_IDS = {"flapgym/MonarchHoverGust-v0": "flapgym.envs.gust:HoverGustTask",
+            "flapgym/MonarchClimbGust-v0": "flapgym.envs.gust:ClimbGustTask"}
+#: wingbeats per gust-task episode (kicks in wingbeats 5-60 leave at least 60 to settle)
+GUST_EPISODE_STEPS = 120
+#: the gust ids' option defaults: gusts sigma = 0.5 mm/s at rho = 0.9 per wingbeat, no reset
+#: noise (episodes start on the nominal gait's orbit); the kicks' defaults are GustTask's
+GUST_DEFAULTS = {"gust_std": 0.0005, "gust_correlation": 0.9, "reset_noise_scale": 0.0}
 
 
 def register_envs() -> None:
@@ -69,7 +80,15 @@ def register_envs() -> None:
                 reward_threshold=REWARD_THRESHOLDS[env_id],
                 kwargs={"task": task},
             )
-    from flapgym.evaluation import register_gust_envs; register_gust_envs()  # noqa: E702 (H16: gust ids)
+    for env_id, task in GUST_IDS.items():
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point="flapgym.envs.flight:FlightEnv",
+                vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
+                max_episode_steps=GUST_EPISODE_STEPS,
+                kwargs={"task": task, **GUST_DEFAULTS},
+            )
 
 
 register_envs()

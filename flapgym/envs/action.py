@@ -126,24 +126,33 @@ class GaitMap:
     def to_action(self, gait: Gait) -> np.ndarray:
         """The action (k,) float64 that maps onto ``gait`` (its parameters must be admissible
         and inside the margins; values outside are clipped to [-1, 1])."""
-        return np.clip(2.0 * self.to_unit(gait) - 1.0, -1.0, 1.0)
+        return self.params_to_action(gait.params()[None, :], np.asarray(gait.v0, dtype=float)[None, :])[0]
+
+    def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`to_action` of parameter rows P (N, 19) and v0 rows V (N, 3; None: the fixed
+        gait's), vectorised: actions (N, k) clipped to [-1, 1]."""
+        return np.clip(2.0 * self.unit_rows(P, V) - 1.0, -1.0, 1.0)
 
     def to_unit(self, gait: Gait) -> np.ndarray:
         """The point u (k,) of the unit cube that maps onto ``gait`` (not clipped)."""
-        p = gait.params()
-        v0 = np.asarray(gait.v0, dtype=float)
-        u = np.empty(self.dim)
-        for j, name in enumerate(self.names):
-            if name.startswith("v0_"):
-                val = v0["xyz".index(name[-1])]
-            else:
-                val = p[_IDX[name]]
-            if name in ("phi_m", "psi_m"):
-                off, cap, top = ("phi_0", PHI_MAX, math.pi / 2) if name == "phi_m" else ("psi_0", PSI_MAX, math.pi / 36)
-                room = min(top, cap - abs(p[_IDX[off]]))
-                u[j] = val / room if room > 0 else 0.0
-            else:
-                u[j] = (val - self.lo[j]) / (self.hi[j] - self.lo[j])
+        return self.unit_rows(gait.params()[None, :], np.asarray(gait.v0, dtype=float)[None, :])[0]
+
+    def unit_rows(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`to_unit` of parameter rows P (N, 19) and v0 rows V (N, 3), (N, k), not clipped."""
+        P = np.atleast_2d(np.asarray(P, dtype=float))
+        n = P.shape[0]
+        V = np.tile(self.base_v0, (n, 1)) if V is None else np.atleast_2d(np.asarray(V, dtype=float))
+        vals = np.empty((n, self.dim))
+        vals[:, self._p_src] = P[:, self._p_dst]
+        if self._v_src.size:
+            vals[:, self._v_src] = V[:, self._v_dst]
+        u = (vals - self.lo) / (self.hi - self.lo)
+        for amp, off, cap, top in (("phi_m", "phi_0", PHI_MAX, math.pi / 2), ("psi_m", "psi_0", PSI_MAX, math.pi / 36)):
+            if amp in self._pos:
+                j = self._pos[amp]
+                room = np.minimum(top, cap - np.abs(P[:, _IDX[off]]))
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    u[:, j] = np.where(room > 0, vals[:, j] / np.where(room > 0, room, 1.0), 0.0)
         return u
 
     def gait(self, params: np.ndarray, v0: np.ndarray, **kw) -> Gait:
@@ -153,9 +162,10 @@ class GaitMap:
 
 class NominalGaitMap(GaitMap):
     """Actions in [-1, 1]^k as a bounded correction around ``nominal`` (module docstring):
-    a = 0 is the nominal gait, each parameter moves at most ``scale`` of its interval, and
-    every action is an admissible gait. The parameters the agent does not set are the
-    nominal gait's."""
+    a = 0 is the nominal gait bit for bit, each parameter moves at most ``scale`` of its
+    interval, and every action is an admissible gait. The parameters the agent does not set
+    are the nominal gait's. A nominal gait beyond the margins of phi_K or theta_C (an
+    optimizer gait may sit there) widens that interval to contain it."""
 
     def __init__(self, f_n: float, names: Sequence[str], nominal: Gait, *, scale: float = 0.1,
                  abdomen: bool = True):
@@ -164,21 +174,37 @@ class NominalGaitMap(GaitMap):
             raise FlapgymValueError(f"nominal_scale must be in (0, 1], got {scale!r}")
         self.nominal = nominal
         self.scale = float(scale)
+        p = nominal.params()
+        for j, name in enumerate(self.names):
+            if name in ("phi_K", "theta_C"):  # the margins are not Table 1 bounds: widen to the nominal
+                self.lo[j], self.hi[j] = min(self.lo[j], p[_IDX[name]]), max(self.hi[j], p[_IDX[name]])
+                self.bounds[name] = (float(self.lo[j]), float(self.hi[j]))
         u = self.to_unit(nominal)
         if np.any(u < -1e-9) or np.any(u > 1 + 1e-9):
             bad = [n for n, x in zip(self.names, u) if not -1e-9 <= x <= 1 + 1e-9]
-            raise FlapgymValueError(f"nominal_gait {nominal.name!r}: {bad} outside the admissible set "
-                                    f"(margins phi_K, theta_C >= {PHI_K_MARGIN})")
+            raise FlapgymValueError(f"nominal_gait {nominal.name!r}: {bad} outside the admissible set (paper Table 1)")
         self.u_nominal = np.clip(u, 0.0, 1.0)
         self.w_up = np.minimum(self.scale, 1.0 - self.u_nominal)
         self.w_down = np.minimum(self.scale, self.u_nominal)
+        # an amplitude is the nominal's only if its offset is too (its room moves with the offset)
+        self._keep = [(self._pos[amp], self._pos.get(off)) for amp, off in (("phi_m", "phi_0"), ("psi_m", "psi_0"))
+                      if amp in self._pos]
 
     def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a = np.asarray(action, dtype=float)
-        return self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down))
+        P, V = self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down))
+        # a_i = 0 flies the nominal value exactly (not lo + u (hi - lo) to rounding)
+        zero = a == 0
+        for amp, off in self._keep:
+            if off is not None:
+                zero[:, amp] &= zero[:, off]
+        P[:, self._p_dst] = np.where(zero[:, self._p_src], self.base_params[self._p_dst], P[:, self._p_dst])
+        if self._v_src.size:
+            V[:, self._v_dst] = np.where(zero[:, self._v_src], self.base_v0[self._v_dst], V[:, self._v_dst])
+        return P, V
 
-    def to_action(self, gait: Gait) -> np.ndarray:
-        d = self.to_unit(gait) - self.u_nominal
+    def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
+        d = self.unit_rows(P, V) - self.u_nominal
         w = np.where(d >= 0, self.w_up, self.w_down)
         with np.errstate(invalid="ignore", divide="ignore"):
             a = np.where(w > 0, d / np.where(w > 0, w, 1.0), 0.0)

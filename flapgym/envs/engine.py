@@ -22,7 +22,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from flapgym.envs import rewards as R
-from flapgym.envs.options import DEFAULT_N_SAMPLES, DEFAULT_SIM_RTOL, EnvOptions, Envelope, RewardConfig, merge
+from flapgym.envs.options import DEFAULT_N_SAMPLES, DEFAULT_SIM_RTOL, EnvOptions, Envelope, RewardConfig
 from flapgym.envs.rewards import REWARD_TERMS
 from flapgym.envs.task import FlightTask, GaitTask, Task, make_task
 from flapgym.errors import FlapgymValueError
@@ -48,7 +48,7 @@ class FlightEngine:
                 raise FlapgymValueError("pass options to the task object, not to the engine, when giving a Task")
             self.task = task
         else:
-            self.task = make_task(task, merge(options, kwargs), kind)
+            self.task = make_task(task, options, kind, **kwargs)
         if not (isinstance(num, (int, np.integer)) and num >= 1):
             raise FlapgymValueError(f"num must be >= 1, got {num!r}")
         self.num = n = int(num)

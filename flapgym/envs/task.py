@@ -112,6 +112,14 @@ class Task:
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.spec.name!r})"
 
+    @classmethod
+    def keywords(cls) -> tuple[str, ...]:
+        """The task's own keywords: the keyword-only arguments of its constructor (a
+        subclass's parameters; ``gymnasium.make`` passes them on, the rest are options)."""
+        import inspect
+
+        return tuple(n for n, p in inspect.signature(cls.__init__).parameters.items() if p.kind is p.KEYWORD_ONLY)
+
     # -- construction hooks -----------------------------------------------------------
     def default_action_params(self) -> tuple[str, ...]:
         return ACTION_PARAMS if self.abdomen else ACTION_PARAMS_NO_ABDOMEN
@@ -331,7 +339,8 @@ def _task_class(ref: str) -> type[Task] | None:
     return cls
 
 
-def make_task(task: Any = None, options: EnvOptions | None = None, kind: type[Task] = FlightTask) -> Task:
+def make_task(task: Any = None, options: EnvOptions | None = None, kind: type[Task] = FlightTask,
+              **kwargs: Any) -> Task:
     """A task object from ``task``:
 
     - a :class:`Task` object: itself;
@@ -340,13 +349,23 @@ def make_task(task: Any = None, options: EnvOptions | None = None, kind: type[Ta
       on the class's ``default_spec``;
     - task data (a spec, shipped name, mapping or YAML file; None: ``kind.default_spec``):
       ``kind(task, options)``.
+
+    ``kwargs``: flat keywords; those the task class declares (:meth:`Task.keywords`, e.g. the
+    gust task's ``kicks``) go to its constructor, the rest update ``options``.
     """
+    from flapgym.envs.options import merge
+
     if isinstance(task, Task):
+        if kwargs:
+            raise FlapgymValueError("pass options to the task object, not to the engine, when giving a Task")
         return task
     if isinstance(task, str):
         task = _task_class(task) or task
     if isinstance(task, type):
         if not issubclass(task, Task):
             raise FlapgymValueError(f"task class {task.__name__} is not a flapgym.envs.task.Task subclass")
-        return task(options=options)
-    return kind(task, options)
+        cls, args = task, ()
+    else:
+        cls, args = kind, (task,)
+    own = {k: kwargs.pop(k) for k in cls.keywords() if k in kwargs}
+    return cls(*args, options=merge(options, kwargs), **own)

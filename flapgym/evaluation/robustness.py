@@ -249,7 +249,9 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
     venv = gym.make_vec(env_id, num_envs=b, **kw)
     try:
         eng = _engine(venv)
-        if eng.mode != "flight":
+        from flapgym.envs.task import FlightTask
+
+        if not isinstance(eng.task, FlightTask):
             raise FlapgymValueError(f"{env_id} is not a flight env (the protocol flies episodes of many wingbeats)")
         name, ctrl = load_controller(controller, venv)
         from flapgym.sim import Simulator

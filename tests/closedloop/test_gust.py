@@ -9,11 +9,10 @@ import pytest
 import flapgym
 import flapgym.envs  # noqa: F401
 from flapgym.errors import FlapgymValueError
-from flapgym.evaluation import GUST_IDS
-from flapgym.evaluation.nominal import ResidualGaitMap, nominal_gait, optimized_gait_path
-from flapgym.envs.action import ACTION_PARAMS
-from flapgym.envs.tasks import load_task
-from flapgym.model.gait import load_gait
+from flapgym.envs import GUST_IDS
+from flapgym.envs.action import ACTION_PARAMS, NominalGaitMap
+from flapgym.envs.gust import optimizer_gait, optimizer_gait_path
+from flapgym.model.gait import PARAM_NAMES, load_gait
 from flapgym.model.insect import load_insect
 
 
@@ -26,16 +25,24 @@ def test_ids_registered_outside_env_ids():
 
 
 def test_default_nominal_is_the_shipped_optimizer_gait():
-    g = nominal_gait(load_task("monarch-hover"))
-    ref = load_gait(optimized_gait_path("monarch-hover"))
-    assert np.array_equal(g.params(), ref.params()) and g.v0 == ref.v0
+    ref = load_gait(optimizer_gait_path("monarch-hover"))
+    for env_id in ("flapgym/MonarchHoverGust-v0", "flapgym/MonarchClimbGust-v0"):
+        t = gym.make(env_id).unwrapped.task
+        g = optimizer_gait(t.name)
+        assert np.array_equal(t.ref_gait.params(), g.params()) and t.ref_gait.v0 == g.v0
+        assert np.all(t.ref_action == 0)  # episodes start on the nominal gait, its action 0
+    assert np.array_equal(optimizer_gait("monarch-hover").params(), ref.params())
     assert "monarch-hover-optimized" not in flapgym.gait_names()  # goldens iterate gait_names()
+    with pytest.raises(FlapgymValueError, match="no shipped optimizer gait"):
+        optimizer_gait("hawkmoth-hover")
 
 
-def test_residual_map_admissible_and_zero_is_nominal():
+def test_nominal_map_admissible_and_zero_is_nominal():
+    """The optimizer gait has phi_K beyond the env's 0.01 margin: the map widens that interval
+    to contain it, and a = 0 flies it bit for bit."""
     f_n = load_insect("monarch").f_n
-    g = nominal_gait(load_task("monarch-hover"))
-    m = ResidualGaitMap(f_n, ACTION_PARAMS, g, scale=0.5)
+    g = optimizer_gait("monarch-hover")
+    m = NominalGaitMap(f_n, ACTION_PARAMS, g, scale=0.5)
     P, V = m(np.zeros((1, m.dim)))
     assert np.array_equal(P[0], g.params()) and np.array_equal(V[0], g.v0)
     rng = np.random.default_rng(1)
@@ -50,15 +57,17 @@ def test_residual_map_admissible_and_zero_is_nominal():
         a[m.names.index(n)] = 0.3
     P, _ = m(a[None])
     assert np.allclose(m.params_to_action(P)[0], a, atol=1e-12)
-    with pytest.raises(FlapgymValueError, match="correction_scale"):
-        ResidualGaitMap(f_n, ACTION_PARAMS, g, scale=0.0)
+    # a zero entry keeps its parameter exactly while others move
+    P, _ = m(a[None])
+    keep = [PARAM_NAMES.index(n) for n in ACTION_PARAMS if n not in ("beta", "theta_0", "phi_m")]
+    assert np.array_equal(P[0, keep], g.params()[keep])
 
 
 def test_zero_action_flies_the_nominal_and_kicks_are_seen():
     env = gym.make("flapgym/MonarchHoverGust-v0", gust_std=0.0, kick_window=(2, 6), kicks=(2, 2))
     eng = env.unwrapped.engine
     obs, _ = env.reset(seed=3)
-    g = eng.nominal
+    g = eng.task.map.nominal
     assert np.allclose(obs[:3] * eng.v_ref, g.v0, rtol=1e-6, atol=1e-7) and np.all(obs[6:] == 0)
     kicks = []
     for k in range(8):
@@ -93,7 +102,7 @@ def test_bad_disturbance():
         gym.make("flapgym/MonarchHoverGust-v0", kick_speed=(0.3, 0.1))
     with pytest.raises(FlapgymValueError, match="kick_window"):
         gym.make("flapgym/MonarchHoverGust-v0", kicks=(1, 5), kick_window=(5, 7))
-    with pytest.raises(FlapgymValueError, match="pairs of integers"):
+    with pytest.raises(FlapgymValueError, match="pair of integers"):
         gym.make("flapgym/MonarchHoverGust-v0", kicks=2)
     with pytest.raises(FlapgymValueError, match="kick_speed must be two numbers"):
         gym.make("flapgym/MonarchHoverGust-v0", kick_speed=("a", 0.1))
