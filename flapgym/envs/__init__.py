@@ -60,15 +60,17 @@ def register_envs() -> None:
 
     from flapgym.envs.tasks import TASKS
 
-    for env_id, task in _FLIGHT_IDS.items():
+    flight = [(i, TASKS[t].max_episode_steps, REWARD_THRESHOLDS[i], {"task": t}) for i, t in _FLIGHT_IDS.items()]
+    flight += [(i, GUST_EPISODE_STEPS, None, {"task": t, **GUST_DEFAULTS}) for i, t in GUST_IDS.items()]
+    for env_id, steps, threshold, kwargs in flight:
         if env_id not in registry:
             register(
                 id=env_id,
                 entry_point="flapgym.envs.flight:FlightEnv",
                 vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
-                max_episode_steps=TASKS[task].max_episode_steps,
-                reward_threshold=REWARD_THRESHOLDS[env_id],
-                kwargs={"task": task},
+                max_episode_steps=steps,
+                reward_threshold=threshold,
+                kwargs=kwargs,
             )
     for env_id, task in _GAIT_IDS.items():
         if env_id not in registry:
@@ -79,15 +81,6 @@ def register_envs() -> None:
                 # every step terminates; a TimeLimit of 1 would also flag it truncated
                 reward_threshold=REWARD_THRESHOLDS[env_id],
                 kwargs={"task": task},
-            )
-    for env_id, task in GUST_IDS.items():
-        if env_id not in registry:
-            register(
-                id=env_id,
-                entry_point="flapgym.envs.flight:FlightEnv",
-                vector_entry_point="flapgym.envs.vector:FlightVectorEnv",
-                max_episode_steps=GUST_EPISODE_STEPS,
-                kwargs={"task": task, **GUST_DEFAULTS},
             )
 
 

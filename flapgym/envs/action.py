@@ -21,8 +21,11 @@ The map is vectorised over a leading batch axis and has an exact inverse
 :class:`NominalGaitMap` (the ``nominal_gait=`` option of every task) makes the action a
 bounded correction around a nominal gait g: with u_g the point of g in the unit cube above
 and w = ``nominal_scale``, u = u_g + a min(w, 1 - u_g) for a >= 0 and u_g + a min(w, u_g)
-for a < 0. So a = 0 flies g exactly, each parameter moves at most w of its interval either
-way, and u stays in [0, 1]: every correction is an admissible gait by construction.
+for a < 0. So each parameter moves at most w of its interval either way, and u stays in
+[0, 1]: every correction is an admissible gait by construction. An entry a_i = 0 keeps g's
+value bit for bit (an amplitude phi_m, psi_m: when its offset's entry is 0 too), so a = 0
+flies g exactly. A nominal gait beyond the margins of phi_K or theta_C (the shipped
+optimizer gaits have phi_K near 0.001 and, climbing, theta_C = 0.005) widens that interval to contain it.
 """
 
 from __future__ import annotations
