@@ -25,7 +25,8 @@ for a < 0. So each parameter moves at most w of its interval either way, and u s
 [0, 1]: every correction is an admissible gait by construction. An entry a_i = 0 keeps g's
 value bit for bit (an amplitude phi_m, psi_m: when its offset's entry is 0 too), so a = 0
 flies g exactly. A nominal gait beyond the margins of phi_K or theta_C (the shipped
-optimizer gaits have phi_K near 0.001 and, climbing, theta_C = 0.005) widens that interval to contain it.
+optimizer gaits have phi_K near 0.001 and, climbing, theta_C = 0.005) widens that interval
+to contain it.
 """
 
 from __future__ import annotations

@@ -106,3 +106,21 @@ def test_bad_disturbance():
         gym.make("flapgym/MonarchHoverGust-v0", kicks=2)
     with pytest.raises(FlapgymValueError, match="kick_speed must be two numbers"):
         gym.make("flapgym/MonarchHoverGust-v0", kick_speed=("a", 0.1))
+
+
+def test_gust_task_keywords_and_defaults():
+    """The task's own keywords reach GustTask through gym.make; the ids' option defaults are
+    in the registry; the gust task is the monarch's (the optimizer gaits are)."""
+    from flapgym.envs import GUST_DEFAULTS
+    from flapgym.envs.gust import HoverGustTask
+    from flapgym.envs.options import EnvOptions
+
+    assert HoverGustTask.keywords() == ("kicks", "kick_window", "kick_speed")
+    t = gym.make("flapgym/MonarchClimbGust-v0", kick_speed=(0.3, 0.4)).unwrapped.task
+    assert t.kick.kick_speed == (0.3, 0.4) and t.name == "monarch-climb"
+    for k, v in GUST_DEFAULTS.items():
+        assert getattr(t.options, k) == (v if k != "gust_std" else (v, 0.0, v))
+    with pytest.raises(FlapgymValueError, match="unknown argument"):
+        gym.make("flapgym/MonarchHoverGust-v0", kick_sped=(0.1, 0.2))
+    with pytest.raises(FlapgymValueError, match="monarch"):
+        HoverGustTask("hawkmoth-hover", EnvOptions(nominal_gait="hawkmoth-hover"))
