@@ -29,6 +29,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from flapgym.baselines._threads import single_thread_blas
+from flapgym._files import short
 from flapgym.errors import FlapgymValueError, SimulationError
 from flapgym.model.gait import Gait
 from flapgym.model.insect import insect_names
@@ -80,23 +81,23 @@ class OptimizerSettings:
         for k in ("starts", "n_design", "n_samples", "maxiter"):
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise FlapgymValueError(f"{k} must be a positive integer, got {v!r}")
+                raise FlapgymValueError(f"{k} must be a positive integer, got {short(v)}")
         if self.n_samples < 3:
             raise FlapgymValueError(f"n_samples must be >= 3, got {self.n_samples}")
         if self.n_design < self.starts:
             object.__setattr__(self, "n_design", int(2 ** math.ceil(math.log2(self.starts))))
         if self.workers is not None and (not isinstance(self.workers, (int, np.integer)) or self.workers < 1):
-            raise FlapgymValueError(f"workers must be a positive integer, got {self.workers!r}")
+            raise FlapgymValueError(f"workers must be a positive integer, got {short(self.workers)}")
         if self.budget_s is not None:
             b = self.budget_s
             if isinstance(b, bool) or not isinstance(b, (int, float)) or not math.isfinite(b) or b <= 0:
-                raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {b!r}")
+                raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {short(b)}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise FlapgymValueError(f"seed must be a non-negative integer, got {self.seed!r}")
+            raise FlapgymValueError(f"seed must be a non-negative integer, got {short(self.seed)}")
         if self.formulation not in FORMULATIONS:
-            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {self.formulation!r}")
+            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {short(self.formulation)}")
         if self.backend not in BACKENDS:
-            raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {self.backend!r}")
+            raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {short(self.backend)}")
 
     def resolved_workers(self) -> int:
         return int(self.workers or os.cpu_count() or 1)
@@ -111,21 +112,29 @@ class OptimizerSettings:
 
 def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
     """Settings from a YAML file (``configs/optimizer/*.yaml``); None overrides are ignored."""
-    import yaml
+    from flapgym._files import load_mapping_file
 
     p = Path(path)
-    if not p.exists():
-        raise FlapgymValueError(f"optimizer config {str(p)!r} does not exist")
-    d = yaml.safe_load(p.read_text()) or {}
+    d = load_mapping_file(p, "optimizer config") or {}
     if not isinstance(d, dict):
         raise FlapgymValueError(f"{p}: an optimizer config must be a mapping")
-    d = dict(d.get("settings", d))
+    d = d.get("settings", d)
+    if not isinstance(d, dict):
+        raise FlapgymValueError(f"{p}: settings must be a mapping")
+    d = dict(d)
     known = {f.name for f in dataclasses.fields(OptimizerSettings)}
-    unknown = sorted(set(d) - known)
+    unknown = sorted(set(map(str, d)) - known)
     if unknown:
-        raise FlapgymValueError(f"{p}: unknown key(s) {unknown}; allowed: {sorted(known)}")
+        more = f" and {len(unknown) - 3} more" if len(unknown) > 3 else ""
+        raise FlapgymValueError(f"{p}: unknown key(s) {', '.join(short(k) for k in unknown[:3])}{more}; "
+                                f"allowed: {', '.join(sorted(known))}")
+    from_file = set(d)
     d.update({k: v for k, v in overrides.items() if v is not None})
-    return OptimizerSettings(**d)
+    try:
+        return OptimizerSettings(**d)
+    except FlapgymValueError as e:
+        key = str(e).split(" ", 1)[0]
+        raise FlapgymValueError(f"{p}: {e}" if key in from_file else str(e)) from None
 
 
 def case_name(insect: str, task: str, abdomen: bool) -> str:

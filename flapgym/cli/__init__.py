@@ -31,12 +31,19 @@ def _clean(o: Any) -> Any:
     return jsonable(o)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (the usage is one ``--help`` away)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from flapgym import __version__
 
-    p = argparse.ArgumentParser(prog="flapgym", description="Flapping-wing insect flight: simulate, optimise, analyse, learn.")
+    p = _Parser(prog="flapgym", description="Flapping-wing insect flight: simulate, optimise, analyse, learn.")
     p.add_argument("--version", action="version", version=f"flapgym {__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for m in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
         if m.name.startswith("_"):
             continue

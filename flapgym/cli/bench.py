@@ -14,13 +14,13 @@ __all__ = ["register", "run", "measure"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bench", help="simulator speed: wingbeats per second (one core)",
+    p = sub.add_parser("bench", help="simulator speed: wingbeats per second (one core, and the batch on all cores)",
                        description="Median wingbeats per second over repeats: trajectory only, trajectory plus "
                                    "the 1001-sample reference objective, and the batched path.")
-    p.add_argument("--gait", default="monarch-hover", help="shipped gait to fly (default monarch-hover)")
-    p.add_argument("--repeats", type=int, default=7, help="timing repeats (default 7)")
-    p.add_argument("--seconds", type=float, default=0.4, help="time per repeat (default 0.4 s)")
-    p.add_argument("--batch", type=int, default=64, help="gaits per batched call (default 64)")
+    p.add_argument("--gait", default="monarch-hover", help="shipped gait or gait file to fly (default monarch-hover)")
+    p.add_argument("--repeats", type=int, default=7, help="timing repeats, 1 to 1000 (default 7)")
+    p.add_argument("--seconds", type=float, default=0.4, help="time per repeat, > 0 to 60 s (default 0.4 s)")
+    p.add_argument("--batch", type=int, default=64, help="gaits per batched call, 1 to 4096 (default 64)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -83,7 +83,11 @@ def measure(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4,
 
 def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
+    from flapgym.cli._checks import check_float, check_int
 
+    check_int("--repeats", args.repeats, 1, 1000)
+    check_float("--seconds", args.seconds, 0.0, 60.0, lo_open=True)
+    check_int("--batch", args.batch, 1, 4096)
     d = measure(args.gait, args.repeats, args.seconds, args.batch)
     if args.json:
         print_json(d)

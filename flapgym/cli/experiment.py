@@ -152,6 +152,9 @@ def _text(s: dict[str, Any]) -> str:
 
     L: list[str] = []
     L.append(f"data: {s['data']} ({s['frames']} frames, {s['duration_s']:.3f} s, {s['wingbeats']:.2f} wingbeats)")
+    from flapgym.experiment.reconstruct import data_loss_line
+
+    L.append(data_loss_line(s["reconstruction_info"]))
     L.append(f"stroke plane beta = {s['beta_deg']:.2f} deg   (paper 25.42)")
     L.append(f"yaw offset        = {s['yaw_offset_deg']:.2f} deg    (paper 7.77)")
     L.append(f"flapping f        = {s['f_hz']:.4f} Hz (paper 10.2; SPEC 10 uses 10.2247)")
@@ -203,10 +206,10 @@ def _write_json(path: Path, obj: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
 
-    out = Path(args.out) if args.out else None
+    from flapgym.cli._checks import check_out_dir
+
+    out = check_out_dir("--out", args.out) if args.out else None
     if out is not None:
-        if out.exists() and not out.is_dir():
-            raise FlapgymValueError(f"--out {str(out)!r} exists and is not a directory")
         from flapgym.report.plots import require_matplotlib
 
         require_matplotlib()  # fail before the work, not after

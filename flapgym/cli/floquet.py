@@ -36,8 +36,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--v0", type=float, nargs=3, metavar=("VX", "VY", "VZ"), default=None,
                    help="initial velocity (m/s) instead of the gait's")
     p.add_argument("--start-periods", type=int, default=0, metavar="K",
-                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0")
-    p.add_argument("--rtol", type=float, default=None, help="relative tolerance of the variational run (default 1e-11)")
+                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0 (K = 0 to 1000)")
+    p.add_argument("--rtol", type=float, default=None,
+                   help="relative tolerance of the variational run, in (0, 1e-3] (default 1e-11)")
     p.add_argument("--compare-insects", action="store_true",
                    help="Fig 14: slowest exponent and multipliers per wingbeat for the four insects")
     p.add_argument("--plot", metavar="DIR", default=None,
@@ -54,7 +55,13 @@ def _fmt_c(z: complex) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
+    from flapgym.cli._checks import check_float, check_int, check_out_dir
 
+    check_int("--start-periods", args.start_periods, 0, 1000)
+    check_float("--rtol", args.rtol, 0.0, 1e-3, lo_open=True)
+    for i, v in enumerate(args.v0 or ()):
+        check_float(f"--v0[{i}]", v, -10.0, 10.0)
+    check_out_dir("--plot", args.plot)
     if args.compare_insects:
         if args.gait is not None or args.insect is not None or args.v0 is not None or args.start_periods:
             raise FlapgymValueError("--compare-insects uses the four insects' Table 3 gaits; it takes no --insect/--gait/--v0/--start-periods")

@@ -81,6 +81,9 @@ def run(args: argparse.Namespace) -> int:
         settings = OptimizerSettings(**{k: v for k, v in over.items() if v is not None})
     abdomen = not args.no_abdomen
     out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen)}-seed{settings.seed}"
+    from flapgym.cli._checks import check_out_dir
+
+    check_out_dir("--out", out)
     res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
                    progress=not args.quiet and not args.json)
     if args.json:

@@ -13,10 +13,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Let theta_A move freely under tau_A2 = -k theta_A - c theta_A' + tau_0 (default: the "
                                    "paper's fit for the gait) and compare with the prescribed undulation.")
     p.add_argument("--gait", choices=["monarch-hover", "monarch-climb"], default="monarch-hover")
-    p.add_argument("--k", type=float, default=None, help="spring constant (N m/rad)")
-    p.add_argument("--c", type=float, default=None, help="damping (N m s/rad)")
+    p.add_argument("--k", type=float, default=None, help="spring constant (N m/rad), >= 0 (default: the paper's fit)")
+    p.add_argument("--c", type=float, default=None,
+                   help="damping (N m s/rad), >= 0 (default: the paper's fit, negative for the climb)")
     p.add_argument("--tau0", type=float, default=None, help="preload torque (N m)")
-    p.add_argument("--wingbeats", type=int, default=30, help="wingbeats to fly (default 30)")
+    p.add_argument("--allow-negative", action="store_true",
+                   help="accept a negative --k or --c (an energy-injecting joint, as the paper's climb fit)")
+    p.add_argument("--wingbeats", type=int, default=30, help="wingbeats to fly, 2 to 2000 (default 30)")
     p.add_argument("--plot", type=Path, default=None, help="PNG of theta_A, passive vs prescribed")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=run)
@@ -29,8 +32,15 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.errors import FlapgymValueError
     from flapgym.sim.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
 
-    if args.wingbeats < 2:
-        raise FlapgymValueError(f"--wingbeats must be >= 2, got {args.wingbeats}")
+    from flapgym.cli._checks import check_float, check_int, check_out_file
+
+    check_int("--wingbeats", args.wingbeats, 2, 2000)
+    for flag, v in (("--k", args.k), ("--c", args.c), ("--tau0", args.tau0)):
+        check_float(flag, v, -1.0, 1.0)  # N m per rad (or rad/s): the paper's fits are ~1e-4 and smaller
+        if flag != "--tau0" and v is not None and v < 0 and not args.allow_negative:
+            raise FlapgymValueError(f"{flag} must be >= 0 (a spring or damper that injects energy), got {v:g}; "
+                                    "add --allow-negative to fly it anyway")
+    args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{args.gait}-passive.png")
     case = args.gait.split("-")[1]
     k0, c0, t0 = FITTED[case]
     law = SpringDamperLaw(k0 if args.k is None else args.k, c0 if args.c is None else args.c,
@@ -51,6 +61,7 @@ def run(args: argparse.Namespace) -> int:
         ax.set_ylabel("theta_A (deg)")
         ax.grid(alpha=0.3)
         ax.legend()
+        ax.set_title(f"{args.gait}: abdomen free under k = {law.k:.4g} N m/rad, c = {law.c:.4g} N m s/rad")
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         save_figure(fig, args.plot)
     if args.json:
@@ -73,4 +84,6 @@ def run(args: argparse.Namespace) -> int:
     o = s.get("orbit", {})
     print(f"  passive orbit: {o.get('message')}; velocity-and-abdomen multipliers abs(rho) = "
           f"{', '.join(f'{m:.4g}' for m in o.get('moduli', []))}; stable: {o.get('stable')}")
+    if args.plot is not None:
+        print(f"  plot written to {args.plot}")
     return 0

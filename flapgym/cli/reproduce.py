@@ -12,11 +12,14 @@ __all__ = ["register", "run"]
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("reproduce", help="write a report reproducing every table and figure of the paper",
                        description="Write DIR/report.md (with PNG figures) and DIR/report.json. --quick evaluates "
-                                   "the published gaits only (minutes); the full run re-optimises the seven cases "
-                                   "(hours on 2 cores; cached and resumable in DIR/optimize).")
+                                   "the published gaits only: about 2.5 minutes (142 s measured on a shared 2-core "
+                                   "machine). The full run also re-optimises the seven cases with the default "
+                                   "optimizer settings: about 6 minutes on 2 free cores (the seven optimisations took "
+                                   "193 s, benchmarks/results/optimizer_table.md), 20 minutes measured on one loaded "
+                                   "core; the optimisations are cached and resumable in DIR/optimize.")
     p.add_argument("--quick", action="store_true", help="published gaits only: no re-optimisation, no training")
     p.add_argument("--out", type=Path, default=Path("out/report"), help="output folder (default out/report)")
-    p.add_argument("--rl", type=Path, default=None, help="include an agents/compare.py output folder")
+    p.add_argument("--rl", type=Path, default=None, help="include an agents/compare.py output folder (holding compare.json)")
     p.add_argument("--only", nargs="*", default=None, help="only these sections (names as in report.json)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -26,6 +29,11 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.report.reproduce import SECTIONS, reproduce
     from flapgym.errors import FlapgymValueError
 
+    from flapgym.cli._checks import check_out_dir
+
+    check_out_dir("--out", args.out)
+    if args.rl is not None and not (args.rl / "compare.json").is_file():
+        raise FlapgymValueError(f"--rl {str(args.rl)!r} must be an agents/compare.py output folder (holding compare.json)")
     if args.only:
         bad = [n for n in args.only if n not in dict(SECTIONS)]
         if bad:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flapgym.cli._checks import MAX_PERIODS, MAX_SAMPLE_POINTS, MAX_SAMPLES, check_int, check_out_file
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["register", "run"]
@@ -22,14 +23,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--insect", default=None, help="monarch, hawkmoth, bumblebee, fruitfly or an insect YAML file (default: the gait's insect)")
     p.add_argument("--gait", required=True, help="shipped gait name or gait file")
     p.add_argument("--no-abdomen", action="store_true", help="hold theta_A at theta_A0 (no undulation)")
-    p.add_argument("--periods", type=int, default=1, help="number of wingbeats (default 1)")
+    p.add_argument("--periods", type=int, default=1, help=f"number of wingbeats, 1 to {MAX_PERIODS} (default 1)")
     p.add_argument("--body-rate-frame", choices=["paper", "consistent"], default="paper",
-                   help="eq 14 as printed (paper, default) or frame-consistent (SPEC 5)")
+                   help="eq 14 as printed (paper, default) or frame-consistent (docs/model.md, body angular velocity)")
     p.add_argument("--wing-centroid", choices=["paper", "physical"], default="paper",
-                   help="the paper's halved spanwise wing centroid (default) or the physical one (SPEC 3)")
-    p.add_argument("--samples", type=int, default=1001, help="samples per wingbeat (default 1001, the reference grid)")
+                   help="the paper's halved spanwise wing centroid (default) or the physical one (docs/model.md, wing centroid)")
+    p.add_argument("--samples", type=int, default=1001,
+                   help=f"samples per wingbeat, 2 to {MAX_SAMPLES} (default 1001, the reference grid); "
+                        f"periods x samples at most {MAX_SAMPLE_POINTS}")
     p.add_argument("--out", type=Path, default=None, help="write the sampled time series to FILE.npz or FILE.csv")
-    p.add_argument("--plot", type=Path, default=None, help="write a PNG of trajectory, torques, energy and power")
+    p.add_argument("--plot", type=Path, default=None,
+                   help="write a PNG of trajectory, torques, energy and power to FILE.png (a folder: FOLDER/<gait>.png)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -66,10 +70,14 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
     from flapgym.sim.simulate import ModelOptions
 
-    if args.periods < 1:
-        raise FlapgymValueError(f"--periods must be >= 1, got {args.periods}")
-    if args.out is not None and args.out.suffix not in (".npz", ".csv"):
-        raise FlapgymValueError(f"--out must end in .npz or .csv, got {args.out.name!r}")
+    check_int("--periods", args.periods, 1, MAX_PERIODS)
+    check_int("--samples", args.samples, 2, MAX_SAMPLES)
+    if args.periods * args.samples > MAX_SAMPLE_POINTS:
+        raise FlapgymValueError(f"--periods x --samples must be at most {MAX_SAMPLE_POINTS} samples, "
+                                f"got {args.periods} x {args.samples}")
+    # output paths before the simulation, so that a bad one loses no work
+    args.out = check_out_file("--out", args.out, (".npz", ".csv"))
+    args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{Path(str(args.gait)).stem}.png")
     opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid)
     r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
                          options=opts, n_samples=args.samples)

@@ -26,6 +26,7 @@ turns them into NED).
 from __future__ import annotations
 
 import csv
+import io
 import math
 import re
 from dataclasses import dataclass, field
@@ -44,6 +45,7 @@ __all__ = [
     "WING_MARKERS",
     "UNITS",
     "DEFAULT_MAX_GAP",
+    "check_plausible",
 ]
 
 #: Markers the reconstruction needs.
@@ -55,6 +57,10 @@ UNITS: dict[str, float] = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
 #: Longest interior gap (frames) filled by interpolation.
 DEFAULT_MAX_GAP = 3
 _MIN_FRAMES = 8
+#: Plausible median distance (m) of the farthest required marker from the thorax midpoint.
+SPREAD_RANGE_M = (1e-3, 0.3)
+#: Fastest plausible median thorax speed (m/s).
+MAX_SPEED_MPS = 20.0
 
 _COL = re.compile(r"^(?P<marker>[A-Za-z][A-Za-z0-9]*)_(?P<axis>[xyz])_(?P<unit>mm|cm|m)$")
 _MISSING = {"", "nan", "NaN", "NAN", "na", "NA", "n/a", "N/A"}
@@ -72,7 +78,8 @@ class MocapRecord:
     ``t`` (n,) seconds from the first kept frame; ``markers`` maps a marker name to an
     (n, 3) array of positions in metres in the capture frame (z up). ``filled`` counts,
     per marker, the frames filled by interpolation; ``dropped`` the frames dropped at the
-    start and end because a required marker was missing; ``t0`` the original time of the
+    start and end because a required marker was missing; ``gap_frames`` the kept frames in
+    which some required marker was filled by interpolation; ``t0`` the original time of the
     first kept frame (s); ``source`` the file; ``units`` the unit each marker was given in.
     """
 
@@ -83,6 +90,7 @@ class MocapRecord:
     filled: dict[str, int] = field(default_factory=dict)
     dropped: tuple[int, int] = (0, 0)
     units: dict[str, str] = field(default_factory=dict)
+    gap_frames: int = 0
 
     @property
     def n_frames(self) -> int:
@@ -110,6 +118,7 @@ class MocapRecord:
             "markers": sorted(self.markers),
             "filled_frames": {k: v for k, v in self.filled.items() if v},
             "dropped_frames": list(self.dropped),
+            "gap_frames": self.gap_frames,
         }
 
 
@@ -130,22 +139,33 @@ def _parse_float(cell: str, line: int, column: str, source: str) -> float:
 
 
 def _read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    try:
-        fh = path.open(newline="")
-    except OSError as e:
-        raise FlapgymValueError(f"cannot read motion-capture file {str(path)!r}: {e.strerror or e}") from None
+    from flapgym._files import MAX_CSV_BYTES, read_text
+
+    text = read_text(path, "motion-capture", MAX_CSV_BYTES)
     header: list[str] | None = None
     rows: list[tuple[int, list[str]]] = []
-    with fh:
-        for i, row in enumerate(csv.reader(fh), start=1):
+    reader = csv.reader(io.StringIO(text, newline=""))
+    try:
+        for row in reader:
+            i = reader.line_num
             if not row or (row[0].lstrip().startswith("#")) or all(not c.strip() for c in row):
                 continue
             if header is None:
                 header = [c.strip() for c in row]
             else:
                 rows.append((i, row))
+    except csv.Error as e:
+        raise FlapgymValueError(f"{path}: line {reader.line_num}: not a CSV row ({e})") from None
     if header is None:
         raise FlapgymValueError(f"{path}: no header line (expected time_s and <MARKER>_<axis>_<unit> columns)")
+    cut = bool(text) and not text.endswith(("\n", "\r"))
+    for k, (line, row) in enumerate(rows):
+        if len(row) != len(header):
+            why = " (the file ends mid-line: cut short?)" if cut and k == len(rows) - 1 else ""
+            raise FlapgymValueError(
+                f"{path}: line {line} has {len(row)} of the header's {len(header)} cells{why}; every row needs "
+                "every column (leave a cell empty for a marker not seen)"
+            )
     return header, rows
 
 
@@ -186,6 +206,37 @@ def _fill_gaps(name: str, t: np.ndarray, p: np.ndarray, max_gap: int, source: st
     inner[hi + 1 :] = False
     out[inner] = cs(t[inner])
     return out, int(inner.sum())
+
+
+def check_plausible(t: np.ndarray, markers: dict[str, np.ndarray], source: str, tcol: str = "time_s",
+                    units: dict[str, str] | None = None, required: tuple[str, ...] = REQUIRED_MARKERS) -> None:
+    """Refuse a capture whose length or time units cannot be an insect's.
+
+    The markers' spread (median over frames of the largest distance of a required marker
+    from the thorax midpoint, about half the wing span) must lie in
+    [:data:`SPREAD_RANGE_M`], and the thorax's median speed must be at most
+    :data:`MAX_SPEED_MPS`. A file in millimetres labelled ``_m`` fails the first, one in
+    seconds labelled ``time_ms`` the second.
+    """
+    root = 0.5 * (markers["T1"] + markers["T2"]) if "T1" in markers and "T2" in markers else None
+    if root is None:
+        return
+    u = sorted(set((units or {}).values())) or ["m"]
+    d = np.nanmax(np.stack([np.linalg.norm(markers[m] - root, axis=1) for m in required if m in markers]), axis=0)
+    spread = float(np.nanmedian(d))
+    lo, hi = SPREAD_RANGE_M
+    if not lo <= spread <= hi:
+        raise FlapgymValueError(
+            f"{source}: markers lie {spread:.4g} m from the thorax (median), not an insect's "
+            f"{lo * 1e3:g} mm to {hi * 1e2:g} cm: are the columns labelled _{'/_'.join(u)} really in {'/'.join(u)}?"
+        )
+    v = np.linalg.norm(np.diff(root, axis=0), axis=1) / np.diff(t)
+    speed = float(np.nanmedian(v))
+    if speed > MAX_SPEED_MPS:
+        raise FlapgymValueError(
+            f"{source}: the thorax moves at {speed:.4g} m/s (median), faster than any insect "
+            f"(at most {MAX_SPEED_MPS:g} m/s): is {tcol} really in {'seconds' if tcol == 'time_s' else 'milliseconds'}?"
+        )
 
 
 def load_mocap(
@@ -242,9 +293,7 @@ def load_mocap(
     t = np.empty(n)
     data = {mk: np.empty((n, 3)) for mk in found}
     for r, (line, row) in enumerate(rows):
-        if len(row) > len(header) and any(c.strip() for c in row[len(header):]):
-            raise FlapgymValueError(f"{source}: line {line} has {len(row)} cells but the header has {len(header)} columns")
-        cell = lambda i: row[i] if i < len(row) else ""  # noqa: E731 - short trailing rows mean missing cells
+        cell = row.__getitem__
         t[r] = _parse_float(cell(col[tcol]), line, tcol, source) * tscale
         if math.isnan(t[r]):
             raise FlapgymValueError(f"{source}: line {line}: empty time cell {tcol!r}")
@@ -274,13 +323,16 @@ def load_mocap(
         )
     filled: dict[str, int] = {}
     markers: dict[str, np.ndarray] = {}
+    gap = np.zeros(t.shape[0], dtype=bool)
     for mk in found:
         pk = data[mk][keep]
         if mk in required:
+            gap |= np.isnan(pk).any(axis=1)
             pk, filled[mk] = _fill_gaps(mk, t, pk, max_gap, source)
         else:
             filled[mk] = 0
         markers[mk] = pk
+    check_plausible(t, markers, source, tcol, units, required)
     t0 = float(t[0])
     return MocapRecord(
         t=t - t0,
@@ -290,4 +342,5 @@ def load_mocap(
         filled=filled,
         dropped=(first, n - 1 - last),
         units=units,
+        gap_frames=int(gap.sum()),
     )

@@ -377,6 +377,18 @@ class Reconstruction:
         }
 
 
+#: Wingbeat frequencies (Hz) an insect can have; outside, the time base is wrong.
+WINGBEAT_HZ_RANGE = (1.0, 1000.0)
+
+
+def data_loss_line(info: Mapping[str, Any]) -> str:
+    """One line: how many wingbeats truncation and gaps cost (from a reconstruction's ``info``)."""
+    a, b = info.get("dropped_frames", (0, 0))
+    return (f"data loss: {a + b} frame(s) dropped at the ends ({a} leading, {b} trailing) = "
+            f"{info.get('wingbeats_dropped', 0.0):.2f} wingbeats; {info.get('gap_frames', 0)} frame(s) with a "
+            f"marker interpolated across a gap = {info.get('wingbeats_interpolated', 0.0):.2f} wingbeats")
+
+
 def reconstruct(
     data: MocapRecord | str | Path | None = None,
     *,
@@ -437,6 +449,12 @@ def reconstruct(
     angles["theta_A"] = theta_A
 
     f = estimate_frequency(t, angles["phi"], harm["phi"][0])
+    lo, hi = WINGBEAT_HZ_RANGE
+    if not lo <= f <= hi:
+        raise FlapgymValueError(
+            f"{rec.source or 'record'}: estimated wingbeat frequency {f:.4g} Hz is outside an insect's "
+            f"{lo:g}-{hi:g} Hz: check the time column's unit (time_s = seconds, time_ms = milliseconds)"
+        )
     beats = (t[-1] - t[0]) * f
     if beats < min_wingbeats:
         raise FlapgymValueError(
@@ -478,6 +496,10 @@ def reconstruct(
         },
         "filled_frames": {k: n for k, n in rec.filled.items() if n},
         "dropped_frames": list(rec.dropped),
+        "gap_frames": rec.gap_frames,
+        # what truncation (frames dropped at the ends) and gaps (frames interpolated) cost, in wingbeats
+        "wingbeats_dropped": float(sum(rec.dropped) * f / rate),
+        "wingbeats_interpolated": float(rec.gap_frames * f / rate),
     }
     return Reconstruction(
         t=t, x=root, v=v, R=R, Q_A=QA, Q_R=QR, Q_L=QL, angles=angles, right=right, left=left,

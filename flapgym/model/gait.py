@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from flapgym._files import load_mapping_file, short
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
 
@@ -111,7 +111,7 @@ class Gait:
         for k in PARAM_NAMES:
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-                raise FlapgymValueError(f"gait.{k} must be a number, got {v!r}")
+                raise FlapgymValueError(f"gait.{k} must be a number, got {short(v)}" + _yaml11_hint(v))
             if not math.isfinite(float(v)):
                 raise FlapgymValueError(f"gait.{k} must be finite, got {v!r}")
             object.__setattr__(self, k, int(v) if k == "psi_N" else float(v))
@@ -216,14 +216,17 @@ class Gait:
         """Build a gait from a mapping with exactly the keys of the gait file format."""
         if not isinstance(d, Mapping):
             raise FlapgymValueError(f"{source}: a gait must be a mapping of parameter names to values")
-        unknown = sorted(set(d) - set(GAIT_KEYS) - set(OPTIONAL_KEYS))
+        unknown = sorted(set(map(str, d)) - set(GAIT_KEYS) - set(OPTIONAL_KEYS))
         if unknown:
+            more = f" and {len(unknown) - 3} more" if len(unknown) > 3 else ""
             raise FlapgymValueError(
-                f"{source}: unknown key(s) {unknown}; allowed keys: {list(GAIT_KEYS) + list(OPTIONAL_KEYS)}"
+                f"{source}: unknown key(s) {', '.join(short(k) for k in unknown[:3])}{more}; "
+                f"allowed: {', '.join(GAIT_KEYS + OPTIONAL_KEYS)}"
             )
         missing = [k for k in GAIT_KEYS if k not in d]
         if missing:
-            raise FlapgymValueError(f"{source}: missing key(s) {missing}")
+            more = f" and {len(missing) - 3} more" if len(missing) > 3 else ""
+            raise FlapgymValueError(f"{source}: missing key(s) {', '.join(missing[:3])}{more} (a gait needs {', '.join(GAIT_KEYS)})")
         kw = {k: d[k] for k in GAIT_KEYS}
         for k in OPTIONAL_KEYS:
             if k in d:
@@ -247,15 +250,28 @@ class Gait:
         return cls(**d, v0=v0, **kw)
 
 
+def _yaml11_hint(v: Any) -> str:
+    """Why a number-looking string reached us: YAML 1.1 needs a dot in a float (1.0e6, not 1e6)."""
+    if isinstance(v, str):
+        try:
+            float(v)
+        except ValueError:
+            return ""
+        return " (YAML 1.1 reads exponent numbers without a dot as strings: write 1.0e6, not 1e6)"
+    return ""
+
+
 def _vec3(name: str, v: Any) -> tuple[float, float, float]:
+    if isinstance(v, (list, tuple)) and len(v) != 3:  # before converting: a huge list stays cheap
+        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got a list of {len(v)}")
     try:
         a = np.asarray(v, dtype=float)
     except (TypeError, ValueError):
-        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {v!r}") from None
+        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {short(v)}") from None
     if a.shape != (3,):
-        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {v!r}")
+        raise FlapgymValueError(f"gait.{name} must be a list of 3 numbers, got {short(v)}")
     if not np.all(np.isfinite(a)):
-        raise FlapgymValueError(f"gait.{name} must be finite, got {v!r}")
+        raise FlapgymValueError(f"gait.{name} must be finite, got {short(v)}")
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
@@ -290,16 +306,7 @@ def load_gait(name_or_path: str | Path | Gait) -> Gait:
         p = _DATA / f"{s}.yaml"
     elif not p.exists():
         raise FlapgymValueError(f"unknown gait {s!r}: valid names are {gait_names()}, or give a path to a gait YAML/JSON file")
-    text = p.read_text()
-    try:
-        if p.suffix == ".json":
-            d = json.loads(text)
-        else:
-            import yaml
-
-            d = yaml.safe_load(text)
-    except Exception as e:  # noqa: BLE001 - parse errors of either library
-        raise FlapgymValueError(f"{p}: cannot parse gait file: {e}") from None
+    d = load_mapping_file(p, "gait")
     g = Gait.from_dict(d, source=str(p))
     if not g.name:
         g = g.replace(name=p.stem)

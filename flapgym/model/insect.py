@@ -15,6 +15,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from flapgym._files import short
 from flapgym.errors import FlapgymValueError
 
 __all__ = [
@@ -274,8 +275,7 @@ def insect_from_chord_table(
     Each column is fitted by a degree-6 least-squares polynomial in r (SPEC 3).
     """
     table = np.asarray(table, dtype=float)
-    if table.ndim != 2 or table.shape[1] != 4 or table.shape[0] < 7:
-        raise FlapgymValueError("chord table must have shape (n >= 7, 4): columns r, c, c_LE, c_TE")
+    check_chord_table(table, f"insect {name!r}")
     r, c, le, te = table.T
     return Insect(
         name=name,
@@ -393,11 +393,11 @@ def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Insect:
             unknown = set(d) - _INSECT_KEYS_TABLE
             if unknown:
                 raise FlapgymValueError(f"{source}: unknown keys {sorted(unknown)}; allowed: {sorted(_INSECT_KEYS_TABLE)}")
-            m, dim = d["masses"], d["dimensions"]
+            m, dim = _section(d, "masses", source), _section(d, "dimensions", source)
             return insect_from_chord_table(
                 d["name"],
-                np.asarray(d["chord_table"], dtype=float),
-                float(d.get("length_unit", 0.01)),
+                _chord_table(d["chord_table"], source),
+                _num(d, "length_unit", source, 0.01),
                 m_B=float(m["m_B"]),
                 m_A=float(m["m_A"]),
                 m_R=float(m["m_R"]),
@@ -405,16 +405,16 @@ def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Insect:
                 w_B=float(dim["w_B"]),
                 h_A=float(dim["h_A"]),
                 w_A=float(dim["w_A"]),
-                f_n=float(d["f_n"]),
-                aero=_aero_from(d.get("aero", {"kind": "monarch"})),
+                f_n=_num(d, "f_n", source),
+                aero=_aero_from(_section(d, "aero", source) if "aero" in d else {"kind": "monarch"}),
                 notes=str(d.get("notes", "")),
             )
         if kind == "scaled":
             unknown = set(d) - _INSECT_KEYS_SCALED
             if unknown:
                 raise FlapgymValueError(f"{source}: unknown keys {sorted(unknown)}; allowed: {sorted(_INSECT_KEYS_SCALED)}")
-            sc = d["scaling"]
-            aero = _aero_from(d["aero"])
+            sc = _section(d, "scaling", source)
+            aero = _aero_from(_section(d, "aero", source))
             return scaled_insect(
                 d["name"],
                 M=float(sc["M"]),
@@ -424,16 +424,90 @@ def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Insect:
                 C_T=aero.C_T,
                 C_D0=aero.C_D0,
                 C_Dpi2=aero.C_Dpi2,
-                f_n=float(d["f_n"]),
-                length_unit=float(d.get("length_unit", 0.01)),
+                f_n=_num(d, "f_n", source),
+                length_unit=_num(d, "length_unit", source, 0.01),
             )
     except KeyError as e:
         raise FlapgymValueError(f"{source}: missing key {e.args[0]!r}") from None
     except (TypeError, ValueError) as e:
         if isinstance(e, FlapgymValueError):
-            raise
-        raise FlapgymValueError(f"{source}: {e}") from None
-    raise FlapgymValueError(f"{source}: insect kind must be 'chord_table' or 'scaled', got {kind!r}")
+            if str(e).startswith(source):
+                raise
+            raise FlapgymValueError(f"{source}: {e}") from None
+        raise FlapgymValueError(f"{source}: {str(e)[:160]}") from None
+    raise FlapgymValueError(f"{source}: insect kind must be 'chord_table' or 'scaled', got {short(kind)}")
+
+
+_SECTION_KEYS = {
+    "masses": "m_B, m_A, m_R (kg)",
+    "dimensions": "h_B, w_B, h_A, w_A (m)",
+    "scaling": "M, M_w, R, mean_chord",
+    "aero": "kind, C_T, C_D0, C_Dpi2",
+}
+
+
+def _num(d: Mapping[str, Any], key: str, source: str, default: float | None = None) -> float:
+    v = d.get(key, default) if default is not None else d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        hint = " (YAML 1.1 reads 1e6 without a dot as a string: write 1.0e6)" if isinstance(v, str) else ""
+        raise FlapgymValueError(f"{source}: {key} must be a number, got {short(v)}{hint}")
+    return float(v)
+
+
+def _section(d: Mapping[str, Any], key: str, source: str) -> Mapping[str, Any]:
+    """``d[key]`` if it is a mapping of numbers (or the aero kind), else a named error."""
+    v = d[key]
+    if not isinstance(v, Mapping):
+        raise FlapgymValueError(f"{source}: {key} must be a mapping with keys {_SECTION_KEYS[key]}, got {short(v)}")
+    for k, x in v.items():
+        if key == "aero" and k == "kind":
+            continue
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            raise FlapgymValueError(f"{source}: {key}.{k} must be a number, got {short(x)}")
+    return v
+
+
+def _chord_table(v: Any, source: str) -> np.ndarray:
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise FlapgymValueError(f"{source}: chord_table must be rows of 4 numbers [r, c, c_LE, c_TE], got {short(v)}") from None
+    check_chord_table(a, source)
+    return a
+
+
+def check_chord_table(table: np.ndarray, source: str = "chord table") -> None:
+    """Refuse a chord table ``[r, c, c_LE, c_TE]`` no wing can have, naming the row.
+
+    Stations r start at 0 or above and increase strictly (so the wing length, the last r,
+    is > 0); chords are positive (zero allowed at the tip); the leading edge c_LE lies
+    ahead of the trailing edge c_TE (c_LE > c_TE, equal allowed where c = 0); and
+    c = c_LE - c_TE within 1% of the largest chord.
+    """
+    t = np.asarray(table, dtype=float)
+    if t.ndim != 2 or t.shape[1] != 4 or t.shape[0] < 7:
+        raise FlapgymValueError(f"{source}: chord_table must have n >= 7 rows of 4 columns r, c, c_LE, c_TE; got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise FlapgymValueError(f"{source}: chord_table must hold finite numbers")
+    r, c, le, te = t.T
+    if r[0] < 0 or np.any(np.diff(r) <= 0):
+        i = 0 if r[0] < 0 else int(np.flatnonzero(np.diff(r) <= 0)[0]) + 1
+        raise FlapgymValueError(f"{source}: chord_table r must start at >= 0 and increase strictly (row {i + 1}: r = {r[i]:g}); "
+                                "the last r is the wing length, > 0")
+    bad = np.flatnonzero(c < 0) if np.any(c < 0) else np.flatnonzero(c[:-1] <= 0)
+    if bad.size:
+        i = int(bad[0])
+        raise FlapgymValueError(f"{source}: chord_table row {i + 1}: chord c = {c[i]:g} must be > 0 (zero only at the tip)")
+    bad = np.flatnonzero((le < te) | ((le == te) & (c > 0)))
+    if bad.size:
+        i = int(bad[0])
+        raise FlapgymValueError(f"{source}: chord_table row {i + 1}: leading edge c_LE = {le[i]:g} must lie ahead of "
+                                f"the trailing edge c_TE = {te[i]:g} (c_LE > c_TE)")
+    err = np.abs(c - (le - te))
+    if np.any(err > 0.01 * np.max(c)):
+        i = int(np.argmax(err))
+        raise FlapgymValueError(f"{source}: chord_table row {i + 1}: c = {c[i]:g} but c_LE - c_TE = {le[i] - te[i]:g}; "
+                                "the chord must equal c_LE - c_TE")
 
 
 def load_insect(name_or_path: str | Path | Insect) -> Insect:
@@ -452,13 +526,12 @@ def _load_shipped(s: str) -> Insect:
 
 
 def _load_file(s: str) -> Insect:
-    import yaml
+    from flapgym._files import load_mapping_file
 
     p = Path(s)
     if not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
         raise FlapgymValueError(
-            f"unknown insect {s!r}: valid names are {insect_names()}, or give a path to an insect YAML file"
+            f"unknown insect {short(s)}: valid names are {insect_names()}, or give a path to an insect YAML file"
         )
-    with open(p) as fh:
-        d = yaml.safe_load(fh)
+    d = load_mapping_file(p, "insect")
     return insect_from_dict(d, source=str(p))

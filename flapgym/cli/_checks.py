@@ -1,0 +1,103 @@
+"""Argument checks shared by the subcommands, run before any work starts.
+
+Output paths are checked before a simulation or optimisation begins, so a typo in
+``--out`` or ``--plot`` costs nothing: the command exits 2 with one line and writes
+nothing. Counts have documented maxima so that a stray zero or extra digits give an
+error instead of a MemoryError or a run that never ends.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from flapgym.errors import FlapgymValueError
+
+__all__ = ["check_int", "check_float", "check_out_file", "check_out_dir", "MAX_PERIODS", "MAX_SAMPLES",
+           "MAX_SAMPLE_POINTS"]
+
+#: ``flapgym simulate --periods`` at most this many wingbeats.
+MAX_PERIODS = 10_000
+#: ``flapgym simulate --samples`` at most this many samples per wingbeat.
+MAX_SAMPLES = 100_001
+#: ``--periods`` times ``--samples`` at most this many stored samples (about 0.5 GB of time series).
+MAX_SAMPLE_POINTS = 2_000_000
+
+
+def check_int(flag: str, value: int | None, lo: int, hi: int) -> None:
+    """Refuse an integer flag outside [lo, hi], naming the flag and the range."""
+    if value is not None and not lo <= value <= hi:
+        raise FlapgymValueError(f"{flag} must be an integer in [{lo}, {hi}], got {value}")
+
+
+def check_float(flag: str, value: float | None, lo: float, hi: float, *, lo_open: bool = False) -> None:
+    """Refuse a number outside [lo, hi] (or (lo, hi] with ``lo_open``), NaN and inf."""
+    if value is None:
+        return
+    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
+    if not ok:
+        raise FlapgymValueError(f"{flag} must be a number in {'(' if lo_open else '['}{lo:g}, {hi:g}], got {value}")
+
+
+def _writable_ancestor(flag: str, path: Path) -> None:
+    """The nearest existing ancestor of ``path`` must be a writable directory."""
+    p = path.absolute().parent
+    while not p.exists():
+        p = p.parent
+    if not p.is_dir():
+        raise FlapgymValueError(f"{flag} {str(path)!r}: {str(p)!r} is a file, so the folder cannot be made")
+    _probe(flag, path, p)
+
+
+def _probe(flag: str, path: Path, folder: Path) -> None:
+    """Create and remove a temporary file in ``folder`` (permission bits do not bind root; /proc is not writable)."""
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".flapgym-write-test-")
+    except OSError as e:
+        raise FlapgymValueError(f"{flag} {str(path)!r}: cannot write in {str(folder)!r}: {e.strerror or e}") from None
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def check_out_file(flag: str, path: Path | None, suffixes: tuple[str, ...] | None = None,
+                   default_name: str | None = None) -> Path | None:
+    """Check an output file before the work; returns the file that will be written.
+
+    An existing directory is refused, unless ``default_name`` is given: then the file
+    is written inside it under that name (and the returned path says so).
+    """
+    if path is None:
+        return None
+    path = Path(path)
+    if path.is_dir():
+        if default_name is None:
+            raise FlapgymValueError(f"{flag} {str(path)!r} is a directory; give a file name")
+        path = path / default_name
+    if suffixes is not None and path.suffix not in suffixes:
+        raise FlapgymValueError(f"{flag} must end in {' or '.join(suffixes)}, got {path.name!r}")
+    if path.is_dir():
+        raise FlapgymValueError(f"{flag} {str(path)!r} is a directory; give a file name")
+    if path.exists():
+        try:
+            with open(path, "ab"):
+                pass
+        except OSError as e:
+            raise FlapgymValueError(f"{flag} {str(path)!r} exists and cannot be written: {e.strerror or e}") from None
+    _writable_ancestor(flag, path)
+    return path
+
+
+def check_out_dir(flag: str, path: Path | str | None) -> Path | None:
+    """Check an output folder before the work: an existing folder must be writable, a new one makeable."""
+    if path is None:
+        return None
+    path = Path(path)
+    if path.exists():
+        if not path.is_dir():
+            raise FlapgymValueError(f"{flag} {str(path)!r} exists and is not a directory")
+        _probe(flag, path, path)
+        return path
+    _writable_ancestor(flag, path / "x")
+    return path
