@@ -76,33 +76,39 @@ def read_text(path: str | Path, what: str, max_bytes: int = MAX_CONFIG_BYTES) ->
         ) from None
 
 
-def _yaml_loader():
+#: Deepest nesting of lists and mappings accepted in a YAML file.
+MAX_YAML_DEPTH = 64
+
+
+class _Refused(Exception):
+    pass
+
+
+def _scan(text: str, loader) -> None:
+    """One pass over the parser's events: refuse anchors, aliases and deep nesting before building anything."""
     import yaml
 
-    class _PlainLoader(yaml.SafeLoader):
-        """SafeLoader refusing anchors and aliases."""
-
-        def compose_node(self, parent, index):  # noqa: ANN001 - PyYAML's signature
-            ev = self.peek_event()
-            if isinstance(ev, yaml.AliasEvent) or getattr(ev, "anchor", None) is not None:
-                m = ev.start_mark
-                raise _AliasRefused(f"line {m.line + 1}: YAML anchors and aliases (&name, *name) are not allowed")
-            return super().compose_node(parent, index)
-
-    return _PlainLoader
-
-
-class _AliasRefused(Exception):
-    pass
+    depth = 0
+    for ev in yaml.parse(text, Loader=loader):
+        if isinstance(ev, yaml.AliasEvent) or getattr(ev, "anchor", None) is not None:
+            raise _Refused(f"line {ev.start_mark.line + 1}: YAML anchors and aliases (&name, *name) are not allowed")
+        if isinstance(ev, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+            depth += 1
+            if depth > MAX_YAML_DEPTH:
+                raise _Refused(f"line {ev.start_mark.line + 1}: YAML nested too deeply (more than {MAX_YAML_DEPTH} levels)")
+        elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+            depth -= 1
 
 
 def parse_yaml(text: str, source: str) -> Any:
     """Plain YAML (no aliases, no tags beyond the standard ones) or a one-line FlapgymValueError."""
     import yaml
 
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when present: 1 MB in well under a second
     try:
-        return yaml.load(text, Loader=_yaml_loader())  # noqa: S506 - a SafeLoader subclass
-    except _AliasRefused as e:
+        _scan(text, loader)
+        return yaml.load(text, Loader=loader)  # noqa: S506 - a safe loader
+    except _Refused as e:
         raise FlapgymValueError(f"{source}: {e}") from None
     except yaml.constructor.ConstructorError as e:
         m = e.problem_mark

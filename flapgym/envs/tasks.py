@@ -108,9 +108,9 @@ def load_task(task: "Task | str | Path | Mapping[str, Any]") -> Task:
         return TASKS[s]
     p = Path(s)
     if p.suffix in (".yaml", ".yml") and p.exists():
-        import yaml
+        from flapgym._files import load_mapping_file
 
-        d = yaml.safe_load(p.read_text())
+        d = load_mapping_file(p, "task")
         if not isinstance(d, Mapping):
             raise FlapgymValueError(f"{p}: a task file must hold a mapping")
         return Task.from_dict(d, source=str(p))

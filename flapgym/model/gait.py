@@ -221,12 +221,12 @@ class Gait:
             more = f" and {len(unknown) - 3} more" if len(unknown) > 3 else ""
             raise FlapgymValueError(
                 f"{source}: unknown key(s) {', '.join(short(k) for k in unknown[:3])}{more}; "
-                f"allowed: {', '.join(GAIT_KEYS + OPTIONAL_KEYS)}"
+                f"allowed: {_ALLOWED}"
             )
         missing = [k for k in GAIT_KEYS if k not in d]
         if missing:
             more = f" and {len(missing) - 3} more" if len(missing) > 3 else ""
-            raise FlapgymValueError(f"{source}: missing key(s) {', '.join(missing[:3])}{more} (a gait needs {', '.join(GAIT_KEYS)})")
+            raise FlapgymValueError(f"{source}: missing key(s) {', '.join(missing[:3])}{more} (a gait needs {_ALLOWED.split(';')[0]})")
         kw = {k: d[k] for k in GAIT_KEYS}
         for k in OPTIONAL_KEYS:
             if k in d:
@@ -248,6 +248,10 @@ class Gait:
         d = dict(zip(PARAM_NAMES, p.tolist()))
         d["psi_N"] = int(round(d["psi_N"]))
         return cls(**d, v0=v0, **kw)
+
+
+_ALLOWED = ("f, beta, phi_m/K/0, theta_m/C/0/a, psi_m/N/a/0, theta_Bm/B0/Ba, theta_Am/A0/Aa, v0; "
+            "optional x_f, name, notes")
 
 
 def _yaml11_hint(v: Any) -> str:

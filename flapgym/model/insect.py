@@ -531,7 +531,7 @@ def _load_file(s: str) -> Insect:
     p = Path(s)
     if not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
         raise FlapgymValueError(
-            f"unknown insect {short(s)}: valid names are {insect_names()}, or give a path to an insect YAML file"
+            f"unknown insect {s[-100:]!r}: valid names are {insect_names()}, or give a path to an insect YAML file"
         )
     d = load_mapping_file(p, "insect")
     return insect_from_dict(d, source=str(p))

@@ -8,7 +8,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes"]
+__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes", "legend_above", "clip_to"]
 
 
 def require_matplotlib():
@@ -31,6 +31,32 @@ def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return Path(path)
+
+
+def legend_above(ax, fontsize: float = 8, ncol: int | None = None) -> None:
+    """The legend in one row just above the axes, where it covers no curve."""
+    h, lab = ax.get_legend_handles_labels()
+    if h:
+        ax.legend(h, lab, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=ncol or len(lab), fontsize=fontsize,
+                  frameon=False, borderaxespad=0.2, handlelength=1.8, columnspacing=1.2)
+
+
+def clip_to(ax, ref: np.ndarray, other: np.ndarray, margin: float = 0.5, label: str = "") -> bool:
+    """Limit the y axis to ``ref``'s range (plus ``margin`` of it each side) when ``other`` leaves it far.
+
+    Returns True if clipped, and then notes in the axes that ``other`` leaves the range,
+    so that a diverging curve does not flatten the one it is compared with.
+    """
+    lo, hi = float(np.nanmin(ref)), float(np.nanmax(ref))
+    pad = max(margin * (hi - lo), 1e-12)
+    lo, hi = lo - pad, hi + pad
+    olo, ohi = float(np.nanmin(other)), float(np.nanmax(other))
+    if olo >= lo - pad and ohi <= hi + pad:
+        return False
+    ax.set_ylim(lo, hi)
+    ax.text(0.99, 0.02, f"{label} leaves the axis: range [{olo:.4g}, {ohi:.4g}]", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=7, color="0.3")
+    return True
 
 
 def shade_downstrokes(ax, t: np.ndarray, T: float) -> None:
@@ -60,7 +86,7 @@ def plot_wingbeat(r, path: str | Path) -> Path:
         for c, n in zip(cols, names):
             ax.plot(r.t, data[:, c], label=n)
         ax.set_ylabel(label)
-        ax.legend(fontsize=8)
+        legend_above(ax)
         ax.grid(alpha=0.3)
     for ax in axs[-1]:
         ax.set_xlabel("t (s)")

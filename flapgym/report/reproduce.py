@@ -79,7 +79,7 @@ def sec_table1(ctx) -> dict[str, Any]:
 
 
 def _plot_flight(ctx, name: str, fig_name: str, title: str):
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.report.plots import legend_above, require_matplotlib, save_figure, shade_downstrokes
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
@@ -105,7 +105,7 @@ def _plot_flight(ctx, name: str, fig_name: str, title: str):
     axs[1, 1].plot(r.t, np.degrees(a[:, 12]), label="theta_A (abdomen, rel. body)")
     axs[1, 1].set_ylabel("pitch (deg)")
     for ax in axs.ravel():
-        ax.legend(fontsize=8)
+        legend_above(ax)
     for ax in axs[1]:
         ax.set_xlabel("t (s), shaded: downstroke")
     fig.suptitle(title)
@@ -139,7 +139,7 @@ def _fmt3(v):
 
 
 def sec_energy_power(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure, shade_downstrokes
+    from flapgym.report.plots import legend_above, require_matplotlib, save_figure, shade_downstrokes
     from flapgym.sim.analysis import undulation_benefit
 
     plt = require_matplotlib()
@@ -157,9 +157,9 @@ def sec_energy_power(ctx) -> dict[str, Any]:
             ax.plot(u.t, yu, label="with undulation")
             ax.plot(f.t, yf, label="without undulation")
             ax.set_ylabel(yl)
-            ax.set_xlabel("t (s)")
+            ax.set_xlabel("t (s), shaded: downstroke")
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            legend_above(ax)
         fig.suptitle(f"{case}: energy and power with and without abdomen undulation (paper Fig {lab})")
         save_figure(fig, ctx["out"] / figname)
         figs.append(figname)
@@ -178,7 +178,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
 
 
 def sec_spring_damper(ctx) -> dict[str, Any]:
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.report.plots import legend_above, require_matplotlib, save_figure
 
     plt = require_matplotlib()
     data, figs, rows = {}, [], []
@@ -196,8 +196,8 @@ def sec_spring_damper(ctx) -> dict[str, Any]:
         ax.set_xlabel("t (s)")
         ax.set_ylabel("abdomen torque (uN m)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        ax.set_title(f"{case}: abdomen torque and spring-damper fit (paper Fig {lab})")
+        legend_above(ax)
+        fig.suptitle(f"{case}: abdomen torque and spring-damper fit (paper Fig {lab})")
         save_figure(fig, ctx["out"] / fig_name)
         figs.append(fig_name)
     md = ["## Spring-damper fit of the abdomen torque (Figs 6g, 8g)", "",

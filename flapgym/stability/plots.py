@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.report.plots import require_matplotlib, save_figure
+from flapgym.report.plots import legend_above, require_matplotlib, save_figure
 
 __all__ = ["plot_modes", "plot_compare_insects"]
 
@@ -44,7 +44,12 @@ def plot_modes(res: Any, folder: str | Path, name: str | None = None) -> list[st
         ax[1, j].set_xlabel("t / T")
     ax[0, 0].set_ylabel("delta x_i(t)")
     ax[1, 0].set_ylabel("p_i(t)")
-    ax[0, 0].legend(fontsize=7)
+    ax[0, 2].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    st = res.settings
+    fixed = not st.get("abdomen", True) or st.get("theta_Am", None) == 0.0
+    fig.suptitle(f"Floquet modes 4-6 and their periodic parts: {st.get('insect') or 'insect'}, gait "
+                 f"{st.get('gait') or 'from file'}, abdomen {'fixed' if fixed else 'undulating'}, "
+                 f"wingbeat {st.get('start_periods', 0) or 0} (T = {res.T:.4g} s)")
     path = out / f"floquet_modes_{tag}.png"
     save_figure(fig, path)
     return [str(path)]
@@ -65,7 +70,8 @@ def plot_compare_insects(rows: list[dict[str, Any]], folder: str | Path) -> list
     ax[1].set_xticks(x, names)
     ax[1].set_ylabel("|rho| per wingbeat")
     ax[1].set_ylim(0, 1.05)
-    ax[1].legend(fontsize=7)
+    legend_above(ax[1], fontsize=7)
+    fig.suptitle("Floquet comparison of the four insects' Table 3 gaits (paper Fig 14)")
     path = out / "fig14_compare_insects.png"
     save_figure(fig, path)
     return [str(path)]
