@@ -343,13 +343,14 @@ _CHILD = r"""
 import resource, sys, time
 from flapgym.errors import FlapgymValueError
 from {mod} import {fn} as load
+rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 t = time.process_time()
 try:
     load(sys.argv[1])
     print("accepted")
 except FlapgymValueError as e:
     print("refused", len(str(e)))
-print(time.process_time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(time.process_time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0)
 """
 
 
@@ -359,7 +360,7 @@ print(time.process_time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrs
     ("huge", "flapgym.model.insect", "load_insect"), ("bomb", "flapgym.model.insect", "load_insect"),
 ])
 def test_expensive_inputs_bounded(kind, mod, fn, inputs):
-    """Alias bombs, 60,000 keys, a 200,000-element v0, 200,000 nested brackets: seconds and < 400 MB."""
+    """Alias bombs, 60,000 keys, a 200,000-element v0, 200,000 nested brackets: seconds of CPU, peak memory up by < 200 MB."""
     r = subprocess.run([sys.executable, "-c", _CHILD.format(mod=mod, fn=fn), str(inputs[kind])],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
@@ -367,4 +368,4 @@ def test_expensive_inputs_bounded(kind, mod, fn, inputs):
     cpu, rss_kb = map(float, r.stdout.splitlines()[1].split())
     assert status == "refused" and int(n) < MAX_LINE, r.stdout
     assert cpu < 20.0, f"{cpu:.1f} s CPU"
-    assert rss_kb < 400_000, f"{rss_kb / 1e3:.0f} MB"
+    assert rss_kb < 200_000, f"peak memory grew by {rss_kb / 1e3:.0f} MB"
