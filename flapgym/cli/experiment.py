@@ -1,7 +1,7 @@
 """``flapgym experiment``: the live-monarch reconstruction (paper sections 2.4 and 4.5).
 
 Runs the motion-capture pipeline, prints the fitted stroke plane, frequency and Fourier
-coefficients beside the paper's (SPEC 10), simulates 5 wingbeats from v0 = [1.0, 0, -0.3]
+coefficients beside the paper's (the published fit, docs/experiment.md), simulates 5 wingbeats from v0 = [1.0, 0, -0.3]
 with the published coefficients and with the fit, compares them with the measured
 thorax (Fig 5), and computes the Floquet multipliers of the wingbeat after 4T (eq 31).
 """
@@ -157,18 +157,18 @@ def _text(s: dict[str, Any]) -> str:
     L.append(data_loss_line(s["reconstruction_info"]))
     L.append(f"stroke plane beta = {s['beta_deg']:.2f} deg   (paper 25.42)")
     L.append(f"yaw offset        = {s['yaw_offset_deg']:.2f} deg    (paper 7.77)")
-    L.append(f"flapping f        = {s['f_hz']:.4f} Hz (paper 10.2; SPEC 10 uses 10.2247)")
+    L.append(f"flapping f        = {s['f_hz']:.4f} Hz (paper 10.2; the published fit uses 10.2247)")
     fr = s["fit_frequencies_hz"]
     L.append("fit frequencies (Hz): " + ", ".join(f"{k} {fr[k]:.3f}" for k in ANGLE_NAMES))
     L.append("")
-    L.append("Fourier coefficients, degrees (fit / SPEC 10)")
+    L.append("Fourier coefficients, degrees (fit / published)")
     for k in ANGLE_NAMES:
         a, p = s["fourier"][k], s["fourier_paper"][k]
         L.append(f"  {k:8s} A0 {a['A0']:9.4f} / {p['A0']:9.4f}")
         L.append("           AN " + "  ".join(f"{x:8.3f}/{y:8.3f}" for x, y in zip(a["AN"], p["AN"])))
         L.append("           BN " + "  ".join(f"{x:8.3f}/{y:8.3f}" for x, y in zip(a["BN"], p["BN"])))
-    L.append("  (the SPEC 10 theta_B row is the fit with mean -3 deg and harmonic x1.3)")
-    L.append("first harmonics vs SPEC 10: " + ", ".join(
+    L.append("  (the published theta_B row is the fit with mean -3 deg and harmonic x1.3)")
+    L.append("first harmonics vs the published fit: " + ", ".join(
         f"{k} {c} {100 * v['rel_diff']:+.1f}%" for k, d in s["first_harmonics_vs_paper"].items() for c, v in d.items()))
     L.append("")
     L.append("mean velocity over the common window (m/s, NED: x forward, z down)")

@@ -49,19 +49,18 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         import flapgym
         from flapgym.physics.kinematics import angle_series
-        from flapgym.report.plots import require_matplotlib, save_figure
+        from flapgym.report.plots import legend_above, plot_passive, require_matplotlib, save_figure
 
         plt = require_matplotlib()
         g = flapgym.load_gait(args.gait)
         fl, _ = fly_until_diverged("monarch", g, law, args.wingbeats)
         fig, ax = plt.subplots(figsize=(9, 3.5))
-        ax.plot(fl.t, np.degrees(fl.theta_A), label="passive")
-        ax.plot(fl.t, np.degrees(angle_series(g.kin(), fl.t)[:, 12]), "--", label="prescribed (eq 8)")
+        plot_passive(ax, fl.t, np.degrees(fl.theta_A), np.degrees(angle_series(g.kin(), fl.t)[:, 12]))
         ax.set_xlabel("t (s)")
         ax.set_ylabel("theta_A (deg)")
         ax.grid(alpha=0.3)
-        ax.legend()
-        ax.set_title(f"{args.gait}: abdomen free under k = {law.k:.4g} N m/rad, c = {law.c:.4g} N m s/rad")
+        legend_above(ax)
+        fig.suptitle(f"{args.gait}: abdomen free under k = {law.k:.4g} N m/rad, c = {law.c:.4g} N m s/rad")
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         save_figure(fig, args.plot)
     if args.json:

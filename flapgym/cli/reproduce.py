@@ -12,7 +12,7 @@ __all__ = ["register", "run"]
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("reproduce", help="write a report reproducing every table and figure of the paper",
                        description="Write DIR/report.md (with PNG figures) and DIR/report.json. --quick evaluates "
-                                   "the published gaits only: about 2.5 minutes (142 s measured on a shared 2-core "
+                                   "the published gaits only: about 30 s to 2.5 minutes (30 s and 142 s measured on a shared 2-core "
                                    "machine). The full run also re-optimises the seven cases with the default "
                                    "optimizer settings: about 6 minutes on 2 free cores (the seven optimisations took "
                                    "193 s, benchmarks/results/optimizer_table.md), 20 minutes measured on one loaded "

@@ -13,10 +13,10 @@ evaluator for a gait can compute.
   :class:`StabilityUnavailable` with a message saying so.
 - :func:`fd_velocity_monodromy` is the finite-difference cross-check: central
   differences of v(T) with respect to v(0) through :func:`flapgym.simulate` at a tight
-  tolerance (SPEC 8: rel 1e-12, step 1e-5 m/s; the monarch's right-hand side jumps where
+  tolerance (docs/model.md, Floquet conventions: rel 1e-12, step 1e-5 m/s; the monarch's right-hand side jumps where
   the lift direction flips, so loose tolerances or tiny steps are not sound).
 
-The position block of the monodromy is trivially [[I, B], [0, A]] (SPEC 8), so only the
+The position block of the monodromy is trivially [[I, B], [0, A]] (docs/model.md, Floquet conventions), so only the
 3x3 velocity block A is computed; its three eigenvalues are the non-trivial multipliers.
 """
 

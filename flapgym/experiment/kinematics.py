@@ -10,7 +10,7 @@ with ``m`` the series' frequency multiple (1, or 2 for psi). Inside, everything 
 (radians, Hz, m/s); degrees appear only in :meth:`FourierSeries.from_degrees`,
 :meth:`FourierSeries.to_dict` and :meth:`ExperimentalKinematics.to_dict`.
 
-Two builders: :meth:`ExperimentalKinematics.published` (SPEC 10's coefficients, as the
+Two builders: :meth:`ExperimentalKinematics.published` (the paper's published coefficients, as the
 paper simulated them) and :meth:`ExperimentalKinematics.from_fit` (a reconstruction of a
 motion capture, :func:`flapgym.experiment.reconstruct.reconstruct`).
 """
@@ -42,7 +42,7 @@ __all__ = [
 #: The five angles in the order of the ``kin`` layout (``physics.layout``).
 ANGLE_NAMES: tuple[str, ...] = ("phi", "theta", "psi", "theta_B", "theta_A")
 
-# ---- SPEC 10: the paper's fit, degrees ------------------------------------------------
+# ---- the paper's published fit (docs/experiment.md), degrees ------------------------------------------------
 PUBLISHED_F = 10.2247  # Hz
 PUBLISHED_BETA_DEG = 25.4292
 PUBLISHED_V0 = (1.0, 0.0, -0.3)  # m/s
@@ -65,7 +65,7 @@ PUBLISHED_DEG: dict[str, tuple[float, tuple[float, ...], tuple[float, ...], int]
     "theta_B": (15.6094, (1.5537765,), (10.6770929,), 1),
     "theta_A": (17.3417, (-13.2134053,), (-3.9135101,), 1),
 }
-#: SPEC 10: for its simulations the paper lowered the fitted theta_B mean by 3 deg and
+#: For its simulations the paper lowered the fitted theta_B mean by 3 deg and
 #: scaled its harmonic by 1.3. :meth:`ExperimentalKinematics.from_fit` can do the same.
 PAPER_THETA_B_OFFSET_DEG = -3.0
 PAPER_THETA_B_SCALE = 1.3
@@ -259,7 +259,7 @@ class ExperimentalKinematics:
         return k
 
     def without_abdomen(self) -> "ExperimentalKinematics":
-        """The abdomen held at its mean angle A0 (SPEC 1: theta_A(t) = theta_A0)."""
+        """The abdomen held at its mean angle A0 (docs/model.md, Frames: theta_A(t) = theta_A0)."""
         return self.replace(theta_A=self.theta_A.constant())
 
     def replace(self, **changes: Any) -> "ExperimentalKinematics":
@@ -272,7 +272,7 @@ class ExperimentalKinematics:
     # -- builders ----------------------------------------------------------------------
     @classmethod
     def published(cls, v0: Sequence[float] = PUBLISHED_V0) -> "ExperimentalKinematics":
-        """The paper's live-monarch fit (SPEC 10), with its adjusted theta_B row."""
+        """The paper's live-monarch fit (the published fit, docs/experiment.md), with its adjusted theta_B row."""
         s = {k: FourierSeries.from_degrees(a0, an, bn, m) for k, (a0, an, bn, m) in PUBLISHED_DEG.items()}
         return cls(
             f=PUBLISHED_F,
@@ -280,7 +280,7 @@ class ExperimentalKinematics:
             v0=tuple(v0),
             name="monarch-live-published",
             notes=(
-                "Paper section 2.4 / SPEC 10 Fourier fit of trial 196; theta_B is the fitted series with its "
+                "Paper section 2.4 Fourier fit of trial 196; theta_B is the fitted series with its "
                 "mean lowered by 3 deg and its harmonic scaled by 1.3, as the paper simulated it."
             ),
             **s,
@@ -303,7 +303,7 @@ class ExperimentalKinematics:
         ``fit.f`` (Hz) and ``fit.beta`` (rad) are used unless ``f`` / ``beta`` are given.
         A mapping with the keys ``fits``, ``f``, ``beta`` works too.
         ``paper_theta_B_adjustment=True`` lowers theta_B's mean by 3 deg and scales its
-        harmonics by 1.3, as SPEC 10 says the paper did for its simulations.
+        harmonics by 1.3, as the paper did for its simulations.
         """
         get = (lambda k: fit[k]) if isinstance(fit, Mapping) else (lambda k: getattr(fit, k))
         try:

@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym.report.plots import require_matplotlib, save_figure
+from flapgym.report.plots import legend_above, require_matplotlib, save_figure
 
 __all__ = ["require_matplotlib", "plot_fig4", "plot_fig5"]
 
@@ -28,7 +28,7 @@ _LABELS = {
 
 
 def plot_fig4(rec: Any, published: Any, path: str | Path) -> str:
-    """Measured (right, left, mean) and fitted wing, body and abdomen angles vs time, with SPEC 10's series."""
+    """Measured (right, left, mean) and fitted wing, body and abdomen angles vs time, with the paper's series."""
     plt = require_matplotlib()
     g = 180.0 / math.pi
     t = rec.t
@@ -39,13 +39,15 @@ def plot_fig4(rec: Any, published: Any, path: str | Path) -> str:
         if k in rec.right:
             ax.plot(t, rec.right[k] * g, ".", ms=3, color="tab:red", label="right wing")
             ax.plot(t, rec.left[k] * g, ".", ms=3, color="tab:blue", label="left wing")
-        ax.plot(t, rec.angles[k] * g, "o", ms=3, mfc="none", color="k", label="measured" if k not in rec.right else "mean R/L")
+        ax.plot(t, rec.angles[k] * g, "o", ms=3, mfc="none", color="k", label="measured (wings: mean of right and left)")
         ax.plot(tt, rec.fitted(k, tt) * g, "-", color="tab:green", label="fit (own frequency)")
-        ax.plot(tt, getattr(published, k)(tt, published.f) * g, "--", color="tab:orange", lw=1, label="SPEC 10 (paper)")
+        ax.plot(tt, getattr(published, k)(tt, published.f) * g, "--", color="tab:orange", lw=1, label="paper's series (published coefficients)")
         ax.set_ylabel(_LABELS[k])
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7, loc="upper right")
-    axes[1, 1].legend(fontsize=7, loc="upper right")
+    # the legend goes in the empty sixth panel, where it covers nothing
+    axes[2, 1].legend(*axes[0, 0].get_legend_handles_labels(), loc="lower left", fontsize=8, frameon=False)
+    # sharex hides the x tick labels above the bottom row; theta_B's panel has the empty slot below it
+    axes[1, 1].tick_params(labelbottom=True)
     ax = axes[2, 1]
     ax.axis("off")
     ax.text(0.02, 0.95, "\n".join([
@@ -53,7 +55,8 @@ def plot_fig4(rec: Any, published: Any, path: str | Path) -> str:
         f"yaw offset removed = {rec.yaw_offset * g:.2f} deg (paper 7.77)",
         f"flapping f = {rec.f:.3f} Hz (paper 10.2)",
         f"frames {len(t)}, {rec.wingbeats:.2f} wingbeats",
-        "SPEC 10 theta_B: fit -3 deg, harmonic x1.3",
+        "paper's theta_B series: the fit with mean -3 deg,",
+        "first harmonic x1.3 (docs/experiment.md)",
     ]), va="top", fontsize=9, family="monospace", transform=ax.transAxes)
     for ax in axes[-1, :1]:
         ax.set_xlabel("t (s)")
@@ -83,7 +86,7 @@ def plot_fig5(flights: Mapping[str, Any], path: str | Path) -> str:
         axes[1, i].set_xlabel("t (s)")
         for r in range(2):
             axes[r, i].grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=8)
+    legend_above(axes[0, 0], fontsize=8, ncol=2)
     pub = flights.get("published", ref)
     vm, ve = pub.mean_velocity_model, pub.mean_velocity_measured
     fig.suptitle(

@@ -1,4 +1,4 @@
-"""From marker trajectories to the model's kinematics (paper section 2.4, SPEC 10).
+"""From marker trajectories to the model's kinematics (paper section 2.4).
 
 Procedure (each step is a function below, batched over frames):
 
@@ -12,7 +12,7 @@ Procedure (each step is a function below, batched over frames):
 4. :func:`wing_attitude`: least-squares plane through the wing root (exactly) and the
    wing's markers; its normal is the third wing axis, the root-to-tip marker vector
    projected on the plane the second (negated for the left wing, whose span runs along
-   -e2, SPEC 1), the first is their cross product (chosen to point forward, e1 . b1 > 0).
+   -e2, docs/model.md, Frames), the first is their cross product (chosen to point forward, e1 . b1 > 0).
    Q = R^T [e1 e2 e3].
 5. :func:`stroke_plane`: the plane through the origin closest (least squares) to the
    wingtip directions Q_R e2 and Q_L e2 of all frames. Its normal is
@@ -27,7 +27,7 @@ Procedure (each step is a function below, batched over frames):
 Frequencies: by default (``frequency_mode="per-angle"``) each angle's series is fitted
 at its own least-squares fundamental (near f, or 2f for psi), the way a curve-fitting
 tool with a free frequency does, and the kinematics then runs every series at the
-flapping frequency f of phi. This is what reproduces SPEC 10's published coefficients
+flapping frequency f of phi. This is what reproduces the paper's published coefficients
 (theta and psi within 1-3%; a common frequency leaves theta's first harmonic 8% off).
 ``frequency_mode="common"`` fits every angle at f.
 """
@@ -105,7 +105,7 @@ _MIRROR = np.diag([1.0, -1.0, 1.0])
 
 # ---- 1. NED -------------------------------------------------------------------------
 def capture_to_ned(markers: Mapping[str, np.ndarray]) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    """Marker positions (capture frame, z up, m) to the NED frame of SPEC 10.
+    """Marker positions (capture frame, z up, m) to the NED frame of docs/model.md.
 
     Returns the transformed markers and ``{"origin": T1(0) in the capture frame,
     "heading": angle of T1(end) - T1(0) from the capture x axis about z (rad), "rotation":
@@ -187,7 +187,7 @@ def wing_attitude(
     v = tip - root
     e2 = _unit(v - np.sum(v * n, axis=1, keepdims=True) * n, "wing span axis")
     if side == "L":
-        e2 = -e2  # the left wing spans -e2 of its frame (mirror of the right wing, SPEC 1)
+        e2 = -e2  # the left wing spans -e2 of its frame (mirror of the right wing, docs/model.md, Frames)
     e1 = np.cross(e2, n)
     sgn = np.where(np.sum(e1 * R[:, :, 0], axis=1) >= 0.0, 1.0, -1.0)[:, None]
     W = np.stack([e1 * sgn, e2, n * sgn], axis=2)

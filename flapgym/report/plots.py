@@ -8,7 +8,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes", "legend_above", "clip_to"]
+__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes", "legend_above", "plot_passive"]
 
 
 def require_matplotlib():
@@ -41,22 +41,30 @@ def legend_above(ax, fontsize: float = 8, ncol: int | None = None) -> None:
                   frameon=False, borderaxespad=0.2, handlelength=1.8, columnspacing=1.2)
 
 
-def clip_to(ax, ref: np.ndarray, other: np.ndarray, margin: float = 0.5, label: str = "") -> bool:
-    """Limit the y axis to ``ref``'s range (plus ``margin`` of it each side) when ``other`` leaves it far.
+#: A passive abdomen this far (deg) from the prescribed one has left the comparison.
+DIVERGED_DEG = 90.0
 
-    Returns True if clipped, and then notes in the axes that ``other`` leaves the range,
-    so that a diverging curve does not flatten the one it is compared with.
+
+def plot_passive(ax, x: np.ndarray, passive_deg: np.ndarray, prescribed_deg: np.ndarray, *,
+                 passive_label: str = "passive", prescribed_label: str = "prescribed (eq 8)") -> int | None:
+    """theta_A passive vs prescribed, the passive curve cut where it diverges.
+
+    A free abdomen that spins away (thousands of degrees) would flatten the prescribed
+    curve; it is drawn until it is :data:`DIVERGED_DEG` from the prescribed one, marked
+    there, and the axis keeps the prescribed curve's scale. Returns the index where it
+    diverged, or None.
     """
-    lo, hi = float(np.nanmin(ref)), float(np.nanmax(ref))
-    pad = max(margin * (hi - lo), 1e-12)
-    lo, hi = lo - pad, hi + pad
-    olo, ohi = float(np.nanmin(other)), float(np.nanmax(other))
-    if olo >= lo - pad and ohi <= hi + pad:
-        return False
-    ax.set_ylim(lo, hi)
-    ax.text(0.99, 0.02, f"{label} leaves the axis: range [{olo:.4g}, {ohi:.4g}]", transform=ax.transAxes,
-            ha="right", va="bottom", fontsize=7, color="0.3")
-    return True
+    far = np.flatnonzero(np.abs(passive_deg - prescribed_deg) > DIVERGED_DEG)
+    k = int(far[0]) if far.size else None
+    end = len(x) if k is None else k + 1
+    ax.plot(x[:end], passive_deg[:end], label=passive_label)
+    ax.plot(x, prescribed_deg, "--", label=prescribed_label)
+    if k is not None:
+        ax.plot([x[k]], [passive_deg[k]], "x", color="tab:red", ms=8,
+                label=f"diverges (> {DIVERGED_DEG:g} deg off) at {x[k]:.3g}")
+        lo, hi = float(np.min(prescribed_deg)), float(np.max(prescribed_deg))
+        ax.set_ylim(lo - 1.2 * DIVERGED_DEG, hi + 1.2 * DIVERGED_DEG)
+    return k
 
 
 def shade_downstrokes(ax, t: np.ndarray, T: float) -> None:

@@ -134,8 +134,9 @@ def sec_trajectories(ctx) -> dict[str, Any]:
     return {"md": "\n".join(md), "data": data, "figures": figs}
 
 
-def _fmt3(v):
-    return "[" + ", ".join(f"{x:.3g}" for x in v) + "]"
+def _fmt3(v, nd: int = 2):
+    """A vector with a fixed number of decimals, so columns line up ("[-8.00, -13.00, -2.72]")."""
+    return "[" + ", ".join(f"{float(x):.{nd}f}" for x in v) + "]"
 
 
 def sec_energy_power(ctx) -> dict[str, Any]:
@@ -172,7 +173,7 @@ def sec_energy_power(ctx) -> dict[str, Any]:
           f"| climb | {c['paper_power_reduction_pct']}% | {c['power_reduction_pct']:.2f}% | {c['paper_energy_reduction_pct']}% | {c['energy_reduction_pct']:.2f}% |",
           "", "The power reductions reproduce. The energy reductions do not: eq 20 evaluated on these trajectories "
           "gives the flapgym column, and no other reading of 'mean energy' we tried (kinetic only, abs(E), the w1 term "
-          "of J, the undulating gait with its own abdomen held fixed) gives 10.7% / 4.1% (SPEC 9 known issue; "
+          "of J, the undulating gait with its own abdomen held fixed) gives 10.7% / 4.1% (a known issue; "
           "`docs/model.md`).", "", *[f"![{f}]({f})" for f in figs], ""]
     return {"md": "\n".join(md), "data": data, "figures": figs}
 
@@ -293,8 +294,8 @@ def sec_live(ctx) -> dict[str, Any]:
           f"| flapping frequency (Hz) | 10.2 | {d['f_hz']:.3f} |",
           f"| multipliers, wingbeat after 4T, published coefficients | 0.2117, 0.1421, 0.2991 | {', '.join(f'{m:.4f}' for m in mp)} |",
           f"| multipliers, own fit | - | {', '.join(f'{m:.4f}' for m in mf)} |",
-          f"| mean velocity, model (m/s) | faster, climbs more | {_fmt3(d['mean_velocity_model'])} |",
-          f"| mean velocity, measured (m/s) | | {_fmt3(d['mean_velocity_measured'])} |",
+          f"| mean velocity, model (m/s) | faster, climbs more | {_fmt3(d['mean_velocity_model'], 3)} |",
+          f"| mean velocity, measured (m/s) | | {_fmt3(d['mean_velocity_measured'], 3)} |",
           "", *[f"![{f}]({f})" for f in figs], ""]
     return {"md": "\n".join(md), "data": data, "figures": figs}
 
@@ -346,9 +347,9 @@ def sec_differences(ctx) -> dict[str, Any]:
 
 | item | paper | flapgym | cause |
 |---|---|---|---|
-| mean-energy reductions from undulation | 10.7% hover, 4.1% climb | eq 20 gives about 6.5% and 0.5% (table above) | the paper's figure cannot come from eq 20 on these trajectories; no other reading we tried gives it (SPEC 9) |
-| wing centre of mass | spanwise entry 1.52 cm | same by default; `wing_centroid="physical"` uses 3.04 cm | the paper halves the plate centroid while using the full plate inertia (SPEC 3); with the physical centroid the gaits are no longer periodic |
-| body rate in eq 14 | `Q_R W` | same by default; `body_rate_frame="consistent"` uses `Q_R^T W` | frame inconsistency in eq 14 (SPEC 5); the consistent form breaks the gaits' periodicity (0.04 m/s per wingbeat) |
+| mean-energy reductions from undulation | 10.7% hover, 4.1% climb | eq 20 gives about 6.5% and 0.5% (table above) | the paper's figure cannot come from eq 20 on these trajectories; no other reading we tried gives it (docs/model.md, Known issues) |
+| wing centre of mass | spanwise entry 1.52 cm | same by default; `wing_centroid="physical"` uses 3.04 cm | the paper halves the plate centroid while using the full plate inertia (docs/model.md, Monarch morphology); with the physical centroid the gaits are no longer periodic |
+| body rate in eq 14 | `Q_R W` | same by default; `body_rate_frame="consistent"` uses `Q_R^T W` | frame inconsistency in eq 14 (docs/model.md, Aerodynamics); the consistent form breaks the gaits' periodicity (0.04 m/s per wingbeat) |
 | J of the published gaits | four significant digits | within 0.2% | Table 1/3 parameters are rounded to four decimals; the rounded gaits are slightly non-periodic |
 | Floquet exponents | eqs 27-30 | within 2.2% (Floquet table); exact orbits differ from the published gaits by < 0.005 1/s | the monarch's lift switches need the saltation of the variational equation; without it flapgym lands within 0.6% of the paper on all twelve exponents, so the paper's numbers look like those of a plain variational equation (`docs/stability.md`) |
 | live-monarch multipliers | 0.2117, 0.1421, 0.2991 | 1.4-4% lower (live-monarch table), finite differences agree with the variational result to 1e-6 | not explained; `docs/experiment.md` lists candidate causes, unverified |

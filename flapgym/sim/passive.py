@@ -334,7 +334,7 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
 def passive_report(out: Path) -> dict[str, Any]:
     """The report section "Is the abdomen passive?" (used by ``flapgym reproduce``)."""
-    from flapgym.report.plots import require_matplotlib, save_figure
+    from flapgym.report.plots import legend_above, plot_passive, require_matplotlib, save_figure
 
     import flapgym
 
@@ -348,19 +348,20 @@ def passive_report(out: Path) -> dict[str, Any]:
         fl, _ = fly_until_diverged("monarch", g, law, s["wingbeats"], n_samples=201)
         n = 200
         fig, axs = plt.subplots(1, 2, figsize=(11, 3.4))
-        axs[0].plot(fl.t, np.degrees(fl.theta_A), label="passive")
         pa = flapgym.physics.kinematics.angle_series(g.kin(), fl.t)[:, 12]
-        axs[0].plot(fl.t, np.degrees(pa), "--", label="prescribed (eq 8)")
+        k = plot_passive(axs[0], fl.t, np.degrees(fl.theta_A), np.degrees(pa))
         axs[0].set_xlabel("t (s)")
         axs[0].set_ylabel("theta_A (deg)")
-        axs[0].legend(fontsize=8)
+        legend_above(axs[0])
         axs[0].grid(alpha=0.3)
-        tl = fl.t[-n - 1:] - fl.t[-n - 1]
-        axs[1].plot(tl * g.f, np.degrees(fl.theta_A[-n - 1:]), label="passive, last wingbeat")
-        axs[1].plot(tl * g.f, np.degrees(pa[:n + 1]), "--", label="prescribed")
+        # the last wingbeat if the abdomen stays near the prescribed motion, else the first
+        sl = slice(-n - 1, None) if k is None else slice(0, n + 1)
+        tl = fl.t[sl] - fl.t[sl][0]
+        plot_passive(axs[1], tl * g.f, np.degrees(fl.theta_A[sl]), np.degrees(pa[:n + 1]),
+                     passive_label=f"passive, {'last' if k is None else 'first'} wingbeat", prescribed_label="prescribed")
         axs[1].set_xlabel("t / T")
         axs[1].set_ylabel("theta_A (deg)")
-        axs[1].legend(fontsize=8)
+        legend_above(axs[1])
         axs[1].grid(alpha=0.3)
         fig.suptitle(f"{case}: abdomen pitch with the fitted spring-damper (k, c, tau_0 = {law.k:.4g}, {law.c:.4g}, {law.tau_0:.4g})")
         fn = f"passive_{case}.png"

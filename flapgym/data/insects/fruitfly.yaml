@@ -1,4 +1,4 @@
-# fruitfly: scaled from the monarch by the paper's recipe (section 4.6, Table 2; SPEC 4).
+# fruitfly: scaled from the monarch by the paper's recipe (section 4.6, Table 2; docs/model.md, Other insects).
 name: fruitfly
 kind: scaled
 scaling: {M: 7.2e-7, M_w: 8.6e-10, R: 0.00202, mean_chord: 0.00067}   # kg, kg, m (wing length), m

@@ -1,4 +1,4 @@
-# hawkmoth: scaled from the monarch by the paper's recipe (section 4.6, Table 2; SPEC 4).
+# hawkmoth: scaled from the monarch by the paper's recipe (section 4.6, Table 2; docs/model.md, Other insects).
 name: hawkmoth
 kind: scaled
 scaling: {M: 1.648e-3, M_w: 4.7e-5, R: 0.0519, mean_chord: 0.01826}   # kg, kg, m (wing length), m

@@ -1,4 +1,4 @@
-# Monarch butterfly (Danaus plexippus): measured morphology, paper supplementary data (SPEC 3).
+# Monarch butterfly (Danaus plexippus): measured morphology, paper supplementary data (docs/model.md, Monarch morphology).
 name: monarch
 kind: chord_table
 length_unit: 0.01          # chord table in centimetres
