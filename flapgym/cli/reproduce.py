@@ -14,7 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Write DIR/report.md (with PNG figures) and DIR/report.json. --quick evaluates "
                                    "the published gaits only: about 30 s to 2.5 minutes (30 s and 142 s measured on a shared 2-core "
                                    "machine). The full run also re-optimises the seven cases with the default "
-                                   "optimizer settings: about 6 minutes on 2 free cores (the seven optimisations took "
+                                   "optimizer settings: about 4 minutes on 2 free cores (the seven optimisations took "
                                    "193 s, benchmarks/results/optimizer_table.md), 20 minutes measured on one loaded "
                                    "core; the optimisations are cached and resumable in DIR/optimize.")
     p.add_argument("--quick", action="store_true", help="published gaits only: no re-optimisation, no training")
