@@ -100,9 +100,9 @@ def task_names() -> tuple[str, ...]:
 
 
 def _read(text: str, source: str) -> TaskSpec:
-    import yaml
+    from flapgym._files import parse_yaml
 
-    d = yaml.safe_load(text)
+    d = parse_yaml(text, source)
     if not isinstance(d, Mapping):
         raise FlapgymValueError(f"{source}: a task file must hold a mapping")
     return TaskSpec.from_dict(d, source=source)
@@ -123,6 +123,8 @@ def load_task_spec(task: "TaskSpec | str | Path | Mapping[str, Any]") -> TaskSpe
     if s in task_names():
         return _shipped(s)
     p = Path(s)
-    if p.suffix in (".yaml", ".yml") and p.is_file():
-        return _read(p.read_text(), str(p))
+    if p.suffix in (".yaml", ".yml") and p.exists():
+        from flapgym._files import read_text
+
+        return _read(read_text(p, "task"), str(p))
     raise FlapgymValueError(f"unknown task {s!r}: valid names are {list(task_names())}, or give a task YAML file")

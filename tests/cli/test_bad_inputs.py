@@ -24,6 +24,7 @@ import flapgym
 from flapgym.baselines.optimizer import load_settings
 from flapgym.cli import build_parser, main
 from flapgym.envs.tasks import load_task
+from flapgym.model.task import load_task_spec
 from flapgym.errors import FlapgymValueError
 from flapgym.experiment.mocap import default_data_path, load_mocap
 from flapgym.model.insect import _DATA as INSECT_DATA
@@ -280,6 +281,7 @@ LOADERS = {
     "optimizer config": load_settings,
     "motion-capture": load_mocap,
     "task": load_task,
+    "task spec": load_task_spec,
 }
 
 
@@ -287,7 +289,7 @@ LOADERS = {
 @pytest.mark.parametrize("kind", ["binary", "latin1", "folder", "syntax", "pytag", "bomb", "huge"])
 def test_loaders_raise_flapgym_value_error(loader, kind, inputs, tmp_path):
     p = inputs[kind]
-    if loader in ("insect", "task") or loader == "motion-capture":
+    if loader in ("insect", "task", "task spec", "motion-capture"):
         # these find files by suffix: give the bad content the suffix they read
         q = tmp_path / "x" / (p.stem + (".csv" if loader == "motion-capture" else ".yaml"))
         q.parent.mkdir(exist_ok=True)
