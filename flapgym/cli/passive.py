@@ -44,7 +44,8 @@ def run(args: argparse.Namespace) -> int:
     case = args.gait.split("-")[1]
     k0, c0, t0 = FITTED[case]
     law = SpringDamperLaw(k0 if args.k is None else args.k, c0 if args.c is None else args.c,
-                          t0 if args.tau0 is None else args.tau0)
+                          t0 if args.tau0 is None else args.tau0,
+                          allow_negative=True)  # user values were checked above; the paper's climb c < 0
     s = passive_study(case, law, wingbeats=args.wingbeats)
     if args.plot is not None:
         import flapgym

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -38,23 +38,40 @@ from flapgym.sim.simulate import REFERENCE_SAMPLES, W1, W2, ModelOptions, _atol,
 __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbit", "passive_study", "FITTED",
            "passive_report"]
 
-#: The paper's spring-damper fits (section 3.2 / SPEC 9): k (N m/rad), c (N m s/rad), tau_0 (N m).
+#: The paper's spring-damper fits (section 3.2; docs/model.md, Reference figures): k (N m/rad), c (N m s/rad), tau_0 (N m).
 FITTED = paper.SPRING_DAMPER
 
 
 @dataclass(frozen=True)
 class SpringDamperLaw:
-    """tau_A2 = -k theta_A - c theta_A' + tau_0 (SI)."""
+    """tau_A2 = -k theta_A - c theta_A' + tau_0 (SI).
+
+    A negative k or c (a joint that injects energy) is refused unless ``allow_negative=True``:
+    the paper's climb fit has c < 0, so :meth:`paper` passes it.
+    """
 
     k: float
     c: float
     tau_0: float
+    allow_negative: bool = field(default=False, compare=False, repr=False)
 
     def __post_init__(self):
         for n in ("k", "c", "tau_0"):
             v = getattr(self, n)
-            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v)):
                 raise FlapgymValueError(f"spring-damper {n} must be a finite number, got {v!r}")
+        for n in ("k", "c"):
+            if getattr(self, n) < 0 and not self.allow_negative:
+                raise FlapgymValueError(
+                    f"spring-damper {n} must be >= 0, got {getattr(self, n):g} (an energy-injecting joint); "
+                    "pass allow_negative=True to fly it anyway")
+
+    @classmethod
+    def paper(cls, case: str) -> "SpringDamperLaw":
+        """The paper's fit for ``"hover"`` or ``"climb"`` (the climb's damping is negative)."""
+        if case not in FITTED:
+            raise FlapgymValueError(f"case must be one of {sorted(FITTED)}, got {case!r}")
+        return cls(*FITTED[case], allow_negative=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -267,11 +284,11 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
     if case not in FITTED:
         raise FlapgymValueError(f"case must be 'hover' or 'climb', got {case!r}")
-    law = law or SpringDamperLaw(*FITTED[case])
+    law = law or SpringDamperLaw.paper(case)
     name = f"monarch-{case}"
     g = flapgym.load_gait(name)
     fl, div = fly_until_diverged("monarch", g, law, wingbeats, n_samples=201)
-    res: dict[str, Any] = {"case": case, "gait": name, "law": dataclasses.asdict(law), "wingbeats": fl.periods,
+    res: dict[str, Any] = {"case": case, "gait": name, "law": {"k": law.k, "c": law.c, "tau_0": law.tau_0}, "wingbeats": fl.periods,
                            "status": fl.status, "message": fl.message, "diverged_at_wingbeat": div}
     res["c_sign"] = "negative (the damper injects energy)" if law.c < 0 else "positive (the damper dissipates)"
     b = fl.boundaries()
@@ -345,7 +362,7 @@ def passive_report(out: Path) -> dict[str, Any]:
         s = passive_study(case)
         data[case] = s
         g = flapgym.load_gait(f"monarch-{case}")
-        law = SpringDamperLaw(*FITTED[case])
+        law = SpringDamperLaw.paper(case)
         fl, _ = fly_until_diverged("monarch", g, law, s["wingbeats"], n_samples=201)
         n = 200
         fig, axs = plt.subplots(1, 2, figsize=(11, 3.4))

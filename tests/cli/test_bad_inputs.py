@@ -371,3 +371,16 @@ def test_expensive_inputs_bounded(kind, mod, fn, inputs):
     assert status == "refused" and int(n) < MAX_LINE, r.stdout
     assert cpu < 20.0, f"{cpu:.1f} s CPU"
     assert rss_kb < 200_000, f"peak memory grew by {rss_kb / 1e3:.0f} MB"
+
+
+def test_passive_law_negative_needs_asking():
+    """A negative k or c is refused unless asked for; the paper's negative climb damping stays runnable."""
+    from flapgym.sim.passive import FITTED, SpringDamperLaw
+
+    with pytest.raises(FlapgymValueError, match=r"spring-damper c must be >= 0, got -1e-07.*allow_negative=True"):
+        SpringDamperLaw(1e-4, -1e-7, 0.0)
+    with pytest.raises(FlapgymValueError, match=r"spring-damper k must be >= 0"):
+        SpringDamperLaw(-1.0, 0.0, 0.0)
+    assert SpringDamperLaw(1e-4, -1e-7, 0.0, allow_negative=True).c == -1e-7
+    law = SpringDamperLaw.paper("climb")
+    assert (law.k, law.c, law.tau_0) == FITTED["climb"] and law.c < 0
