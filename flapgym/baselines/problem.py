@@ -8,7 +8,7 @@ v0, minimise ``J = w1 |int E| + w2 |int ||tau|||`` subject to ``x(T) - x(0) = x_
 Structure used here:
 
 - The right-hand side does not depend on x, and the lateral velocity stays exactly 0
-  for the symmetric kinematics (SPEC 1), so v0_y = 0 and the periodicity conditions
+  for the symmetric kinematics (docs/model.md, Frames), so v0_y = 0 and the periodicity conditions
   reduce to two velocity and two position equations (x and z).
 - The velocity condition ``v(T; p, v0) = v0`` is solved for v0 = v*(p) by Newton
   shooting inside every evaluation (:meth:`Problem.shoot`): the wingbeat map
@@ -51,7 +51,7 @@ TASKS: dict[str, tuple[float, float, float]] = {
     "climb": load_task_spec("monarch-climb").x_f,
 }
 
-#: phi_K in (0, 1) and theta_C > 0 are open (SPEC 2): the optimiser's box is shrunk by this.
+#: phi_K in (0, 1) and theta_C > 0 are open (docs/model.md, Kinematics and gait bounds): the optimiser's box is shrunk by this.
 OPEN_MARGIN = 1e-3
 
 #: velocity components solved by shooting / position components constrained (x and z;

@@ -174,7 +174,7 @@ class FlightEnv(gym.Env):
     (`alive_bonus`, `energy_weight`, `torque_weight`, `velocity_weight`,
     `position_weight`, `continuity_weight`, `termination_penalty`, `velocity_scale`,
     `position_scale`, `position_far_scale`, `angle_scale`, `detrend_energy`), `max_speed`, `max_position_error`,
-    `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", SPEC 5),
+    `reset_noise_scale` (0.05), `body_rate_frame` ("paper" or "consistent", docs/model.md, Aerodynamics),
     `wing_centroid` ("paper" or "physical"), `wind` (constant wind velocity added to
     the air velocity, m/s NED, default (0, 0, 0)), `gust_std` (m/s; gusts as a
     per-wingbeat AR(1) process on the x and z components, default 0) and

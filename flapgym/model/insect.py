@@ -1,8 +1,8 @@
 """Insect morphology: the frozen :class:`Insect` dataclass and its builders.
 
 Everything here is SI (kg, m) unless a name says otherwise. The monarch is built
-from the measured chord table and masses (SPEC 3); the hawkmoth, bumblebee and
-fruit fly are scaled from the monarch (SPEC 4, paper section 4.6).
+from the measured chord table and masses (docs/model.md, Monarch morphology); the hawkmoth, bumblebee and
+fruit fly are scaled from the monarch (paper section 4.6; docs/model.md, Other insects).
 """
 
 from __future__ import annotations
@@ -29,9 +29,9 @@ __all__ = [
     "BODY_RATE_FRAMES",
 ]
 
-#: ``wing_centroid`` options (SPEC 3): the paper's halved spanwise centroid, or the plate's own.
+#: ``wing_centroid`` options (docs/model.md, Monarch morphology): the paper's halved spanwise centroid, or the plate's own.
 WING_CENTROIDS = ("paper", "physical")
-#: ``body_rate_frame`` options (SPEC 5): eq 14 as printed (``Q_R W``) or frame-consistent (``Q_R^T W``).
+#: ``body_rate_frame`` options (docs/model.md, Aerodynamics): eq 14 as printed (``Q_R W``) or frame-consistent (``Q_R^T W``).
 BODY_RATE_FRAMES = ("paper", "consistent")
 
 MONARCH_MASS = 3.079e-4  # kg, total
@@ -177,7 +177,7 @@ class Insect:
         """Right-wing centre of mass in the wing frame (m).
 
         ``"paper"``: the halved spanwise entry that reproduces the published figures;
-        ``"physical"``: the plate's true centroid (SPEC 3, known issue).
+        ``"physical"``: the plate's true centroid (docs/model.md, Known issues).
         """
         _check_choice("wing_centroid", wing_centroid, WING_CENTROIDS)
         le, te = self._le_te()
@@ -272,7 +272,7 @@ def insect_from_chord_table(
 ) -> Insect:
     """Build an Insect from a chord table ``[r, c, c_LE, c_TE]`` in ``length_unit``.
 
-    Each column is fitted by a degree-6 least-squares polynomial in r (SPEC 3).
+    Each column is fitted by a degree-6 least-squares polynomial in r (docs/model.md, Monarch morphology).
     """
     table = np.asarray(table, dtype=float)
     check_chord_table(table, f"insect {name!r}")
@@ -298,7 +298,7 @@ def insect_from_chord_table(
 
 
 def monarch() -> Insect:
-    """The monarch butterfly of the paper, from the measured chord table (SPEC 3)."""
+    """The monarch butterfly of the paper, from the measured chord table (docs/model.md, Monarch morphology)."""
     return insect_from_chord_table(
         "monarch",
         MONARCH_CHORD_TABLE_CM,
@@ -312,7 +312,7 @@ def monarch() -> Insect:
         w_A=3.710e-3,
         f_n=10.2247,
         aero=AeroModel("monarch"),
-        notes="Measured monarch morphology (paper supplementary data, SPEC 3).",
+        notes="Measured monarch morphology (paper supplementary data, docs/model.md, Monarch morphology).",
     )
 
 
@@ -329,7 +329,7 @@ def scaled_insect(
     f_n: float,
     length_unit: float = 0.01,
 ) -> Insect:
-    """An insect scaled from the monarch by the paper's recipe (SPEC 4).
+    """An insect scaled from the monarch by the paper's recipe (docs/model.md, Other insects).
 
     ``s = (M / m_monarch)^(1/3)`` scales the body and abdomen lengths; the body
     takes 60% and the abdomen 40% of the non-wing mass; the wing is the ellipse
@@ -353,7 +353,7 @@ def scaled_insect(
         w_A=mon.w_A * s,
         f_n=f_n,
         aero=AeroModel("sinusoidal", C_T=C_T, C_D0=C_D0, C_Dpi2=C_Dpi2),
-        notes="Scaled from the monarch (paper section 4.6, Table 2; SPEC 4).",
+        notes="Scaled from the monarch (paper section 4.6, Table 2; docs/model.md, Other insects).",
     )
 
 

@@ -1,4 +1,4 @@
-"""Quasi-steady blade-element aerodynamics (paper eqs 9-15, SPEC 5).
+"""Quasi-steady blade-element aerodynamics (paper eqs 9-15, docs/model.md, Aerodynamics).
 
 For the right wing, station r has air velocity (wing frame)
 ``U(r) = P Q_R^T (R^T xdot + W x mu_R) + r (Q W + W_R) x e2`` with ``P = I - e2 e2^T``

@@ -1,4 +1,4 @@
-"""Position dynamics, joint torques, energy and power (paper eqs 17-20, SPEC 6).
+"""Position dynamics, joint torques, energy and power (paper eqs 17-20, docs/model.md, Dynamics, energy and objective).
 
 With the attitudes prescribed, eq 18 is Newton's law for the whole insect's centre of
 mass: ``m xddot = R (Q_R F_R + Q_L F_L) + m g e3 - sum_i m_i d^2/dt^2 (R p_i)`` with

@@ -108,7 +108,7 @@ def angles(kin, t):
 
 @njit(**_JIT)
 def wing_rates(phi, phi1, phi2, theta, theta1, theta2, psi, psi1, psi2):
-    """Right-wing angular velocity and acceleration in the wing frame (SPEC 1).
+    """Right-wing angular velocity and acceleration in the wing frame (docs/model.md, Frames).
 
     W_R = [cpsi ctheta phi' + stheta psi', spsi phi' + theta', cpsi stheta phi' - ctheta psi'],
     and its exact time derivative. The left wing's are (-W1, W2, -W3).

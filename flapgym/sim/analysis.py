@@ -9,7 +9,7 @@ x(0) = 0) falls by about 6.5% (hover) and 0.5% (climb). Neither the undulating
 gait's own fixed-abdomen variant (theta_Am = 0) nor other readings of "mean energy"
 (kinetic only, |E|, the w1 term of J) give 10.7% / 4.1%; the paper's figures must
 come from a quantity its text does not define. flapgym reports what eq 20 gives,
-with the paper's number beside it (SPEC 9, known issues).
+with the paper's number beside it (docs/model.md, Reference figures, known issues).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def undulation_benefit(case: str = "hover", wingbeats: int = 3, options: ModelOp
     The undulating Table 1 gait (``monarch-<case>``) against its fixed-abdomen column
     (``monarch-<case>-fixed-abdomen``) flown with the abdomen held at theta_A0, each
     sampled over ``wingbeats`` cycles (3, as the paper does). Mean power is
-    sum_i mean_t |P_i(t)| (SPEC 7); mean energy is the time mean of eq 20.
+    sum_i mean_t |P_i(t)| (docs/model.md, Dynamics, energy and objective); mean energy is the time mean of eq 20.
     """
     if case not in PAPER_REDUCTIONS:
         from flapgym.errors import FlapgymValueError

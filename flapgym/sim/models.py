@@ -5,7 +5,7 @@ Further models (variational equations, passive abdomen) add a code here and a br
 in each function below; the integrator itself does not change.
 
 The models are *switched* systems: the blade-element lift flips direction where a
-station's airflow component U1 or U3 changes sign (SPEC 8), so the right-hand side
+station's airflow component U1 or U3 changes sign (docs/model.md, Floquet conventions), so the right-hand side
 jumps there. The integrator therefore evaluates each step with the signs frozen at
 the step's start (a smooth right-hand side, on which the error estimate is valid),
 finds the stations whose signs changed by the step's end, locates each switching time

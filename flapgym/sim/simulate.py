@@ -68,8 +68,8 @@ class ModelOptions:
     """Model and numerical options. The defaults reproduce the paper.
 
     - ``body_rate_frame``: ``"paper"`` uses eq 14 as printed (``Q_R W``); ``"consistent"``
-      uses ``Q_R^T W`` (SPEC 5, known issue).
-    - ``wing_centroid``: ``"paper"`` (halved spanwise centroid) or ``"physical"`` (SPEC 3).
+      uses ``Q_R^T W`` (docs/model.md, Known issues).
+    - ``wing_centroid``: ``"paper"`` (halved spanwise centroid) or ``"physical"`` (docs/model.md, Monarch morphology).
     - ``n_stations``: blade-element stations on [0, l], both ends included, plain sum.
     - ``rtol``; absolute tolerances ``atol_x`` (m) and ``atol_v`` (m/s) for the monarch,
       scaled by wing length for other insects.

@@ -1,4 +1,4 @@
-"""Floquet stability of flapping-flight wingbeats (paper section 4; SPEC 8).
+"""Floquet stability of flapping-flight wingbeats (paper section 4; docs/model.md, Floquet conventions).
 
 >>> from flapgym.stability import floquet
 >>> r = floquet("monarch", "monarch-hover", find_orbit=True)

@@ -1,4 +1,4 @@
-"""Floquet evaluator and periodic-orbit finder (paper section 4, eqs 22-31; SPEC 8).
+"""Floquet evaluator and periodic-orbit finder (paper section 4, eqs 22-31; docs/model.md, Floquet conventions).
 
 :func:`floquet` evaluates the Floquet multipliers of one wingbeat of any gait (the
 paper's Table 1/3 gaits, optimizer results, RL gaits, the live-monarch kinematics);
@@ -362,7 +362,7 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     accuracy); otherwise the wingbeat from ``v0`` (default the gait's) is analysed and a
     :class:`RuntimeWarning` is issued if it is not periodic (|v(T) - v(0)| >
     ``periodic_tol``). ``start_periods = k`` analyses the wingbeat [kT, (k+1)T] of the
-    flight started from v0 (the live-monarch reference wingbeat is k = 4, SPEC 8).
+    flight started from v0 (the live-monarch reference wingbeat is k = 4, docs/model.md, Floquet conventions).
     ``method``: ``"variational"`` (default; rel ``rtol`` = :data:`EVAL_RTOL`) or ``"fd"``
     (central differences, rel 1e-12, step ``fd_step`` m/s). ``n_samples`` points of the
     characteristic solutions over the wingbeat (0: none).

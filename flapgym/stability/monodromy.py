@@ -11,7 +11,7 @@ so the monodromy of (x~, xdot) equals that of (x, xdot).
   :func:`flapgym.sim.models.saltation_terms`), without which the multipliers are off
   by several percent.
 - ``method="fd"``: central differences of the 6-state flow (``MODEL_PRESCRIBED``)
-  through the same integrator, at rel 1e-12 with steps of 1e-5 m and m/s (SPEC 8).
+  through the same integrator, at rel 1e-12 with steps of 1e-5 m and m/s (docs/model.md, Floquet conventions).
 """
 
 from __future__ import annotations
