@@ -15,7 +15,7 @@ from pathlib import Path
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["check_int", "check_float", "check_out_file", "check_out_dir", "MAX_PERIODS", "MAX_SAMPLES",
+__all__ = ["FolderLock", "check_int", "check_float", "check_out_file", "check_out_dir", "MAX_PERIODS", "MAX_SAMPLES",
            "MAX_SAMPLE_POINTS"]
 
 #: ``flapgym simulate --periods`` at most this many wingbeats.
@@ -101,3 +101,43 @@ def check_out_dir(flag: str, path: Path | str | None) -> Path | None:
         return path
     _writable_ancestor(flag, path / "x")
     return path
+
+
+class FolderLock:
+    """An exclusive lock on an output folder for the life of a run (``DIR/.flapgym.lock``).
+
+    A second run on the same folder is refused with the holder's pid. The lock is an
+    ``flock`` on the file, so the kernel drops it when the holder dies (even by ``kill -9``):
+    there is no stale lock to clean up.
+    """
+
+    NAME = ".flapgym.lock"
+
+    def __init__(self, folder: Path | str, flag: str = "--out", command: str = "flapgym") -> None:
+        self.folder, self.flag, self.command = Path(folder), flag, command
+        self._fd: int | None = None
+
+    def __enter__(self) -> "FolderLock":
+        import fcntl
+
+        self.folder.mkdir(parents=True, exist_ok=True)
+        path = self.folder / self.NAME
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 64, 0).decode(errors="replace").strip() or "unknown"
+            os.close(fd)
+            raise FlapgymValueError(
+                f"{self.flag} {str(self.folder)!r} is in use by another {self.command} run (pid {holder}); "
+                f"wait for it to finish or choose another {self.flag}"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        self._fd = fd
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._fd is not None:
+            os.close(self._fd)  # releases the flock
+            self._fd = None

@@ -47,8 +47,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--formulation", default=None, choices=["full", "reduced"],
                    help="local phase: v0 as variables (full, default) or shot inside every evaluation (reduced)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="run directory (default runs/optimize/<case>-seed<S>)")
-    p.add_argument("--resume", action="store_true", help="skip the starts already in DIR/starts.jsonl")
+                   help="run directory (default runs/optimize/<case>-seed<S>); one run at a time holds it")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run in --out DIR (required): skip the starts already in DIR/starts.jsonl")
     p.add_argument("--json", action="store_true", help="print the best result as one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -60,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
     from flapgym.model.insect import insect_names
 
+    if args.resume and args.out is None:
+        raise FlapgymValueError("--resume needs --out DIR, the folder of the run to resume (a fresh run would start "
+                                "in runs/optimize/... instead)")
     if args.insect not in insect_names():
         raise FlapgymValueError(f"unknown insect {args.insect!r}: valid insects are {insect_names()}")
     if args.task not in TASKS:
@@ -81,11 +85,12 @@ def run(args: argparse.Namespace) -> int:
         settings = OptimizerSettings(**{k: v for k, v in over.items() if v is not None})
     abdomen = not args.no_abdomen
     out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen)}-seed{settings.seed}"
-    from flapgym.cli._checks import check_out_dir
+    from flapgym.cli._checks import FolderLock, check_out_dir
 
     check_out_dir("--out", out)
-    res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
-                   progress=not args.quiet and not args.json)
+    with FolderLock(out, "--out", "flapgym optimize"):  # a second run on the same --out is refused
+        res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
+                       progress=not args.quiet and not args.json)
     if args.json:
         d = res.to_dict()
         print_json({k: d[k] for k in ("status", "message", "J", "dx", "dv", "gait", "constraint_violation",

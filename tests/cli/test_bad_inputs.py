@@ -211,6 +211,8 @@ case("optimize-starts-0", ["optimize", "--insect", "monarch", "--task", "hover",
      ["--starts", "positive"])
 case("optimize-budget-neg", ["optimize", "--insect", "monarch", "--task", "hover", "--budget-s", "-1",
                              "--out", "run"], ["--budget-s", "positive"])
+case("optimize-resume-no-out", ["optimize", "--insect", "monarch", "--task", "hover", "--resume"],
+     ["--resume needs --out DIR"])
 case("reproduce-only", ["reproduce", "--only", "bogus", "--out", "rep"], ["bogus", "table1"])
 case("reproduce-rl", ["reproduce", "--rl", "{folder}", "--out", "rep"], ["--rl", "compare.json"])
 # output paths: checked before the work
