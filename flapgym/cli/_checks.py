@@ -41,22 +41,24 @@ def check_float(flag: str, value: float | None, lo: float, hi: float, *, lo_open
         raise FlapgymValueError(f"{flag} must be a number in {'(' if lo_open else '['}{lo:g}, {hi:g}], got {value}")
 
 
-def _writable_ancestor(flag: str, path: Path) -> None:
-    """The nearest existing ancestor of ``path`` must be a writable directory."""
+def _writable_ancestor(flag: str, path: Path, shown: Path | None = None) -> None:
+    """The nearest existing ancestor of ``path`` must be a writable directory (errors name ``shown``)."""
     p = path.absolute().parent
+    is_dir, path = shown is not None, shown or path
     while not p.exists():
         p = p.parent
     if not p.is_dir():
         raise FlapgymValueError(f"{flag} {str(path)!r}: {str(p)!r} is a file, so the folder cannot be made")
-    _probe(flag, path, p)
+    _probe(flag, path, p, is_dir)
 
 
-def _probe(flag: str, path: Path, folder: Path) -> None:
+def _probe(flag: str, path: Path, folder: Path, is_dir: bool = True) -> None:
     """Create and remove a temporary file in ``folder`` (permission bits do not bind root; /proc is not writable)."""
     try:
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=".flapgym-write-test-")
     except OSError as e:
-        raise FlapgymValueError(f"{flag} {str(path)!r}: cannot write in {str(folder)!r}: {e.strerror or e}") from None
+        what = " is not a writable directory:" if is_dir else ":"
+        raise FlapgymValueError(f"{flag} {str(path)!r}{what} cannot write in {str(folder)!r}: {e.strerror or e}") from None
     os.close(fd)
     os.unlink(tmp)
 
@@ -99,7 +101,7 @@ def check_out_dir(flag: str, path: Path | str | None) -> Path | None:
             raise FlapgymValueError(f"{flag} {str(path)!r} exists and is not a directory")
         _probe(flag, path, path)
         return path
-    _writable_ancestor(flag, path / "x")
+    _writable_ancestor(flag, path / "x", shown=path)
     return path
 
 

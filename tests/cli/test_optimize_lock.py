@@ -43,3 +43,56 @@ def test_lock_released_when_holder_killed(tmp_path):
     with FolderLock(out):
         assert (out / ".flapgym.lock").read_text().strip() != str(holder.pid)
     assert time.monotonic() - t0 < 5
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for p in __import__("pathlib").Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                stat = (p / "stat").read_text()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(p.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        stat = open(f"/proc/{pid}/stat").read()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has exited
+
+
+def test_workers_die_with_killed_parent(tmp_path):
+    """kill -9 of flapgym optimize: its worker processes exit within seconds (they watch their parent)."""
+    import os
+    import signal
+
+    p = subprocess.Popen([sys.executable, "-m", "flapgym", "optimize", "--insect", "monarch", "--task", "hover",
+                          "--starts", "2", "--workers", "2", "--design", "4", "--maxiter", "50", "--quiet",
+                          "--out", str(tmp_path / "run")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.monotonic()
+        kids: list[int] = []
+        while time.monotonic() - t0 < 240 and len(kids) < 2:
+            time.sleep(0.5)
+            kids = _children(p.pid)
+            assert p.poll() is None, "the run ended before its workers started"
+        assert len(kids) >= 2, kids
+        time.sleep(2.0)  # let the workers reach their initializer
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        t1 = time.monotonic()
+        while time.monotonic() - t1 < 15 and any(_alive(k) for k in kids):
+            time.sleep(0.25)
+        left = [k for k in kids if _alive(k)]
+        assert not left, f"still running after the parent was killed: {left}"
+    finally:
+        for k in _children(p.pid):
+            try:
+                os.kill(k, signal.SIGKILL)
+            except OSError:
+                pass
