@@ -60,7 +60,8 @@ class OptimizerSettings:
     - ``n_samples``: objective samples per wingbeat while optimising (the final J is
       always re-evaluated on the reference 1001 samples at rel 1e-10).
     - ``maxiter``: SLSQP iterations per start.
-    - ``workers``: parallel local solves (default: the machine's cores).
+    - ``workers``: parallel local solves (default: the cores this process may run on,
+      ``len(os.sched_getaffinity(0))``, not the machine's count).
     - ``budget_s``: wall-clock budget in seconds for the whole run (None: no budget;
       starts not begun when it runs out are skipped, running ones stop at their best
       feasible iterate).
@@ -100,7 +101,7 @@ class OptimizerSettings:
             raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {short(self.backend)}")
 
     def resolved_workers(self) -> int:
-        return int(self.workers or os.cpu_count() or 1)
+        return int(self.workers or available_cores())
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -108,6 +109,14 @@ class OptimizerSettings:
     # settings that change which starts are run and what they find (checked on resume)
     def identity(self) -> dict[str, Any]:
         return {k: getattr(self, k) for k in ("n_design", "n_samples", "maxiter", "seed", "formulation")}
+
+
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity; ``os.cpu_count()`` where that is unknown)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
 
 
 def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
@@ -577,7 +586,7 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    threads = max(1, (os.cpu_count() or 1) // workers)
+    threads = max(1, available_cores() // workers)
     ctx = mp.get_context("spawn")
     pending_jobs = list(jobs)
     timed_out = False
