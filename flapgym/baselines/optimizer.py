@@ -311,7 +311,31 @@ def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
     return rec
 
 
-def _init_worker(threads: int) -> None:
+def _watch_parent(parent: int | None) -> None:
+    """Exit as soon as the process that started this one is gone.
+
+    A worker (or the progress-bar manager) of a ``flapgym optimize`` killed by ``kill -9``
+    would otherwise keep solving for nobody; a daemon thread polls the parent pid once a
+    second (an orphan is re-parented, so its parent pid changes).
+    """
+    import threading
+
+    if parent is None:
+        return
+    if os.getppid() != parent:
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="flapgym-watch-parent", daemon=True).start()
+
+
+def _init_worker(threads: int, parent: int | None = None) -> None:
+    _watch_parent(parent)
     try:
         import numba
 
@@ -592,9 +616,13 @@ def _run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings:
     timed_out = False
     manager = None
     if bars is not None:
-        manager = ctx.Manager()
+        from multiprocessing.managers import SyncManager
+
+        manager = SyncManager(ctx=ctx)
+        manager.start(_watch_parent, (os.getpid(),))
         bars.queue = manager.Queue()
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker, initargs=(threads,))
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                             initargs=(threads, os.getpid()))
     try:
         running = set()
         while pending_jobs or running:
