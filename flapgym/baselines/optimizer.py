@@ -198,6 +198,7 @@ class OptimizeResult:
 
     @property
     def success(self) -> bool:
+        """A feasible gait was found (status 0, or 1 with the search cut short by the budget)."""
         return self.status in (0, 1) and self.gait is not None
 
     @property
@@ -510,8 +511,13 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         status, msg = 2, (f"no feasible gait in {len(hist)} finished start(s) ({n_fail} failed)"
                           + ("; the time budget ran out" if timed_out else ""))
     elif timed_out or len(hist) < len(starts_u):
-        status, msg = 1, (f"time budget exhausted after {len(hist)} of {len(starts_u)} starts; "
-                          f"best feasible J = {best['J']:.6g} (start {best['start']})")
+        n_cut = sum(1 for r in hist if r.get("status") == "timeout")
+        if len(hist) < len(starts_u):
+            what = f"{len(hist)} of {len(starts_u)} starts finished, {len(starts_u) - len(hist)} not begun"
+        else:
+            what = f"all {len(hist)} starts ran, {n_cut} of them stopped early at their best feasible iterate"
+        status, msg = 1, (f"time budget exhausted ({what}); the search is incomplete, its best feasible "
+                          f"J = {best['J']:.6g} (start {best['start']})")
     else:
         status, msg = 0, f"{len(hist)} starts finished; best feasible J = {best['J']:.6g} (start {best['start']})"
     gait = _gait_from_record(best, case, settings) if best else None
