@@ -74,9 +74,9 @@ def test_workers_die_with_killed_parent(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "flapgym", "optimize", "--insect", "monarch", "--task", "hover",
                           "--starts", "2", "--workers", "2", "--design", "4", "--maxiter", "50", "--quiet",
                           "--out", str(tmp_path / "run")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    kids: list[int] = []
     try:
         t0 = time.monotonic()
-        kids: list[int] = []
         while time.monotonic() - t0 < 240 and len(kids) < 2:
             time.sleep(0.5)
             kids = _children(p.pid)
@@ -90,9 +90,12 @@ def test_workers_die_with_killed_parent(tmp_path):
             time.sleep(0.25)
         left = [k for k in kids if _alive(k)]
         assert not left, f"still running after the parent was killed: {left}"
-    finally:
-        for k in _children(p.pid):
-            try:
-                os.kill(k, signal.SIGKILL)
-            except OSError:
-                pass
+    finally:  # on failure, do not leave the orphans running (they were re-parented: use the recorded pids)
+        if p.poll() is None:
+            p.kill()
+        for k in kids:
+            if _alive(k):
+                try:
+                    os.kill(k, signal.SIGKILL)
+                except OSError:
+                    pass
