@@ -99,3 +99,30 @@ def test_workers_die_with_killed_parent(tmp_path):
                     os.kill(k, signal.SIGKILL)
                 except OSError:
                     pass
+
+
+def test_budget_message_says_what_was_cut(tmp_path):
+    """Never 'exhausted after 8 of 8 starts': the message says which starts the budget cut."""
+    from flapgym.baselines.optimizer import OptimizerSettings, optimize
+
+    res = optimize("hawkmoth", "hover", settings=OptimizerSettings(starts=8, n_design=8, maxiter=200, workers=1,
+                                                                  budget_s=1.0), out=tmp_path)
+    assert res.status in (1, 2)
+    if res.status == 1:
+        assert res.success and res.message.startswith("time budget exhausted (")
+        if res.starts_done < 8:
+            assert f"{res.starts_done} of 8 starts finished, {8 - res.starts_done} not begun" in res.message
+        else:
+            n_cut = sum(r["status"] == "timeout" for r in res.history)
+            assert f"all 8 starts ran, {n_cut} of them stopped early" in res.message and n_cut > 0
+        assert "the search is incomplete" in res.message
+
+
+def test_default_workers_are_the_usable_cores():
+    """Pinned to one core, the default is 1 worker (os.cpu_count() would say every core of the machine)."""
+    code = ("import os; os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]}); "
+            "from flapgym.baselines.optimizer import OptimizerSettings; "
+            "print(OptimizerSettings().resolved_workers(), os.cpu_count())")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    workers, cpus = map(int, r.stdout.split())
+    assert workers == 1, (workers, cpus)
