@@ -33,7 +33,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--task", required=True, metavar="TASK", help="hover (x_f = 0) or climb (x_f = [0.1654, 0, -0.0626] m)")
     p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
     p.add_argument("--starts", type=int, default=None, metavar="N", help="local solves (default 6)")
-    p.add_argument("--workers", type=int, default=None, metavar="K", help="parallel starts (default: cores)")
+    p.add_argument("--workers", type=int, default=None, metavar="K", help="parallel starts (default: the cores this process may run on)")
     p.add_argument("--budget-s", type=float, default=None, metavar="S",
                    help="wall-clock budget in seconds (default: none)")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="seed of the Sobol design (default 0)")
