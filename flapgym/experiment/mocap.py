@@ -17,7 +17,10 @@ File format (full description with marker placement in ``docs/experiment.md``):
   axis is missing in that frame. Interior gaps of at most ``max_gap`` frames are filled
   by cubic interpolation in time; frames at the start or end where a required marker is
   missing are dropped; a longer interior gap is an error naming the marker and frames.
-  Any other non-numeric cell is an error naming its line and column.
+  Any other non-numeric cell is an error naming its line and column; so is a row with
+  fewer or more cells than the header (a file cut mid-line ends in one).
+- Plausibility (:func:`check_plausible`): marker spread and thorax speed must be an
+  insect's, which catches mislabelled length and time units.
 
 Positions come out in metres, in the capture frame (:mod:`flapgym.experiment.reconstruct`
 turns them into NED).

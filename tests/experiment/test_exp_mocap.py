@@ -165,3 +165,30 @@ def test_frame_rate_too_low_for_five_harmonics(table, tmp_path):
     t.rows = t.rows[::3]  # 66.7 Hz: cannot resolve the 5th harmonic of 10.2 Hz
     with pytest.raises(FlapgymValueError, match="frame rate .* too low"):
         reconstruct(t.write(tmp_path / "slow.csv"))
+
+
+def test_data_loss_line_counts_wingbeats(tmp_path):
+    """3 leading frames without T1 are dropped, 2 interior frames of RW2 interpolated: said in wingbeats."""
+    from flapgym.experiment.mocap import default_data_path
+    from flapgym.experiment.reconstruct import data_loss_line, reconstruct
+
+    lines = default_data_path().read_text().splitlines()
+    h = next(i for i, ln in enumerate(lines) if ln.startswith("frame,"))
+    cols = lines[h].split(",")
+    t1 = [cols.index(f"T1_{a}_mm") for a in "xyz"]
+    rw2 = [cols.index(f"RW2_{a}_mm") for a in "xyz"]
+    for k, idx in ((1, t1), (2, t1), (3, t1), (40, rw2), (41, rw2)):
+        cells = lines[h + k].split(",")
+        for i in idx:
+            cells[i] = ""
+        lines[h + k] = ",".join(cells)
+    p = tmp_path / "gappy.csv"
+    p.write_text("\n".join(lines) + "\n")
+    rec = reconstruct(p)
+    info = rec.info
+    assert info["dropped_frames"] == [3, 0] and info["gap_frames"] == 2
+    assert info["wingbeats_dropped"] == pytest.approx(3 * rec.f / 200.0)
+    assert info["wingbeats_interpolated"] == pytest.approx(2 * rec.f / 200.0)
+    line = data_loss_line(info)
+    assert line.startswith("data loss: 3 frame(s) dropped at the ends (3 leading, 0 trailing) = 0.15 wingbeats; "
+                           "2 frame(s) with a marker interpolated across a gap = 0.10 wingbeats"), line
