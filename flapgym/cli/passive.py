@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
 
     from flapgym.cli import print_json
     from flapgym.errors import FlapgymValueError
-    from flapgym.sim.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
+    from flapgym.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
 
     from flapgym.cli._checks import check_float, check_int, check_out_file
 
