@@ -377,7 +377,7 @@ def test_expensive_inputs_bounded(kind, mod, fn, inputs):
 
 def test_passive_law_negative_needs_asking():
     """A negative k or c is refused unless asked for; the paper's negative climb damping stays runnable."""
-    from flapgym.sim.passive import FITTED, SpringDamperLaw
+    from flapgym.passive import FITTED, SpringDamperLaw
 
     with pytest.raises(FlapgymValueError, match=r"spring-damper c must be >= 0, got -1e-07.*allow_negative=True"):
         SpringDamperLaw(1e-4, -1e-7, 0.0)
