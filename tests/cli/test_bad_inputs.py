@@ -213,6 +213,10 @@ case("optimize-budget-neg", ["optimize", "--insect", "monarch", "--task", "hover
                              "--out", "run"], ["--budget-s", "positive"])
 case("optimize-resume-no-out", ["optimize", "--insect", "monarch", "--task", "hover", "--resume"],
      ["--resume needs --out DIR"])
+case("lqr-gait-binary", ["lqr", "--gait", "{binary}"], ["not UTF-8"])
+case("lqr-insect-syntax", ["lqr", "--insect", "{syntax}"], ["syntax error", "line"])
+case("robustness-trials-0", ["robustness", "--trials", "0"], ["--trials", ">= 1"])
+case("agents-config-bogus", ["agents-config", "--bogus"], ["unrecognized arguments: --bogus"])
 case("reproduce-only", ["reproduce", "--only", "bogus", "--out", "rep"], ["bogus", "table1"])
 case("reproduce-rl", ["reproduce", "--rl", "{folder}", "--out", "rep"], ["--rl", "compare.json"])
 # output paths: checked before the work
