@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from flapgym.plotting import require_matplotlib, save_figure, shade_downstrokes
+from flapgym.plotting import legend_above, plot_passive, require_matplotlib, save_figure, shade_downstrokes
 
-__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes"]
+__all__ = ["require_matplotlib", "save_figure", "plot_wingbeat", "shade_downstrokes", "legend_above", "plot_passive"]
 
 
 def plot_wingbeat(r, path: str | Path) -> Path:
@@ -29,7 +29,7 @@ def plot_wingbeat(r, path: str | Path) -> Path:
         for c, n in zip(cols, names):
             ax.plot(r.t, data[:, c], label=n)
         ax.set_ylabel(label)
-        ax.legend(fontsize=8)
+        legend_above(ax)
         ax.grid(alpha=0.3)
     for ax in axs[-1]:
         ax.set_xlabel("t (s)")
