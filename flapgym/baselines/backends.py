@@ -10,8 +10,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from flapgym.baselines.search import init_worker, run_start
-from flapgym.baselines.settings import OptimizerSettings, ProblemSpec
+from flapgym.baselines.search import init_worker, run_start, watch_parent
+from flapgym.baselines.settings import OptimizerSettings, ProblemSpec, available_cores
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["StartBars", "run_starts"]
@@ -84,15 +84,19 @@ def run_starts(spec: ProblemSpec, jobs: list[tuple[int, np.ndarray]], settings: 
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    threads = max(1, (os.cpu_count() or 1) // workers)
+    threads = max(1, available_cores() // workers)
     ctx = mp.get_context("spawn")
     pending_jobs = list(jobs)
     timed_out = False
     manager = None
     if bars is not None:
-        manager = ctx.Manager()
+        from multiprocessing.managers import SyncManager
+
+        manager = SyncManager(ctx=ctx)
+        manager.start(watch_parent, (os.getpid(),))  # dies with this process, like the workers
         bars.queue = manager.Queue()
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker, initargs=(threads,))
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=init_worker,
+                             initargs=(threads, os.getpid()))
     try:
         running = set()
         while pending_jobs or running:

@@ -14,7 +14,7 @@ from flapgym.baselines._threads import single_thread_blas
 from flapgym.baselines.settings import FEAS_TOL, OptimizerSettings, ProblemSpec
 from flapgym.errors import SimulationError
 
-__all__ = ["design_starts", "run_start", "init_worker"]
+__all__ = ["design_starts", "run_start", "init_worker", "watch_parent"]
 
 
 def design_starts(prob, settings: OptimizerSettings) -> tuple[np.ndarray, list[dict[str, Any]], int]:
@@ -107,7 +107,32 @@ def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
     return rec
 
 
-def init_worker(threads: int) -> None:
+def watch_parent(parent: int | None) -> None:
+    """Exit as soon as the process that started this one is gone.
+
+    A worker (or the progress-bar manager) of a ``flapgym optimize`` killed by ``kill -9``
+    would otherwise keep solving for nobody; a daemon thread polls the parent pid once a
+    second (an orphan is re-parented, so its parent pid changes).
+    """
+    import os
+    import threading
+
+    if parent is None:
+        return
+    if os.getppid() != parent:
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="flapgym-watch-parent", daemon=True).start()
+
+
+def init_worker(threads: int, parent: int | None = None) -> None:
+    watch_parent(parent)
     try:
         import numba
 

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from flapgym._files import short
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["OptimizerSettings", "load_settings", "case_name", "ProblemSpec", "FEAS_TOL", "BACKENDS", "FORMULATIONS"]
@@ -30,7 +31,8 @@ class OptimizerSettings:
     - ``n_samples``: objective samples per wingbeat while optimising (the final J is
       always re-evaluated on the reference 1001 samples at rel 1e-10).
     - ``maxiter``: SLSQP iterations per start.
-    - ``workers``: parallel local solves (default: the machine's cores).
+    - ``workers``: parallel local solves (default: the cores this process may run on,
+      ``len(os.sched_getaffinity(0))``, not the machine's count).
     - ``budget_s``: wall-clock budget in seconds for the whole run (None: no budget;
       starts not begun when it runs out are skipped, running ones stop at their best
       feasible iterate).
@@ -51,26 +53,26 @@ class OptimizerSettings:
         for k in ("starts", "n_design", "n_samples", "maxiter"):
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise FlapgymValueError(f"{k} must be a positive integer, got {v!r}")
+                raise FlapgymValueError(f"{k} must be a positive integer, got {short(v)}")
         if self.n_samples < 3:
             raise FlapgymValueError(f"n_samples must be >= 3, got {self.n_samples}")
         if self.n_design < self.starts:
             object.__setattr__(self, "n_design", int(2 ** math.ceil(math.log2(self.starts))))
         if self.workers is not None and (not isinstance(self.workers, (int, np.integer)) or self.workers < 1):
-            raise FlapgymValueError(f"workers must be a positive integer, got {self.workers!r}")
+            raise FlapgymValueError(f"workers must be a positive integer, got {short(self.workers)}")
         if self.budget_s is not None:
             b = self.budget_s
             if isinstance(b, bool) or not isinstance(b, (int, float)) or not math.isfinite(b) or b <= 0:
-                raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {b!r}")
+                raise FlapgymValueError(f"budget_s must be a positive number of seconds, got {short(b)}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise FlapgymValueError(f"seed must be a non-negative integer, got {self.seed!r}")
+            raise FlapgymValueError(f"seed must be a non-negative integer, got {short(self.seed)}")
         if self.formulation not in FORMULATIONS:
-            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {self.formulation!r}")
+            raise FlapgymValueError(f"formulation must be one of {list(FORMULATIONS)}, got {short(self.formulation)}")
         if self.backend not in BACKENDS:
-            raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {self.backend!r}")
+            raise FlapgymValueError(f"backend must be one of {list(BACKENDS)}, got {short(self.backend)}")
 
     def resolved_workers(self) -> int:
-        return int(self.workers or os.cpu_count() or 1)
+        return int(self.workers or available_cores())
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -80,23 +82,39 @@ class OptimizerSettings:
         return {k: getattr(self, k) for k in ("n_design", "n_samples", "maxiter", "seed", "formulation")}
 
 
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity; ``os.cpu_count()`` where that is unknown)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
 def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
     """Settings from a YAML file (``configs/optimizer/*.yaml``); None overrides are ignored."""
-    import yaml
+    from flapgym._files import load_mapping_file
 
     p = Path(path)
-    if not p.exists():
-        raise FlapgymValueError(f"optimizer config {str(p)!r} does not exist")
-    d = yaml.safe_load(p.read_text()) or {}
+    d = load_mapping_file(p, "optimizer config") or {}
     if not isinstance(d, dict):
         raise FlapgymValueError(f"{p}: an optimizer config must be a mapping")
-    d = dict(d.get("settings", d))
+    d = d.get("settings", d)
+    if not isinstance(d, dict):
+        raise FlapgymValueError(f"{p}: settings must be a mapping")
+    d = dict(d)
     known = {f.name for f in dataclasses.fields(OptimizerSettings)}
-    unknown = sorted(set(d) - known)
+    unknown = sorted(set(map(str, d)) - known)
     if unknown:
-        raise FlapgymValueError(f"{p}: unknown key(s) {unknown}; allowed: {sorted(known)}")
+        more = f" and {len(unknown) - 3} more" if len(unknown) > 3 else ""
+        raise FlapgymValueError(f"{p}: unknown key(s) {', '.join(short(k) for k in unknown[:3])}{more}; "
+                                f"allowed: {', '.join(sorted(known))}")
+    from_file = set(d)
     d.update({k: v for k, v in overrides.items() if v is not None})
-    return OptimizerSettings(**d)
+    try:
+        return OptimizerSettings(**d)
+    except FlapgymValueError as e:
+        key = str(e).split(" ", 1)[0]
+        raise FlapgymValueError(f"{p}: {e}" if key in from_file else str(e)) from None
 
 
 def case_name(insect: str, task: str, abdomen: bool) -> str:

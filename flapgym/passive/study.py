@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -41,17 +41,34 @@ FITTED = paper.SPRING_DAMPER
 
 @dataclass(frozen=True)
 class SpringDamperLaw:
-    """tau_A2 = -k theta_A - c theta_A' + tau_0 (SI)."""
+    """tau_A2 = -k theta_A - c theta_A' + tau_0 (SI).
+
+    A negative k or c (a joint that injects energy) is refused unless ``allow_negative=True``:
+    the paper's climb fit has c < 0, so :meth:`paper` passes it.
+    """
 
     k: float
     c: float
     tau_0: float
+    allow_negative: bool = field(default=False, compare=False, repr=False)
 
     def __post_init__(self):
         for n in ("k", "c", "tau_0"):
             v = getattr(self, n)
-            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v)):
                 raise FlapgymValueError(f"spring-damper {n} must be a finite number, got {v!r}")
+        for n in ("k", "c"):
+            if getattr(self, n) < 0 and not self.allow_negative:
+                raise FlapgymValueError(
+                    f"spring-damper {n} must be >= 0, got {getattr(self, n):g} (an energy-injecting joint); "
+                    "pass allow_negative=True to fly it anyway")
+
+    @classmethod
+    def paper(cls, case: str) -> "SpringDamperLaw":
+        """The paper's fit for ``"hover"`` or ``"climb"`` (the climb's damping is negative)."""
+        if case not in FITTED:
+            raise FlapgymValueError(f"case must be one of {sorted(FITTED)}, got {case!r}")
+        return cls(*FITTED[case], allow_negative=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -258,11 +275,11 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
     if case not in FITTED:
         raise FlapgymValueError(f"case must be 'hover' or 'climb', got {case!r}")
-    law = law or SpringDamperLaw(*FITTED[case])
+    law = law or SpringDamperLaw.paper(case)
     name = f"monarch-{case}"
     g = flapgym.load_gait(name)
     fl, div = fly_until_diverged("monarch", g, law, wingbeats, n_samples=201)
-    res: dict[str, Any] = {"case": case, "gait": name, "law": dataclasses.asdict(law), "wingbeats": fl.periods,
+    res: dict[str, Any] = {"case": case, "gait": name, "law": {"k": law.k, "c": law.c, "tau_0": law.tau_0}, "wingbeats": fl.periods,
                            "status": fl.status, "message": fl.message, "diverged_at_wingbeat": div}
     res["c_sign"] = "negative (the damper injects energy)" if law.c < 0 else "positive (the damper dissipates)"
     b = fl.boundaries()
@@ -326,7 +343,7 @@ def passive_study(case: str = "hover", law: SpringDamperLaw | None = None, *, wi
 
 def passive_report(out: Path) -> dict[str, Any]:
     """The report section "Is the abdomen passive?" (used by ``flapgym reproduce``)."""
-    from flapgym.plotting import require_matplotlib, save_figure
+    from flapgym.plotting import legend_above, plot_passive, require_matplotlib, save_figure
 
     import flapgym
 
@@ -336,23 +353,24 @@ def passive_report(out: Path) -> dict[str, Any]:
         s = passive_study(case)
         data[case] = s
         g = flapgym.load_gait(f"monarch-{case}")
-        law = SpringDamperLaw(*FITTED[case])
+        law = SpringDamperLaw.paper(case)
         fl, _ = fly_until_diverged("monarch", g, law, s["wingbeats"], n_samples=201)
         n = 200
         fig, axs = plt.subplots(1, 2, figsize=(11, 3.4))
-        axs[0].plot(fl.t, np.degrees(fl.theta_A), label="passive")
         pa = flapgym.physics.kinematics.angle_series(g.kin(), fl.t)[:, 12]
-        axs[0].plot(fl.t, np.degrees(pa), "--", label="prescribed (eq 8)")
+        k = plot_passive(axs[0], fl.t, np.degrees(fl.theta_A), np.degrees(pa))
         axs[0].set_xlabel("t (s)")
         axs[0].set_ylabel("theta_A (deg)")
-        axs[0].legend(fontsize=8)
+        legend_above(axs[0])
         axs[0].grid(alpha=0.3)
-        tl = fl.t[-n - 1:] - fl.t[-n - 1]
-        axs[1].plot(tl * g.f, np.degrees(fl.theta_A[-n - 1:]), label="passive, last wingbeat")
-        axs[1].plot(tl * g.f, np.degrees(pa[:n + 1]), "--", label="prescribed")
+        # the last wingbeat if the abdomen stays near the prescribed motion, else the first
+        sl = slice(-n - 1, None) if k is None else slice(0, n + 1)
+        tl = fl.t[sl] - fl.t[sl][0]
+        plot_passive(axs[1], tl * g.f, np.degrees(fl.theta_A[sl]), np.degrees(pa[:n + 1]),
+                     passive_label=f"passive, {'last' if k is None else 'first'} wingbeat", prescribed_label="prescribed")
         axs[1].set_xlabel("t / T")
         axs[1].set_ylabel("theta_A (deg)")
-        axs[1].legend(fontsize=8)
+        legend_above(axs[1])
         axs[1].grid(alpha=0.3)
         fig.suptitle(f"{case}: abdomen pitch with the fitted spring-damper (k, c, tau_0 = {law.k:.4g}, {law.c:.4g}, {law.tau_0:.4g})")
         fn = f"passive_{case}.png"

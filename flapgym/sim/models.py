@@ -10,7 +10,7 @@ compile-time constant, ``numba.literally``), so a kernel compiles only its model
 A new model adds a code and its entries in these tables; the integrator does not change.
 
 The models are *switched* systems: the blade-element lift flips direction where a
-station's airflow component U1 or U3 changes sign (SPEC 8), so the right-hand side
+station's airflow component U1 or U3 changes sign (docs/model.md, Floquet conventions), so the right-hand side
 jumps there. The integrator therefore evaluates each step with the signs frozen at
 the step's start (a smooth right-hand side, on which the error estimate is valid),
 finds the stations whose signs changed by the step's end, locates each switching time
