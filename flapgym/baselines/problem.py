@@ -39,6 +39,7 @@ from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, b
 from flapgym.model.insect import load_insect
 from flapgym.model.task import load_task_spec
 from flapgym.physics import layout as L
+from flapgym.sim.shooting import shoot
 from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, RunResult, Simulator
 
 __all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
@@ -60,6 +61,16 @@ _IV = (0, 2)
 
 class ShootingError(SimulationError):
     """No periodic velocity found for a gait (simulation failure or no convergence)."""
+
+
+#: The optimizer's wording of the shooting outcomes (see :data:`flapgym.sim.shooting.MESSAGES`).
+_SHOOT_MESSAGES = {
+    "map_failed": "{why}",
+    "singular": "shooting failed: singular velocity-map Jacobian",
+    "nonfinite_step": "shooting failed: non-finite Newton step",
+    "limit": "shooting diverged: |v0| = {size:.3g} m/s",
+    "max_iter": "shooting did not converge: |v(T) - v0| = {r:.3g} m/s after {max_iter} iterations",
+}
 
 
 @dataclass
@@ -224,62 +235,30 @@ class Problem:
                 raise first from None
 
     def _newton(self, kin, v, Gv, sim, tol, accept, max_iter):
+        """One damped-Newton search (:func:`flapgym.sim.shooting.shoot`) on the x and z
+        velocity components: forward-difference Jacobian with Broyden updates, steps of at
+        most 1 m/s, 6 trials per step with sufficient decrease, |v0| <= 20 m/s."""
         iv = list(_IV)
-        v = v.copy()
-        v[1] = 0.0
 
-        def resid(vv):
-            yT = self._flight(kin, vv, False, sim).y_T[0]
-            return yT[3:][iv] - vv[iv], yT
-
-        G, yT = resid(v)
-        r = float(np.linalg.norm(G))
-        best = (r, v.copy(), yT)
-        stalls = 0
-        for _ in range(max_iter):
-            if r < tol:
-                break
-            if Gv is None or stalls > 0:
-                Gv = np.empty((2, 2))
-                h = 1e-6 * max(1.0, float(np.max(np.abs(v))))
-                for j, c in enumerate(_IV):
-                    vp = v.copy()
-                    vp[c] += h
-                    Gv[:, j] = (resid(vp)[0] - G) / h
+        def resid(z):
+            vv = np.zeros(3)
+            vv[iv] = z
             try:
-                dv = -np.linalg.solve(Gv, G)
-            except np.linalg.LinAlgError:
-                raise ShootingError("shooting failed: singular velocity-map Jacobian") from None
-            nd = float(np.linalg.norm(dv))
-            if not np.isfinite(nd):
-                raise ShootingError("shooting failed: non-finite Newton step")
-            if nd > 1.0:  # at most 1 m/s per Newton step
-                dv *= 1.0 / nd
-            lam = 1.0
-            for _ls in range(6):
-                v_new = v.copy()
-                v_new[iv] += lam * dv
-                if np.max(np.abs(v_new)) > 20.0:
-                    raise ShootingError(f"shooting diverged: |v0| = {np.max(np.abs(v_new)):.3g} m/s")
-                G_new, yT = resid(v_new)
-                r_new = float(np.linalg.norm(G_new))
-                if r_new < r * (1 - 1e-4 * lam) or r_new < tol:
-                    break
-                lam *= 0.5
-            step = lam * dv
-            # Broyden update keeps the Jacobian current between rebuilds
-            Gv = Gv + np.outer(G_new - G - Gv @ step, step) / float(step @ step)
-            stalls = stalls + 1 if r_new > 0.5 * r else 0
-            v, G, r = v_new, G_new, r_new
-            if r < best[0]:
-                best = (r, v.copy(), yT)
-        if not r < tol:
-            r, v, yT = best
-            if not r < max(tol, accept):
-                raise ShootingError(f"shooting did not converge: |v(T) - v0| = {r:.3g} m/s after {max_iter} iterations")
-        self._Gv = Gv
+                yT = self._flight(kin, vv, False, sim).y_T[0]
+            except ShootingError as e:
+                return None, None, None, str(e)
+            return yT[3:][iv] - z, None, yT
+
+        res = shoot(resid, np.asarray(v, dtype=float)[iv], tol=tol, max_iter=max_iter, max_halvings=6,
+                    broyden=True, jacobian=Gv, fd_step=1e-6, max_step=1.0, limit=20.0, limit_fails=True,
+                    decrease=1e-4, trial_failure_fails=True, accept=accept, messages=_SHOOT_MESSAGES)
+        if res.status < 0:
+            raise ShootingError(res.message)
+        v = np.zeros(3)
+        v[iv] = res.z
+        self._Gv = res.jacobian
         self._v_warm = v.copy()
-        return v, float(r), {"y_T": yT}
+        return v, res.residual, {"y_T": res.point.data}
 
     def evaluate(self, u: np.ndarray) -> Evaluation:
         """Shoot for v*, then fly one wingbeat with the objective (cached by u)."""

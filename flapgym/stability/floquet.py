@@ -24,6 +24,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
+from flapgym.sim.shooting import shoot
 from flapgym.sim.simulate import ModelOptions, Simulator, resolve
 from flapgym.stability.monodromy import (
     FD_RTOL, FD_STEP, METHODS, MonodromyRun, fd_monodromy, flow, variational_monodromy,
@@ -116,51 +117,34 @@ def _prepare(insect: Any, gait: Any, abdomen: bool):
     return ins_obj, k, kin
 
 
+#: The orbit finder's wording of the shooting outcomes (see :data:`flapgym.sim.shooting.MESSAGES`).
+_SHOOT_MESSAGES = {
+    "map_failed": "the simulation failed at v0 = {z}: {why}",
+    "converged": "periodic orbit found: |v(T) - v(0)| = {r:.3g} m/s after {it} Newton iterations",
+    "max_iter": "no periodic orbit within {max_iter} Newton iterations: |v(T) - v(0)| = {r:.3g} m/s (tolerance {tol:g})",
+    "singular": "the Newton matrix A - I is singular (a velocity multiplier equals 1)",
+    "nonfinite_step": "the Newton step is not finite (A - I is singular)",
+    "diverged": ("the orbit search diverges: no damped Newton step reduces "
+                 "|v(T) - v(0)| = {r:.3g} m/s and the flight leaves |v| <= {limit:g} m/s"),
+}
+
+
 def _newton(sim: Simulator, kin: np.ndarray, v_start: np.ndarray, t0: float,
             tol: float, max_iter: int, v_limit: float = 20.0):
-    """Newton shooting on r(v) = v(T; v) - v with J = A - I (A from the variational equation)."""
-    v = v_start.copy()
-    hist: list[float] = []
-    run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, v], t0)
-    it = 0
-    while True:
+    """Newton shooting (:func:`flapgym.sim.shooting.shoot`) on r(v) = v(T; v) - v with the
+    exact Jacobian A - I (A from the variational equation), 8 step halvings (a step
+    beyond |v| = ``v_limit`` or whose wingbeat fails is halved) and, when none helps, one
+    wingbeat of flight (v <- v(T)), which contracts towards a stable orbit."""
+
+    def resid(v):
+        run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, v], t0)
         if run.status != 0:
-            return v, run, it, hist, -1, f"the simulation failed at v0 = {v.tolist()}: {run.message}"
-        r = run.y_T[3:] - v
-        rn = float(np.linalg.norm(r))
-        hist.append(rn)
-        if rn < tol:
-            return v, run, it, hist, 0, f"periodic orbit found: |v(T) - v(0)| = {rn:.3g} m/s after {it} Newton iterations"
-        if it >= max_iter:
-            return v, run, it, hist, -2, (f"no periodic orbit within {max_iter} Newton iterations: "
-                                          f"|v(T) - v(0)| = {rn:.3g} m/s (tolerance {tol:g})")
-        Jm = run.M[3:, 3:] - np.eye(3)
-        try:
-            dv = -np.linalg.solve(Jm, r)
-        except np.linalg.LinAlgError:
-            return v, run, it, hist, -2, "the Newton matrix A - I is singular (a velocity multiplier equals 1)"
-        if not np.all(np.isfinite(dv)):
-            return v, run, it, hist, -2, "the Newton step is not finite (A - I is singular)"
-        lam = 1.0
-        it += 1
-        for _ in range(8):
-            vn = v + lam * dv
-            if np.max(np.abs(vn)) > v_limit:
-                lam *= 0.5
-                continue
-            rn_run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, vn], t0)
-            if rn_run.status == 0 and np.linalg.norm(rn_run.y_T[3:] - vn) < max(rn, tol):
-                break
-            lam *= 0.5
-        else:
-            # no damped Newton step helps (A - I nearly singular far from the orbit): fly
-            # one wingbeat instead (v <- v(T)), which contracts towards a stable orbit
-            vn = run.y_T[3:].copy()
-            if not (np.all(np.isfinite(vn)) and np.max(np.abs(vn)) <= v_limit):
-                return v, run, it, hist, -2, (f"the orbit search diverges: no damped Newton step reduces "
-                                              f"|v(T) - v(0)| = {rn:.3g} m/s and the flight leaves |v| <= {v_limit:g} m/s")
-            rn_run = variational_monodromy(sim, kin, np.r_[0.0, 0.0, 0.0, vn], t0)
-        v, run = vn, rn_run
+            return None, None, run, run.message
+        return run.y_T[3:] - v, run.M[3:, 3:] - np.eye(3), run
+
+    res = shoot(resid, v_start.copy(), tol=tol, max_iter=max_iter, max_halvings=8, limit=v_limit,
+                fallback=lambda p: p.data.y_T[3:].copy(), messages=_SHOOT_MESSAGES)
+    return res.z, res.point.data, res.iterations, res.history, res.status, res.message
 
 
 def find_orbit(insect: Any = None, gait: Any = "monarch-hover", *, v0: Sequence[float] | None = None,
