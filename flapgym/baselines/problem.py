@@ -21,8 +21,8 @@ Structure used here:
 
 Parameters are optimised in normalised coordinates ``u`` in [0, 1]: ``p = lo + u (hi - lo)``.
 All simulation goes through :mod:`flapgym.sim`; this module integrates nothing itself.
-A periodic-orbit finder in :mod:`flapgym.stability` (variational Jacobian) could replace
-:meth:`Problem.shoot` and the finite-difference v-columns of :meth:`Problem.gradient`.
+The Newton loop of :meth:`Problem.shoot` is :func:`flapgym.sim.shooting.shoot` (shared with
+the Floquet orbit finder, which gives it the variational Jacobian instead of differences).
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
 """The simulator: :class:`Simulator` (``run`` is the one entry), :class:`ModelOptions`,
 :class:`RunResult`, and the convenience wrappers :func:`simulate` / :func:`simulate_batch`.
 
-Everything else in this package (the compiled driver, the integrator, tolerances, the
-objective's weights and the driver's result layout) is private to it.
+:mod:`flapgym.sim.shooting` is the damped-Newton periodic-orbit shooting used by the
+optimizer and the Floquet module. Everything else in this package (the compiled driver,
+the integrator, tolerances, the objective's weights and the driver's result layout) is
+private to it.
 """
 
 from __future__ import annotations
