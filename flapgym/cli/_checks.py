@@ -18,12 +18,8 @@ from flapgym.errors import FlapgymValueError
 __all__ = ["FolderLock", "check_int", "check_float", "check_out_file", "check_out_dir", "MAX_PERIODS", "MAX_SAMPLES",
            "MAX_SAMPLE_POINTS"]
 
-#: ``flapgym simulate --periods`` at most this many wingbeats.
-MAX_PERIODS = 10_000
-#: ``flapgym simulate --samples`` at most this many samples per wingbeat.
-MAX_SAMPLES = 100_001
-#: ``--periods`` times ``--samples`` at most this many stored samples (about 0.5 GB of time series).
-MAX_SAMPLE_POINTS = 2_000_000
+# the simulator's own limits (flapgym.sim.simulate), which the CLI checks before any work
+from flapgym.sim.limits import MAX_PERIODS, MAX_SAMPLE_POINTS, MAX_SAMPLES  # noqa: E402
 
 
 def check_int(flag: str, value: int | None, lo: int, hi: int) -> None:

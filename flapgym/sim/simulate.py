@@ -17,6 +17,7 @@ from typing import Any, Protocol, Sequence
 import numpy as np
 
 from flapgym.errors import FlapgymValueError, SimulationError
+from flapgym.sim.limits import MAX_PERIODS, MAX_SAMPLE_POINTS, MAX_SAMPLES
 from flapgym.model.gait import Gait, load_gait
 from flapgym.model.insect import (
     BODY_RATE_FRAMES, WING_CENTROIDS, Insect, _check_choice, insect_names, load_insect, monarch,
@@ -470,11 +471,9 @@ class Simulator:
             raise FlapgymValueError(f"kins must have shape (N, {L.KIN_LEN}) or ({L.KIN_LEN},), got {kins.shape}")
         if states.shape != (N, ns):
             raise FlapgymValueError(f"states must have shape ({N}, {ns}) for model={model!r}, got {states.shape}")
-        if periods != 1:
-            if not (isinstance(periods, (int, np.integer)) and periods >= 1):
-                raise FlapgymValueError(f"periods must be an integer >= 1, got {periods!r}")
-            periods = int(periods)
         n_samples = self.n_samples if n_samples is None else _check_samples(n_samples)
+        if periods != 1:
+            periods = _check_periods(periods, n_samples)
         want = bool(objective) and mid != MODEL_VARIATIONAL and mid != MODEL_VARIATIONAL_PLAIN
         outputs = bool(outputs)
         if wind is not None:
@@ -626,9 +625,18 @@ def objective_terms(energy_integral: Any, torque_integral: Any) -> tuple[Any, An
 
 
 def _check_samples(n_samples: Any) -> int:
-    if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 2):
-        raise FlapgymValueError(f"n_samples must be an integer >= 2, got {n_samples!r}")
+    if not (isinstance(n_samples, (int, np.integer)) and 2 <= n_samples <= MAX_SAMPLES):
+        raise FlapgymValueError(f"n_samples must be an integer in [2, {MAX_SAMPLES}], got {n_samples!r}")
     return int(n_samples)
+
+
+def _check_periods(periods: Any, n_samples: int) -> int:
+    if not (isinstance(periods, (int, np.integer)) and 1 <= periods <= MAX_PERIODS):
+        raise FlapgymValueError(f"periods must be an integer in [1, {MAX_PERIODS}], got {periods!r}")
+    if periods * n_samples > MAX_SAMPLE_POINTS:
+        raise FlapgymValueError(f"periods x n_samples must be at most {MAX_SAMPLE_POINTS} samples, "
+                                f"got {periods} x {n_samples}")
+    return int(periods)
 
 
 def simulate(
@@ -653,10 +661,9 @@ def simulate(
     ``outputs=False`` skips the sampled torques and energy (trajectory only, faster).
     """
     ins_obj, k = resolve(insect, gait)
-    if periods < 1 or int(periods) != periods:
-        raise FlapgymValueError(f"periods must be an integer >= 1, got {periods!r}")
-    if n_samples < 3 or int(n_samples) != n_samples:
-        raise FlapgymValueError(f"n_samples must be an integer >= 3, got {n_samples!r}")
+    if not (isinstance(n_samples, (int, np.integer)) and 3 <= n_samples <= MAX_SAMPLES):
+        raise FlapgymValueError(f"n_samples must be an integer in [3, {MAX_SAMPLES}], got {n_samples!r}")
+    _check_periods(periods, int(n_samples))
     if check_bounds and isinstance(k, Gait):
         k.check(ins_obj.f_n)
     if not abdomen:

@@ -111,8 +111,8 @@ def test_passive_and_variational_models():
 
 @pytest.mark.parametrize("kw, match", [
     (dict(model="rigid"), "model must be one of"),
-    (dict(periods=0), "periods must be an integer >= 1"),
-    (dict(n_samples=1), "n_samples must be an integer >= 2"),
+    (dict(periods=0), r"periods must be an integer in \[1, 10000\]"),
+    (dict(n_samples=1), r"n_samples must be an integer in \[2, 100001\]"),
     (dict(wind=[1.0, 2.0]), "wind must be None or finite"),
 ])
 def test_run_errors_name_the_argument(kw, match):
@@ -125,3 +125,20 @@ def test_states_shape_is_checked():
     g = flapgym.load_gait("monarch-hover")
     with pytest.raises(FlapgymValueError, match=r"states must have shape \(1, 8\)"):
         Simulator("monarch").run(g.kin(), np.zeros(6), model="passive")
+
+
+def test_periods_and_samples_are_bounded_in_the_api():
+    """A typo such as periods=1e9 is refused naming the argument and its range, before any
+    buffer is allocated (the CLI checks the same limits, flapgym.sim.limits)."""
+    import flapgym
+    from flapgym.errors import FlapgymValueError
+    from flapgym.sim.limits import MAX_PERIODS, MAX_SAMPLES
+
+    g = flapgym.load_gait("monarch-hover")
+    sim = flapgym.Simulator("monarch")
+    for kw, name in (({"periods": 1_000_000_000}, "periods"), ({"n_samples": 1_000_000_000}, "n_samples"),
+                     ({"periods": MAX_PERIODS, "n_samples": MAX_SAMPLES}, "periods x n_samples")):
+        with pytest.raises(FlapgymValueError, match=name):
+            sim.run(g.kin(), [0, 0, 0, *g.v0], **kw)
+        with pytest.raises(FlapgymValueError, match=name):
+            flapgym.simulate(None, g, **kw)
