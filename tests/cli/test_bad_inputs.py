@@ -217,6 +217,7 @@ case("lqr-gait-binary", ["lqr", "--gait", "{binary}"], ["not UTF-8"])
 case("lqr-insect-syntax", ["lqr", "--insect", "{syntax}"], ["syntax error", "line"])
 case("robustness-trials-0", ["robustness", "--trials", "0"], ["--trials", ">= 1"])
 case("agents-config-bogus", ["agents-config", "--bogus"], ["unrecognized arguments: --bogus"])
+case("warmup-only-bogus", ["warmup", "--only", "bogus"], ["--only", "invalid choice", "prescribed"])
 case("reproduce-only", ["reproduce", "--only", "bogus", "--out", "rep"], ["bogus", "table1"])
 case("reproduce-rl", ["reproduce", "--rl", "{folder}", "--out", "rep"], ["--rl", "compare.json"])
 # output paths: checked before the work
