@@ -81,8 +81,7 @@ def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "pas
     for a warm cache)."""
     import flapgym
     from flapgym.physics import layout as L
-    from flapgym.sim import core
-    from flapgym.sim.simulate import ModelOptions, Simulator, _atol, pack_insect
+    from flapgym.sim.simulate import Simulator
 
     g = flapgym.load_gait("monarch-hover")
     sim = Simulator("monarch")
@@ -95,14 +94,7 @@ def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "pas
         if name == "prescribed":
             sim.run(kin, y0, n_samples=5)
         elif name == "batch":
-            sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)
-            # the envs' batched step
-            opts = ModelOptions()
-            ins = pack_insect(flapgym.load_insect("monarch"), opts)
-            kins = np.ascontiguousarray(np.tile(kin, (2, 1)))
-            core.run_batch(0, kins, ins, np.ascontiguousarray(np.tile(y0, (2, 1))), 1, 5, opts.rtol,
-                           np.ascontiguousarray(np.tile(_atol(ins, opts), (2, 1))), np.full(2, T / 40.0),
-                           opts.max_steps, core.W1, core.W2, True, np.empty((2, 6)), np.empty((2, core.S_LEN)))
+            sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)  # the batched path (envs too)
         elif name == "variational":
             z0 = np.concatenate([y0, np.eye(6).ravel()])
             for model in ("variational", "variational-plain"):

@@ -24,7 +24,7 @@ from flapgym.sim._compile import _compile_notice, read_only
 from flapgym.sim.integrate import dp5_kernel
 from flapgym.sim.models import MODEL_STATE_SIZE, sample_outputs_at
 
-__all__ = ["run_wingbeats", "run_batch", "run_rows", "objective", "S_LEN", "W1", "W2"]
+__all__ = ["run_wingbeats", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
 #: weights of the objective's energy and torque integrals (paper eq 19)
 W1, W2 = 1e4, 1e3
@@ -107,32 +107,10 @@ def _run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, m
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-              w1, w2, want_outputs, y_ends, scals):
-    """N gaits at once (rows of ``kins``, ``y0s``), in parallel threads.
-
-    Each row goes through :func:`run_wingbeats` unchanged, so results equal the single
-    path's bit for bit. Returns nothing; ``y_ends`` (N, n) and ``scals`` (N, S_LEN).
-    """
-    literally(model)
-    N = kins.shape[0]
-    n = y0s.shape[1]
-    m = periods * (n_samples - 1) + 1
-    for i in prange(N):
-        T = 1.0 / kins[i, 1]
-        t_grid = np.empty(m)
-        y_grid = np.empty((m, n))
-        outs = np.empty((m if want_outputs else 1, O_LEN))
-        _run_wingbeats(model, kins[i], ins, y0s[i], T, periods, n_samples, rtol, atols[i],
-                      h0s[i], max_steps, w1, w2, want_outputs, t_grid, y_grid, outs,
-                      y_ends[i], scals[i])
-
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
 def _run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
-    """N gaits at once like :func:`run_batch`; also ``y_firsts`` (N, n), the state at the
+    """N gaits at once, in parallel threads, each row through :func:`_run_wingbeats` unchanged
+    (so a row equals the single path's bit for bit); also ``y_firsts`` (N, n), the state at the
     end of the first wingbeat, and with ``keep`` every row's grid in ``t_grids`` (N, m),
     ``y_grids`` (N, m, n) and ``outss`` (N, m or 1, O_LEN) (unused when not ``keep``)."""
     literally(model)
@@ -171,18 +149,12 @@ def _entries(code):
                        w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
 
     @njit(cache=True, error_model="numpy")
-    def batch(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-              w1, w2, want_outputs, y_ends, scals):
-        _run_batch(code, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-                   w1, w2, want_outputs, y_ends, scals)
-
-    @njit(cache=True, error_model="numpy")
     def rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
         _run_rows(code, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
                   w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
 
-    return wingbeats, batch, rows
+    return wingbeats, rows
 
 
 _ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
@@ -197,15 +169,8 @@ def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, ma
                           w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
 
 
-def run_batch(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-              w1, w2, want_outputs, y_ends, scals):
-    """:func:`_run_batch` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
-    _ENTRY[int(model)][1](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-                          w1, w2, want_outputs, y_ends, scals)
-
-
 def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
     """:func:`_run_rows` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
-    _ENTRY[int(model)][2](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+    _ENTRY[int(model)][1](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
                           w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)

@@ -17,7 +17,7 @@ from flapgym.sim import core
 
 
 def _n_compiled() -> int:
-    return len(core._run_wingbeats.signatures) + len(core._run_batch.signatures)
+    return len(core._run_wingbeats.signatures) + len(core._run_rows.signatures)
 
 
 def test_deep_copied_and_unpickled_envs_step_without_compiling_again():
