@@ -160,17 +160,27 @@ def _entries(code):
 _ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
 
 
+def _inp(a):
+    """An input array as the kernels are compiled for it: C-contiguous float64, read-only. One
+    type per argument means one compiled specialisation: numba otherwise reuses whichever of
+    a writable/read-only (or C/any-layout) version a process compiled first for a compatible
+    argument, and the two vectorise differently (last-bit differences that depend on the
+    order of earlier calls, seen as a flaky single-vs-batched bit-for-bit test)."""
+    return read_only(np.ascontiguousarray(a, dtype=np.float64))
+
+
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
     """:func:`_run_wingbeats` (arguments and results there) with ``ins`` passed read-only:
     one compiled version whether the caller holds the cached read-only array or a
     writable copy of it (a deep-copied or unpickled env), not one compile for each."""
-    _ENTRY[int(model)][0](kin, read_only(ins), y0, T, periods, n_samples, rtol, atol, h0, max_steps,
-                          w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
+    _ENTRY[int(model)][0](_inp(kin), read_only(ins), _inp(y0), T, periods, n_samples, rtol, _inp(atol), h0,
+                          max_steps, w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
 
 
 def run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
     """:func:`_run_rows` with ``ins`` passed read-only (see :func:`run_wingbeats`)."""
-    _ENTRY[int(model)][1](kins, read_only(ins), y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-                          w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
+    _ENTRY[int(model)][1](_inp(kins), read_only(ins), _inp(y0s), periods, n_samples, rtol, _inp(atols),
+                          _inp(h0s), max_steps, w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends,
+                          y_firsts, scals)
