@@ -37,6 +37,15 @@ def read_only(a: np.ndarray) -> np.ndarray:
     return v
 
 
+def kernel_input(a) -> np.ndarray:
+    """An input array as the kernels are compiled for it: C-contiguous float64, read-only. One
+    type per argument means one compiled specialisation: numba otherwise reuses whichever of
+    a writable/read-only (or C/any-layout) version a process compiled first for a compatible
+    argument, and the two vectorise differently (last-bit differences that depend on the
+    order of earlier calls)."""
+    return read_only(np.ascontiguousarray(a, dtype=np.float64))
+
+
 def cache_dir() -> str:
     """Where numba keeps flapgym's compiled kernels."""
     d = os.environ.get("NUMBA_CACHE_DIR")

@@ -20,7 +20,7 @@ from numba import literally, njit, prange
 from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
-from flapgym.sim._compile import _compile_notice, read_only
+from flapgym.sim._compile import _compile_notice, kernel_input as _inp, read_only
 from flapgym.sim.integrate import dp5_kernel
 from flapgym.sim.models import MODEL_STATE_SIZE, sample_outputs_at
 
@@ -158,15 +158,6 @@ def _entries(code):
 
 
 _ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
-
-
-def _inp(a):
-    """An input array as the kernels are compiled for it: C-contiguous float64, read-only. One
-    type per argument means one compiled specialisation: numba otherwise reuses whichever of
-    a writable/read-only (or C/any-layout) version a process compiled first for a compatible
-    argument, and the two vectorise differently (last-bit differences that depend on the
-    order of earlier calls, seen as a flaky single-vs-batched bit-for-bit test)."""
-    return read_only(np.ascontiguousarray(a, dtype=np.float64))
 
 
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,

@@ -296,11 +296,8 @@ def dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, 
 def dp5(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y_eval, y_end):
     """:func:`dp5_kernel` called from Python (arguments and results there); input arrays are
     passed C-contiguous, float64 and read-only, so one specialisation is compiled and runs
-    whatever the caller holds (see :func:`flapgym.sim.core._inp`)."""
-    from flapgym.sim._compile import read_only
-
-    def inp(a):
-        return read_only(np.ascontiguousarray(a, dtype=np.float64))
+    whatever the caller holds (:func:`flapgym.sim._compile.kernel_input`)."""
+    from flapgym.sim._compile import kernel_input as inp, read_only
 
     return _DP5_ENTRY[int(model)](inp(kin), read_only(ins), t0, t1, inp(y0), rtol, inp(atol), h0, max_steps,
                                   inp(t_eval), y_eval, y_end)
