@@ -25,7 +25,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
-from flapgym.physics.kinematics import frames
+from flapgym.physics.kinematics import frames_of as frames
 from flapgym.sim.simulate import Simulator
 
 __all__ = ["Renderer", "PHASES", "render_fps", "WING_COLOURS"]

@@ -32,7 +32,7 @@ from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import load_gait
 from flapgym.model.insect import load_insect
 from flapgym.physics import layout as L
-from flapgym.physics.kinematics import angles
+from flapgym.physics.kinematics import angles_of
 
 __all__ = ["Task", "FlightTask", "GaitTask", "make_task", "V0_PARAMS"]
 
@@ -47,7 +47,7 @@ def boundary(kin: np.ndarray) -> np.ndarray:
     """beta, the five angles and their rates at phase 0. The kinematics are T-periodic
     (psi_N is an integer), so these are also the values at the end of a wingbeat of this
     gait: a gait change's jump is boundary(new) - boundary(previous)."""
-    a = angles(kin, 0.0)
+    a = angles_of(kin, 0.0)
     return np.array([kin[L.K_BETA]] + [a[j] for j in _ANGLE_IDX] + [a[j] for j in _RATE_IDX])
 
 

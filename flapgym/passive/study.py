@@ -29,7 +29,7 @@ import numpy as np
 from flapgym import paper
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
-from flapgym.physics.kinematics import angles
+from flapgym.physics.kinematics import angles_of
 from flapgym.sim.simulate import REFERENCE_SAMPLES, STATUS_MESSAGES, ModelOptions, Simulator, resolve
 
 __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbit", "passive_study", "FITTED",
@@ -113,7 +113,7 @@ def _kin_with_law(gait, law: SpringDamperLaw) -> np.ndarray:
 
 def prescribed_abdomen_start(gait) -> tuple[float, float]:
     """theta_A(0), theta_A'(0) of the gait's prescribed undulation (eq 8)."""
-    a = angles(gait.kin(), 0.0)
+    a = angles_of(gait.kin(), 0.0)
     return float(a[12]), float(a[13])
 
 

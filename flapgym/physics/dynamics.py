@@ -28,15 +28,29 @@ __all__ = [
 ]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
-_LIVE = np.zeros(1)  # aux for true-sign evaluation
 
 
-@njit(**_JIT)
+@njit(cache=True, nogil=True, error_model="numpy")
+def live_aux():
+    """The ``aux`` of true-sign evaluation (``aux[0] == 0``). A new writable array, of the
+    same type as the integrator's own ``aux``: a module-level constant would be a read-only
+    array to numba and compile a second copy of every force kernel it reaches."""
+    return np.zeros(1)
+
+
+# A kernel called from another with a constant integer argument is compiled once per value
+# (numba types the constant as a literal); the offsets and packed-array readers below are
+# therefore a typed constant (np.int64, which numba does not treat as a literal) and tiny
+# functions inlined into their callers.
+_RIGHT = np.int64(0)  # the right wing's offset in aux (the left wing's is 2 n)
+
+
+@njit(**_JIT, inline="always")
 def _v3(a, i):
     return (a[i], a[i + 1], a[i + 2])
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def _m3(a, i):
     return (a[i], a[i + 1], a[i + 2], a[i + 3], a[i + 4], a[i + 5], a[i + 6], a[i + 7], a[i + 8])
 
@@ -64,7 +78,7 @@ def wing_forces(ins, fr, v, aux):
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
     n = int(ins[I_NST])
     a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, QR, WR, _v3(ins, I_MUR), v)
-    F1, F3, M1, M3 = wing_force(ins, a1, a3, b1, b3, 1.0, aux, 0)
+    F1, F3, M1, M3 = wing_force(ins, a1, a3, b1, b3, 1.0, aux, _RIGHT)
     FR = (F1, 0.0, F3)
     MR = (M1, 0.0, M3)
     if v[1] == 0.0:
@@ -109,7 +123,7 @@ def classify(ins, fr, v, aux):
     """Store the true signs of every station's U1, U3 (both wings) in ``aux[1:]``."""
     n = int(ins[I_NST])
     b = switch_basis(ins, fr, v)
-    classify_wing(ins, b[0], b[1], b[2], b[3], 1.0, aux, 0)
+    classify_wing(ins, b[0], b[1], b[2], b[3], 1.0, aux, _RIGHT)
     classify_wing(ins, b[4], b[5], b[6], b[7], -1.0, aux, 2 * n)
 
 
@@ -180,7 +194,7 @@ def _part_ke(ins, R, W, v, Q, Wi, J, nu, mu, m):
 def sample_outputs(t, x, v, kin, ins, out):
     """All sampled quantities at (t, x, v) (true signs): fills ``out`` per the ``O_*`` layout."""
     fr = frames(kin, t)
-    FR, MR, FL, ML = wing_forces(ins, fr, v, _LIVE)
+    FR, MR, FL, ML = wing_forces(ins, fr, v, live_aux())
     xdd = accel(ins, fr, FR, FL)
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)
 

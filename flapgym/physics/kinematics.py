@@ -17,12 +17,16 @@ from flapgym.physics.layout import (
     K_PSI_A, K_PSI_M, K_PSI_N, K_THA_0, K_THA_A, K_THA_M, K_THB_0, K_THB_A, K_THB_M,
     K_THETA_0, K_THETA_A, K_THETA_C, K_THETA_M, KIND_PARAMETRIC,
 )
+from flapgym.physics.kernel_io import kernel_input
 from flapgym.physics.so3 import mirror_y, mm, rot_x, rot_y, rot_z
 
-__all__ = ["angles", "frames", "wing_rates"]
+__all__ = ["angles", "angles_of", "frames", "frames_of", "wing_rates"]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 TWO_PI = 2.0 * np.pi
+# the Fourier series' indices as typed constants: a literal integer argument would compile
+# _fourier once per index (see flapgym/physics/dynamics.py)
+_PHI, _THETA, _PSI, _THB, _THA = (np.int64(j) for j in range(5))
 
 
 @njit(**_JIT)
@@ -98,11 +102,11 @@ def angles(kin, t):
         tha2 = -kin[K_THA_M] * w * w * np.cos(arga)
         return (phi, phi1, phi2, theta, theta1, theta2, psi, psi1, psi2,
                 thb, thb1, thb2, tha, tha1, tha2)
-    p0, p1, p2 = _fourier(kin, 0, t, f)
-    t0, t1, t2 = _fourier(kin, 1, t, f)
-    s0, s1, s2 = _fourier(kin, 2, t, f)
-    b0, b1, b2 = _fourier(kin, 3, t, f)
-    a0, a1, a2 = _fourier(kin, 4, t, f)
+    p0, p1, p2 = _fourier(kin, _PHI, t, f)
+    t0, t1, t2 = _fourier(kin, _THETA, t, f)
+    s0, s1, s2 = _fourier(kin, _PSI, t, f)
+    b0, b1, b2 = _fourier(kin, _THB, t, f)
+    a0, a1, a2 = _fourier(kin, _THA, t, f)
     return (p0, p1, p2, t0, t1, t2, s0, s1, s2, b0, b1, b2, a0, a1, a2)
 
 
@@ -161,5 +165,16 @@ def angle_series(kin, t):
 
 def abdomen_angle(kin, t):
     """theta_A(t) and theta_A'(t) (rad, rad/s) at the times t."""
-    a = angle_series(kin, np.asarray(t, dtype=float))
+    a = angle_series(kernel_input(kin), kernel_input(t))
     return a[:, 12].copy(), a[:, 13].copy()
+
+
+def angles_of(kin, t: float) -> tuple:
+    """:func:`angles` called from Python: ``kin`` passed as the read-only array the simulator
+    passes (:func:`flapgym.physics.kernel_io.kernel_input`), so no second version compiles."""
+    return angles(kernel_input(kin), float(t))
+
+
+def frames_of(kin, t: float) -> tuple:
+    """:func:`frames` called from Python (see :func:`angles_of`)."""
+    return frames(kernel_input(kin), float(t))

@@ -73,9 +73,10 @@ def _plot_flight(ctx, name: str, fig_name: str, title: str):
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
+    from flapgym.physics.kernel_io import kernel_input
     from flapgym.physics.kinematics import angle_series
 
-    a = angle_series(r_kin(name), r.t)
+    a = angle_series(kernel_input(r_kin(name)), kernel_input(r.t))
     T = r.t[-1] / 3
     fig, axs = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
     for ax in axs.ravel():

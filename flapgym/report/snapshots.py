@@ -13,7 +13,7 @@ def plot_snapshots(gait: str, path: str | Path, n: int = 8, title: str | None = 
     """Side view (x forward, z down, drawn with z up) of body, abdomen and right wing at ``n``
     instants of one wingbeat of a shipped gait, with the total aerodynamic force arrow."""
     import flapgym
-    from flapgym.physics.kinematics import frames
+    from flapgym.physics.kinematics import frames_of as frames
     from flapgym.plotting import require_matplotlib, save_figure
 
     plt = require_matplotlib()

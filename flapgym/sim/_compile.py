@@ -18,32 +18,15 @@ from pathlib import Path
 import numpy as np
 from numba.core import event
 
-__all__ = ["read_only", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
+from flapgym.physics.kernel_io import kernel_input, read_only  # noqa: F401  (re-exported)
+
+__all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
 
 #: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
 #: ``benchmarks/bench_coldstart.py``); quoted by the notice.
 TYPICAL_COMPILE_CPU_S = 60
 
 _state = {"listener": None, "shown": False}
-
-
-def read_only(a: np.ndarray) -> np.ndarray:
-    """``a`` itself if read-only, else a read-only view of it (no copy): the kernels are
-    compiled for read-only ``ins`` only, so a writable copy does not compile them again."""
-    if not a.flags.writeable:
-        return a
-    v = a.view()
-    v.setflags(write=False)
-    return v
-
-
-def kernel_input(a) -> np.ndarray:
-    """An input array as the kernels are compiled for it: C-contiguous float64, read-only. One
-    type per argument means one compiled specialisation: numba otherwise reuses whichever of
-    a writable/read-only (or C/any-layout) version a process compiled first for a compatible
-    argument, and the two vectorise differently (last-bit differences that depend on the
-    order of earlier calls)."""
-    return read_only(np.ascontiguousarray(a, dtype=np.float64))
 
 
 def cache_dir() -> str:
