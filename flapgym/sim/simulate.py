@@ -23,8 +23,9 @@ from flapgym.model.insect import (
     BODY_RATE_FRAMES, WING_CENTROIDS, Insect, _check_choice, insect_names, load_insect, monarch,
 )
 from flapgym.physics import layout as L
+from flapgym.physics.kernel_io import read_only
 from flapgym.sim.core import (
-    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NREJ, S_OK, S_STATUS, S_TINT, W1, W2, run_rows, run_wingbeats,
+    S_EINT, S_J, S_LEN, S_MEANE, S_MEANP, S_NACC, S_NFEV, S_NREJ, S_OK, S_STATUS, S_TINT, W1, W2, run_rows, run_wingbeats,
 )
 from flapgym.sim.core import objective as _objective
 from flapgym.sim.integrate import STATUS_MESSAGES, dp5
@@ -420,7 +421,8 @@ class Simulator:
         self.n_samples = _check_samples(n_samples)
         self.ins = pack_insect(self.insect, self.options)
         self.mass = float(self.ins[L.I_M])
-        self._atols = {m: _model_atol(self.ins, self.options, m) for m in MODELS.values()}
+        # read-only, as the kernels receive them (flapgym.physics.kernel_io): no view per call
+        self._atols = {m: read_only(_model_atol(self.ins, self.options, m)) for m in MODELS.values()}
         self.atol = self._atols[MODEL_PRESCRIBED]
         self._buffers: dict[tuple[int, int, int, bool], tuple[np.ndarray, ...]] = {}
 
@@ -432,6 +434,22 @@ class Simulator:
             b = (np.empty(m), np.empty((m, n)), np.empty((m if outputs else 1, L.O_LEN)))
             self._buffers[key] = b
         return b
+
+    def _run_one(self, mid: int, kin: np.ndarray, y0: np.ndarray, periods: int, n_samples: int, want: bool,
+                 fresh: bool, y_end: np.ndarray, scal: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One row through the compiled driver (arguments checked by the caller): fills ``y_end``
+        and ``scal``; returns the sample grids (new arrays if ``fresh``, else the simulator's
+        buffers)."""
+        ns = y0.shape[0]
+        if fresh:
+            m = periods * (n_samples - 1) + 1
+            tg, yg, og = np.empty(m), np.empty((m, ns)), np.empty((m if want else 1, L.O_LEN))
+        else:
+            tg, yg, og = self._buf(periods, n_samples, ns, want)
+        T = 1.0 / kin[L.K_F]
+        run_wingbeats(mid, kin, self.ins, y0, T, periods, n_samples, self.options.rtol, self._atols[mid], T / 40.0,
+                      self.options.max_steps, W1, W2, want, tg, yg, og, y_end, scal)
+        return tg, yg, og
 
     def run(self, kins: np.ndarray, states: np.ndarray, *, periods: int = 1, n_samples: int | None = None,
             objective: bool = True, outputs: bool = False, wind: np.ndarray | Sequence[float] | None = None,
@@ -493,17 +511,10 @@ class Simulator:
         scal = np.empty((N, S_LEN))
         t = y = outs = None
         if N == 1:
-            T = 1.0 / kins[0, L.K_F]
-            if outputs and not reuse:
-                m = periods * (n_samples - 1) + 1
-                t, y, outs = np.empty((1, m)), np.empty((1, m, ns)), np.empty((1, m if want else 1, L.O_LEN))
-                tg, yg, og = t[0], y[0], outs[0]
-            else:
-                tg, yg, og = self._buf(periods, n_samples, ns, want)
-                if outputs:
-                    t, y, outs = tg[None], yg[None], og[None]
-            run_wingbeats(mid, kins[0], self.ins, y0s[0], T, periods, n_samples, rtol, atol, T / 40.0, ms,
-                          W1, W2, want, tg, yg, og, y_end[0], scal[0])
+            tg, yg, og = self._run_one(mid, kins[0], y0s[0], periods, n_samples, want, outputs and not reuse,
+                                       y_end[0], scal[0])
+            if outputs:
+                t, y, outs = tg[None], yg[None], og[None]
             y_first = yg[n_samples - 1][None] if wind is not None else None
         else:
             h0s = (1.0 / kins[:, L.K_F]) / 40.0
@@ -593,21 +604,33 @@ class Simulator:
         ``copy=False`` returns the simulator's buffers for the arrays (overwritten by the
         next call).
         """
-        r = self._run(kin, y0, periods, n_samples, outputs, True, None, "prescribed", not copy)
+        # the same compiled call as run()'s single row, without building a RunResult: the
+        # per-call Python cost matters here (`flapgym bench`, the optimizer's inner loop)
+        kin = np.asarray(kin, dtype=float)
+        y0 = np.asarray(y0, dtype=float)
+        if kin.shape != (L.KIN_LEN,) or y0.shape != (6,):
+            raise FlapgymValueError(f"kin must have shape ({L.KIN_LEN},) and y0 (6,), got {kin.shape} and {y0.shape}")
+        n_samples = _check_samples(n_samples)
+        if periods != 1:
+            periods = _check_periods(periods, n_samples)
+        outputs = bool(outputs)
+        y_end = np.empty(6)
+        scal = np.empty(S_LEN)
+        tg, yg, og = self._run_one(MODEL_PRESCRIBED, kin, y0, periods, n_samples, outputs, bool(copy), y_end, scal)
         return {
-            "y_T": r.y_T[0],
-            "J": float(r.J[0]),
-            "energy_integral": float(r.energy_integral[0]),
-            "torque_integral": float(r.torque_integral[0]),
-            "mean_power": float(r.mean_power[0]),
-            "mean_energy": float(r.mean_energy[0]),
-            "status": int(r.status[0]),
-            "nfev": int(r.nfev[0]),
-            "n_steps": int(r.n_steps[0]),
-            "n_rejected": int(r.n_rejected[0]),
-            "t": r.t[0],
-            "y": r.y[0],
-            "outs": r.outputs[0] if r.outputs is not None else None,
+            "y_T": y_end,
+            "J": float(scal[S_J]),
+            "energy_integral": float(scal[S_EINT]),
+            "torque_integral": float(scal[S_TINT]),
+            "mean_power": float(scal[S_MEANP]),
+            "mean_energy": float(scal[S_MEANE]),
+            "status": int(scal[S_STATUS]),
+            "nfev": int(scal[S_NFEV]),
+            "n_steps": int(scal[S_NACC]),
+            "n_rejected": int(scal[S_NREJ]),
+            "t": tg,
+            "y": yg,
+            "outs": og if outputs else None,
         }
 
 
