@@ -42,7 +42,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 # flapgym.rl.algos.ALGOS, listed here so that --help and argument errors do not import torch
-ALGOS = ("ppo", "sac", "td3", "tqc", "crossq")
+ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 
 DEFAULT_ALGO = "sac"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
@@ -263,7 +263,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     steady = SteadyEvalCallback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
                                 args.select_dv, args.select_drift, args.select_position)
     checkpoint = AtomicCheckpoint(out / "checkpoints", every_steps=max(1, args.checkpoint_freq // n_envs),
-                                  every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo != "ppo",
+                                  every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo not in ("ppo", "ars"),
                                   vecnormalize=bool(norm))
     callbacks = CallbackList(callbacks + [
         LearningStartsNotice(),

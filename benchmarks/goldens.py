@@ -43,7 +43,9 @@ ATOL = 1e-14
 #: up to that noise; monodromy entries and exponents are O(1-20)); every other number at RTOL.
 FD_RTOL = 1e-6
 #: keys that are not behaviour (wall times, version strings) and are not compared
-IGNORED = {"wall_s", "flapgym_version"}
+# "closed_loop": the report section added after the goldens were recorded (issue 16's comparison);
+# with no --closed-loop file it only says how to include one
+IGNORED = {"wall_s", "flapgym_version", "closed_loop"}
 FAST = ("envs", "simulate", "floquet")
 SLOW = ("optimizer", "report")
 

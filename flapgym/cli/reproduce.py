@@ -20,6 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true", help="published gaits only: no re-optimisation, no training")
     p.add_argument("--out", type=Path, default=Path("out/report"), help="output folder (default out/report)")
     p.add_argument("--rl", type=Path, default=None, help="include an agents/compare.py output folder (holding compare.json)")
+    p.add_argument("--closed-loop", type=Path, default=None, metavar="FILE",
+                   help="include a `flapgym robustness --json` output (open loop vs LQR vs learned controllers)")
     p.add_argument("--only", nargs="*", default=None, help="only these sections (names as in report.json)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -34,10 +36,14 @@ def run(args: argparse.Namespace) -> int:
     check_out_dir("--out", args.out)
     if args.rl is not None and not (args.rl / "compare.json").is_file():
         raise FlapgymValueError(f"--rl {str(args.rl)!r} must be an agents/compare.py output folder (holding compare.json)")
+    if args.closed_loop is not None and not args.closed_loop.is_file():
+        raise FlapgymValueError(f"--closed-loop {str(args.closed_loop)!r} must be a file written by "
+                                "`flapgym robustness --json`")
     if args.only:
         bad = [n for n in args.only if n not in dict(SECTIONS)]
         if bad:
             raise FlapgymValueError(f"--only: unknown section(s) {bad}; valid: {[n for n, _ in SECTIONS]}")
-    r = reproduce(args.out, quick=args.quick, rl=args.rl, progress=not args.quiet and sys.stderr.isatty(), only=args.only)
+    r = reproduce(args.out, quick=args.quick, rl=args.rl, progress=not args.quiet and sys.stderr.isatty(), only=args.only,
+                  closed_loop=args.closed_loop)
     print(f"wrote {args.out / 'report.md'} and {args.out / 'report.json'} in {r['wall_s']:.0f} s")
     return 0

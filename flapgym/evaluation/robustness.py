@@ -99,10 +99,16 @@ def _sb3_class(path: Path):
     except (OSError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as e:
         raise FlapgymValueError(f"controller {path}: not a Stable-Baselines3 model zip ({e})") from None
     text = json.dumps(data.get("policy_class", ""))
+    for name in ("TQC", "CrossQ", "ARS"):  # sb3-contrib's (checked first: their policies' module names)
+        if f"sb3_contrib.{name.lower()}" in text:
+            import sb3_contrib
+
+            return getattr(sb3_contrib, name)
     for name in ("SAC", "TD3", "DDPG", "PPO", "A2C"):
         if f"stable_baselines3.{name.lower()}" in text or f"{name.lower()}.policies" in text:
             return getattr(sb3, name)
-    raise FlapgymValueError(f"controller {path}: cannot tell the SB3 algorithm from the zip (SAC, TD3, DDPG, PPO, A2C)")
+    raise FlapgymValueError(f"controller {path}: cannot tell the SB3 algorithm from the zip "
+                            "(SAC, TD3, DDPG, PPO, A2C; TQC, CrossQ, ARS of sb3-contrib)")
 
 
 def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
@@ -128,7 +134,7 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
             raise FlapgymValueError(
                 f"controller {p}: the model's spaces (obs {tuple(model.observation_space.shape)}, action "
                 f"{tuple(model.action_space.shape)}) do not match the env's (obs {want}, action ({eng.action_dim},))")
-        return p.name, model
+        return f"{p.parent.name}/{p.name}", model  # the run folder names it: best_model.zip of which run
     raise FlapgymValueError(f"controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
 
 

@@ -332,6 +332,51 @@ def sec_rl(ctx) -> dict[str, Any]:
             "figures": figs}
 
 
+def _ci(ci, scale: float = 1.0, fmt: str = "{:.3g}") -> str:
+    if not ci or any(v is None for v in ci):
+        return ""
+    return " [" + ", ".join(fmt.format(v * scale) for v in ci) + "]"
+
+
+def sec_closed_loop(ctx) -> dict[str, Any]:
+    """The robustness protocol's table (docs/closed_loop.md) from a ``flapgym robustness --json`` file."""
+    title = "## Closed-loop flight: open loop vs LQR vs learned controllers"
+    path = ctx.get("closed_loop")
+    if path is None:
+        return {"md": f"{title}\n\nNot included: pass `--closed-loop FILE` (the output of `flapgym robustness "
+                      "--controller open-loop lqr MODEL.zip ... --trials 64 --seed 0 1 2 3 4 --json --plot DIR`).\n",
+                "data": {"included": False}, "figures": []}
+    path = Path(path)
+    d = json.loads(path.read_text())
+    results = d["results"] if "results" in d else {d["controller"]: d}
+    rows = ["| controller | trials | success rate | settle (wingbeats / s, median) | position error RMS (cm) | "
+            "position error mean (cm) | J / J_nominal |", "|---|---|---|---|---|---|---|"]
+    for name, s in results.items():
+        rows.append(
+            f"| {name} | {s['trials']} | {s['success_rate']:.1%}{_ci(s.get('success_ci'), 100, '{:.1f}')} | "
+            f"{s['settle_wingbeats_median']:.0f} / {s['settle_s_median']:.2f} | "
+            f"{s['position_error_rms'] * 100:.3g}{_ci(s.get('position_error_rms_ci'), 100)} | "
+            f"{s['position_error_mean'] * 100:.3g}{_ci(s.get('position_error_mean_ci'), 100)} | "
+            f"{s['J_ratio']:.4f}{_ci(s.get('J_ratio_ci'), 1, '{:.4f}')} |")
+    figs = []
+    plot = d.get("plot")
+    if plot and Path(plot).is_file():
+        import shutil
+
+        (ctx["out"] / "closed_loop").mkdir(exist_ok=True)
+        shutil.copy(plot, ctx["out"] / "closed_loop" / Path(plot).name)
+        figs.append(f"closed_loop/{Path(plot).name}")
+    env = next(iter(results.values())).get("env", "")
+    md = "\n".join([title, "", f"From `{path}` (`flapgym robustness`, env `{env}`; 95% confidence intervals in "
+                     "brackets: Wilson for the success rate, bootstrap for the others; docs/closed_loop.md).", "",
+                     *rows, "", *[f"![robustness]({f})" for f in figs], ""])
+    data = {"included": True, "env": env,
+            "controllers": {n: {k: s.get(k) for k in ("trials", "success_rate", "success_ci", "settle_wingbeats_median",
+                                                       "settle_s_median", "position_error_rms", "position_error_mean",
+                                                       "J_ratio")} for n, s in results.items()}}
+    return {"md": md, "data": data, "figures": figs}
+
+
 def sec_differences(ctx) -> dict[str, Any]:
     md = """## Differences from the paper, and their causes
 
@@ -351,7 +396,8 @@ def sec_differences(ctx) -> dict[str, Any]:
 SECTIONS: list[tuple[str, Callable]] = [
     ("table1", sec_table1), ("trajectories", sec_trajectories), ("energy_power", sec_energy_power),
     ("spring_damper", sec_spring_damper), ("floquet", sec_floquet), ("insects", sec_insects), ("live", sec_live),
-    ("snapshots", sec_snapshots), ("passive", sec_passive), ("rl", sec_rl), ("differences", sec_differences),
+    ("snapshots", sec_snapshots), ("passive", sec_passive), ("rl", sec_rl), ("closed_loop", sec_closed_loop),
+    ("differences", sec_differences),
 ]
 
 
@@ -372,8 +418,10 @@ def _reoptimise(out: Path, progress: bool) -> dict[str, dict[str, Any]]:
 
 
 def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None, progress: bool = True,
-              only: list[str] | None = None) -> dict[str, Any]:
-    """Write ``report.md``, ``report.json`` and the figures into ``out``; return the JSON."""
+              only: list[str] | None = None, closed_loop: str | Path | None = None) -> dict[str, Any]:
+    """Write ``report.md``, ``report.json`` and the figures into ``out``; return the JSON.
+    ``rl``: an agents/compare.py output folder; ``closed_loop``: a ``flapgym robustness --json``
+    file (the closed-loop section)."""
     out = Path(out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -384,10 +432,17 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
     if rl is not None and not (Path(rl) / "compare.json").exists():
         raise FlapgymValueError(f"rl {str(rl)!r}: not an agents/compare.py output folder (no compare.json)")
+    if closed_loop is not None:
+        try:
+            d = json.loads(Path(closed_loop).read_text())
+        except (OSError, ValueError) as e:
+            raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not a readable JSON file ({e})") from None
+        if not isinstance(d, dict) or not ("results" in d or "controller" in d):
+            raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not the output of `flapgym robustness --json`")
     import flapgym
 
     t0 = time.time()
-    ctx = {"out": out, "rl": rl, "reopt": {} if quick else _reoptimise(out, progress)}
+    ctx = {"out": out, "rl": rl, "closed_loop": closed_loop, "reopt": {} if quick else _reoptimise(out, progress)}
     names = [n for n, _ in SECTIONS if only is None or n in only]
     try:
         from tqdm import tqdm
@@ -400,7 +455,7 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         f = dict(SECTIONS)[name]
         cache = out / "sections" / f"{name}.json"
         key = {"quick": quick, "rl": str(rl) if rl else None, "version": flapgym.__version__}
-        if cache.exists() and name not in ("rl",):
+        if cache.exists() and name not in ("rl", "closed_loop"):
             c = json.loads(cache.read_text())
             if c.get("key") == key:
                 sections[name] = c

@@ -1,11 +1,16 @@
 """The algorithms agents/train.py offers, by name: SB3's PPO, SAC, TD3 and, when
-sb3-contrib is installed, its TQC and CrossQ."""
+sb3-contrib is installed, its TQC, CrossQ and ARS (augmented random search: a linear policy
+is a gait plus linear feedback, docs/closed_loop.md)."""
 
 from __future__ import annotations
 
-__all__ = ["ALGOS", "algo_class"]
+import functools
 
-ALGOS = ("ppo", "sac", "td3", "tqc", "crossq")
+__all__ = ["ALGOS", "ON_POLICY", "algo_class"]
+
+ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
+#: the algorithms without a replay buffer (nothing of it to checkpoint)
+ON_POLICY = ("ppo", "ars")
 
 
 def algo_class(name: str):
@@ -14,10 +19,84 @@ def algo_class(name: str):
         import stable_baselines3 as sb3
 
         return {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[name]
-    if name in ("tqc", "crossq"):
+    if name in ("tqc", "crossq", "ars"):
         try:
             import sb3_contrib
         except ImportError:
             raise ImportError(f"algorithm {name!r} needs sb3-contrib (pip install sb3-contrib)") from None
+        if name == "ars":
+            return _stoppable_ars()
         return {"tqc": sb3_contrib.TQC, "crossq": sb3_contrib.CrossQ}[name]
     raise ValueError(f"algorithm must be one of {', '.join(ALGOS)}, got {name!r}")
+
+
+@functools.lru_cache(maxsize=None)
+def _stoppable_ars():
+    """sb3-contrib's ARS with two changes, both small and flapgym's own:
+
+    - it stops when a callback's ``on_step`` returns False (sb3-contrib's ``learn`` ignores
+      that value, so a wall-clock budget could not end a run);
+    - common random numbers (``common_seed``, default on): every candidate of one iteration
+      flies its episodes from the same reset seed, so on a disturbed task the 2 n_delta
+      candidates meet the same kicks and gusts and the return differences that make the
+      update measure the policy perturbations, not the luck of the draw (iterations draw
+      new seeds). sb3-contrib's version reseeds nothing, and on the gust task the spread
+      of returns between draws of the disturbances exceeds what a small change of the
+      feedback gains is worth (docs/closed_loop.md, Learned controllers).
+
+    The saved zip is an ordinary ARS model (``sb3_contrib.ARS.load`` reads it). Candidates
+    run in this process (no ``async_eval``)."""
+    import copy
+
+    import numpy as np
+    import sb3_contrib
+    import torch as th
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    class ARS(sb3_contrib.ARS):
+        _stop_requested = False
+
+        def __init__(self, *args, common_seed: bool = True, **kwargs):
+            self.common_seed = common_seed
+            super().__init__(*args, **kwargs)
+
+        def _trigger_callback(self, _locals, _globals, callback, n_envs):
+            self.num_timesteps += n_envs
+            if callback.on_step() is False:
+                self._stop_requested = True
+
+        def evaluate_candidates(self, candidate_weights, callback, async_eval):
+            if async_eval is not None:
+                raise ValueError("flapgym's ARS runs its candidates in this process (async_eval=None)")
+            returns = th.zeros(self.pop_size, device=self.device)
+            policy = copy.deepcopy(self.policy)
+            self.ep_info_buffer = []
+            callback.on_rollout_start()
+            seed = int(np.random.default_rng([int(self.seed or 0), self._n_updates]).integers(2**31))
+            for i in range(self.pop_size):
+                policy.load_from_vector(candidate_weights[i].cpu())
+                if self.common_seed:
+                    self.env.seed(seed)
+                rewards, lengths = evaluate_policy(
+                    policy, self.env, n_eval_episodes=self.n_eval_episodes, return_episode_rewards=True,
+                    callback=lambda lo, gl: self._trigger_callback(lo, gl, callback, self.env.num_envs), warn=False)
+                returns[i] = sum(rewards) + self.alive_bonus_offset * sum(lengths)
+                self._mimic_monitor_wrapper(rewards, lengths)
+            callback.on_rollout_end()
+            return returns
+
+        def learn(self, total_timesteps, callback=None, log_interval=1, tb_log_name="ARS",
+                  reset_num_timesteps=True, async_eval=None, progress_bar=False):
+            total, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name,
+                                                progress_bar)
+            callback.on_training_start(locals(), globals())
+            self._stop_requested = False
+            while self.num_timesteps < total and not self._stop_requested:
+                self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
+                self._do_one_update(callback, async_eval)
+                if log_interval is not None and self._n_updates % log_interval == 0:
+                    self.dump_logs()
+            callback.on_training_end()
+            return self
+
+    return ARS
