@@ -85,7 +85,7 @@ def test_protocol_accepts_an_sb3_model(tmp_path, capsys):
     rc = main(["robustness", "--controller", str(path), "open-loop", "--trials", "2", "--num-envs", "2", "--json"])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
-    r = out["results"]["sac.zip"]
+    r = out["results"][f"{tmp_path.name}/sac.zip"]  # a model is named by its run folder and file
     for k in ("trials", "success_rate", "success_ci", "settle_wingbeats_median", "settle_s_median",
               "position_error_rms", "position_error_mean", "J_ratio", "kick_magnitudes"):
         assert k in r
