@@ -439,7 +439,9 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         except (OSError, ValueError) as e:
             raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not a readable JSON file ({e})") from None
         if not isinstance(d, dict) or not ("results" in d or "controller" in d):
-            raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not the output of `flapgym robustness --json`")
+            raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not a robustness summary (a JSON object "
+                                    "with a 'results' mapping of controller summaries, or one summary with "
+                                    "'controller')")
     import flapgym
 
     t0 = time.time()

@@ -37,5 +37,5 @@ def test_without_a_file_the_section_says_how_to_include_one(tmp_path):
 def test_a_file_that_is_not_a_robustness_output_is_refused(tmp_path):
     f = tmp_path / "x.json"
     f.write_text(json.dumps({"something": 1}))
-    with pytest.raises(FlapgymValueError, match="closed_loop .*flapgym robustness --json"):
+    with pytest.raises(FlapgymValueError, match="closed_loop .*not a robustness summary"):
         reproduce(tmp_path / "report", only=["closed_loop"], closed_loop=f, progress=False)
