@@ -24,7 +24,7 @@ __all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_
 
 #: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
 #: ``benchmarks/bench_coldstart.py``); quoted by the notice.
-TYPICAL_COMPILE_CPU_S = 60
+TYPICAL_COMPILE_CPU_S = 40  # env first step 35 s, simulate 37 s (2026-12-16)
 
 _state = {"listener": None, "shown": False}
 
