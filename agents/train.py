@@ -223,6 +223,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     from stable_baselines3.common.vec_env import VecNormalize
 
     from flapgym.rl import AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, WallClockBudget
+    from flapgym.rl.algos import WITHOUT_REPLAY_BUFFER
     from flapgym.rl.callbacks import load_latest_checkpoint
 
     torch.set_num_threads(max(1, args.threads))
@@ -263,7 +264,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     steady = SteadyEvalCallback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
                                 args.select_dv, args.select_drift, args.select_position)
     checkpoint = AtomicCheckpoint(out / "checkpoints", every_steps=max(1, args.checkpoint_freq // n_envs),
-                                  every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo not in ("ppo", "ars"),
+                                  every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo not in WITHOUT_REPLAY_BUFFER,
                                   vecnormalize=bool(norm))
     callbacks = CallbackList(callbacks + [
         LearningStartsNotice(),

@@ -10,36 +10,51 @@ the process CPU time and, per compiled function, its exclusive compile CPU (its 
 compiles subtracted) and how many versions of it were compiled (a count above 1 is a kernel
 compiled once per argument type).
 """
-import sys, time, json, os
+
+import sys
+import time
 from collections import defaultdict
-from numba.core import event as ev
 
-stack = []
-excl = defaultdict(float); incl = defaultdict(float); count = defaultdict(int)
+from numba.core import event
 
-class L(ev.Listener):
-    def on_start(self, event):
-        stack.append([event.data["dispatcher"].py_func.__qualname__ + str(event.data["args"])[:0], time.process_time(), 0.0])
-    def on_end(self, event):
-        name, t0, child = stack.pop()
+stack: list[list] = []  # [name, start CPU, CPU of nested compiles]
+exclusive: dict[str, float] = defaultdict(float)
+versions: dict[str, int] = defaultdict(int)
+
+
+class CompileTimes(event.Listener):
+    def on_start(self, ev):
+        stack.append([ev.data["dispatcher"].py_func.__qualname__, time.process_time(), 0.0])
+
+    def on_end(self, ev):
+        name, t0, nested = stack.pop()
         d = time.process_time() - t0
-        excl[name] += d - child; incl[name] += d; count[name] += 1
-        if stack: stack[-1][2] += d
-ev.register("numba:compile", L())
+        exclusive[name] += d - nested
+        versions[name] += 1
+        if stack:
+            stack[-1][2] += d
+
+
+event.register("numba:compile", CompileTimes())
 t0 = time.process_time()
-what = sys.argv[1]
-if what == "env":
-    import gymnasium as gym, flapgym
-    env = gym.make("flapgym/MonarchHover-v0"); env.reset(seed=0); env.step(env.action_space.sample())
-    t_env = time.process_time()
+if sys.argv[1:2] == ["env"]:
+    import gymnasium as gym
+
+    import flapgym  # noqa: F401  (registers the ids)
+
+    env = gym.make("flapgym/MonarchHover-v0")
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
     if "vector" in sys.argv:
-        v = gym.make_vec("flapgym/MonarchHover-v0", num_envs=4); v.reset(seed=0); v.step(v.action_space.sample())
-elif what == "simulate":
+        v = gym.make_vec("flapgym/MonarchHover-v0", num_envs=4)
+        v.reset(seed=0)
+        v.step(v.action_space.sample())
+elif sys.argv[1:2] == ["simulate"]:
     from flapgym.cli import main
-    try: main(["simulate", "--gait", "monarch-hover"])
-    except SystemExit: pass
-tot = time.process_time() - t0
-rows = sorted(excl.items(), key=lambda kv: -kv[1])
-print(f"TOTAL {tot:.1f} s CPU; compile excl sum {sum(excl.values()):.1f}")
-for k, v in rows[:40]:
-    print(f"{v:7.2f} {count[k]:3d} {k}")
+
+    main(["simulate", "--gait", "monarch-hover"])
+else:
+    raise SystemExit("usage: compile_profile.py env [vector] | simulate")
+print(f"TOTAL {time.process_time() - t0:.1f} s CPU; compile (exclusive) {sum(exclusive.values()):.1f}")
+for name, s in sorted(exclusive.items(), key=lambda kv: -kv[1])[:40]:
+    print(f"{s:7.2f} {versions[name]:3d} {name}")

@@ -49,15 +49,14 @@ def run(args: argparse.Namespace) -> int:
     s = passive_study(case, law, wingbeats=args.wingbeats)
     if args.plot is not None:
         import flapgym
-        from flapgym.physics.kernel_io import kernel_input
-        from flapgym.physics.kinematics import angle_series
+        from flapgym.physics.kinematics import abdomen_angle
         from flapgym.report.plots import legend_above, plot_passive, require_matplotlib, save_figure
 
         plt = require_matplotlib()
         g = flapgym.load_gait(args.gait)
         fl, _ = fly_until_diverged("monarch", g, law, args.wingbeats)
         fig, ax = plt.subplots(figsize=(9, 3.5))
-        plot_passive(ax, fl.t, np.degrees(fl.theta_A), np.degrees(angle_series(kernel_input(g.kin()), kernel_input(fl.t))[:, 12]))
+        plot_passive(ax, fl.t, np.degrees(fl.theta_A), np.degrees(abdomen_angle(g.kin(), fl.t)[0]))
         ax.set_xlabel("t (s)")
         ax.set_ylabel("theta_A (deg)")
         ax.grid(alpha=0.3)

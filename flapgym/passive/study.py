@@ -29,7 +29,7 @@ import numpy as np
 from flapgym import paper
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
-from flapgym.physics.kinematics import angles_of
+from flapgym.physics.kinematics import abdomen_angle, angles_of
 from flapgym.sim.simulate import REFERENCE_SAMPLES, STATUS_MESSAGES, ModelOptions, Simulator, resolve
 
 __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbit", "passive_study", "FITTED",
@@ -357,7 +357,7 @@ def passive_report(out: Path) -> dict[str, Any]:
         fl, _ = fly_until_diverged("monarch", g, law, s["wingbeats"], n_samples=201)
         n = 200
         fig, axs = plt.subplots(1, 2, figsize=(11, 3.4))
-        pa = flapgym.physics.kinematics.angle_series(g.kin(), fl.t)[:, 12]
+        pa = abdomen_angle(g.kin(), fl.t)[0]
         k = plot_passive(axs[0], fl.t, np.degrees(fl.theta_A), np.degrees(pa))
         axs[0].set_xlabel("t (s)")
         axs[0].set_ylabel("theta_A (deg)")

@@ -30,7 +30,7 @@ __all__ = [
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(**_JIT)
 def live_aux():
     """The ``aux`` of true-sign evaluation (``aux[0] == 0``). A new writable array, of the
     same type as the integrator's own ``aux``: a module-level constant would be a read-only

@@ -20,7 +20,7 @@ from flapgym.physics.layout import (
 from flapgym.physics.kernel_io import kernel_input
 from flapgym.physics.so3 import mirror_y, mm, rot_x, rot_y, rot_z
 
-__all__ = ["angles", "angles_of", "frames", "frames_of", "wing_rates"]
+__all__ = ["angles", "angles_of", "angle_series_of", "abdomen_angle", "frames", "frames_of", "wing_rates"]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 TWO_PI = 2.0 * np.pi
@@ -165,8 +165,13 @@ def angle_series(kin, t):
 
 def abdomen_angle(kin, t):
     """theta_A(t) and theta_A'(t) (rad, rad/s) at the times t."""
-    a = angle_series(kernel_input(kin), kernel_input(t))
+    a = angle_series_of(kin, t)
     return a[:, 12].copy(), a[:, 13].copy()
+
+
+def angle_series_of(kin, t) -> np.ndarray:
+    """:func:`angle_series` called from Python (see :func:`angles_of`)."""
+    return angle_series(kernel_input(kin), kernel_input(t))
 
 
 def angles_of(kin, t: float) -> tuple:

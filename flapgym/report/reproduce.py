@@ -73,10 +73,9 @@ def _plot_flight(ctx, name: str, fig_name: str, title: str):
 
     plt = require_matplotlib()
     r = _sim(name, periods=3)
-    from flapgym.physics.kernel_io import kernel_input
-    from flapgym.physics.kinematics import angle_series
+    from flapgym.physics.kinematics import angle_series_of
 
-    a = angle_series(kernel_input(r_kin(name)), kernel_input(r.t))
+    a = angle_series_of(r_kin(name), r.t)
     T = r.t[-1] / 3
     fig, axs = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
     for ax in axs.ravel():
@@ -342,13 +341,11 @@ def _ci(ci, scale: float = 1.0, fmt: str = "{:.3g}") -> str:
 def sec_closed_loop(ctx) -> dict[str, Any]:
     """The robustness protocol's table (docs/closed_loop.md) from a ``flapgym robustness --json`` file."""
     title = "## Closed-loop flight: open loop vs LQR vs learned controllers"
-    path = ctx.get("closed_loop")
-    if path is None:
+    if ctx.get("closed_loop") is None:
         return {"md": f"{title}\n\nNot included: pass `--closed-loop FILE` (the output of `flapgym robustness "
                       "--controller open-loop lqr MODEL.zip ... --trials 64 --seed 0 1 2 3 4 --json --plot DIR`).\n",
                 "data": {"included": False}, "figures": []}
-    path = Path(path)
-    d = json.loads(path.read_text())
+    path, d = ctx["closed_loop"]  # read and checked by reproduce()
     results = d["results"] if "results" in d else {d["controller"]: d}
     rows = ["| controller | trials | success rate | settle (wingbeats / s, median) | position error RMS (cm) | "
             "position error mean (cm) | J / J_nominal |", "|---|---|---|---|---|---|---|"]
@@ -433,6 +430,7 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
         raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
     if rl is not None and not (Path(rl) / "compare.json").exists():
         raise FlapgymValueError(f"rl {str(rl)!r}: not an agents/compare.py output folder (no compare.json)")
+    closed_loop_data = None
     if closed_loop is not None:
         try:
             d = json.loads(Path(closed_loop).read_text())
@@ -442,10 +440,11 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
             raise FlapgymValueError(f"closed_loop {str(closed_loop)!r}: not a robustness summary (a JSON object "
                                     "with a 'results' mapping of controller summaries, or one summary with "
                                     "'controller')")
+        closed_loop_data = (Path(closed_loop), d)
     import flapgym
 
     t0 = time.time()
-    ctx = {"out": out, "rl": rl, "closed_loop": closed_loop, "reopt": {} if quick else _reoptimise(out, progress)}
+    ctx = {"out": out, "rl": rl, "closed_loop": closed_loop_data, "reopt": {} if quick else _reoptimise(out, progress)}
     names = [n for n, _ in SECTIONS if only is None or n in only]
     try:
         from tqdm import tqdm

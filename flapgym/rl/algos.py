@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import functools
 
-__all__ = ["ALGOS", "ON_POLICY", "algo_class"]
+__all__ = ["ALGOS", "WITHOUT_REPLAY_BUFFER", "algo_class"]
 
 ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 #: the algorithms without a replay buffer (nothing of it to checkpoint)
-ON_POLICY = ("ppo", "ars")
+WITHOUT_REPLAY_BUFFER = ("ppo", "ars")
 
 
 def algo_class(name: str):
@@ -42,7 +42,7 @@ def _stoppable_ars():
       update measure the policy perturbations, not the luck of the draw (iterations draw
       new seeds). sb3-contrib's version reseeds nothing, and on the gust task the spread
       of returns between draws of the disturbances exceeds what a small change of the
-      feedback gains is worth (docs/closed_loop.md, Learned controllers).
+      feedback gains is worth (docs/closed_loop.md, "RL on the gust task").
 
     The saved zip is an ordinary ARS model (``sb3_contrib.ARS.load`` reads it). Candidates
     run in this process (no ``async_eval``)."""
