@@ -103,7 +103,10 @@ def build_model(algo: str, env, hp: dict[str, Any], seed: int, tensorboard: str 
         kw["action_noise"] = NormalActionNoise(np.zeros(dim), float(hp.get("noise_std", 0.1)) * np.ones(dim))
     if isinstance(kw.get("policy_kwargs"), str):
         raise TrainError("policy_kwargs must be a YAML mapping (flapgym never evaluates strings)")
+    from flapgym.rl.algos import schedules
+
     try:
+        kw = schedules(kw)
         return algo_class(algo)(policy, env, seed=seed, tensorboard_log=tensorboard, device=device, verbose=0, **kw)
     except (TypeError, ValueError) as e:
         raise TrainError(f"hyperparameters for {algo}: {e}") from None

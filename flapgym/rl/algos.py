@@ -6,11 +6,48 @@ from __future__ import annotations
 
 import functools
 
-__all__ = ["ALGOS", "WITHOUT_REPLAY_BUFFER", "algo_class"]
+__all__ = ["ALGOS", "WITHOUT_REPLAY_BUFFER", "SCHEDULED", "algo_class", "LinearToZero", "schedules"]
 
 ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 #: the algorithms without a replay buffer (nothing of it to checkpoint)
 WITHOUT_REPLAY_BUFFER = ("ppo", "ars")
+
+
+#: the hyperparameters a ``lin_X`` string makes a schedule of (as rl-zoo3 reads them)
+SCHEDULED = ("learning_rate", "clip_range", "clip_range_vf", "delta_std")
+
+
+class LinearToZero:
+    """rl-zoo3's ``lin_X`` schedule: X at the start of training, 0 at its end (SB3 calls it
+    with the progress remaining, 1 -> 0)."""
+
+    def __init__(self, start: float):
+        self.start = float(start)
+
+    def __call__(self, progress_remaining: float) -> float:
+        return progress_remaining * self.start
+
+    def __repr__(self) -> str:
+        return f"lin_{self.start:g}"
+
+
+def schedules(hp: dict) -> dict:
+    """``hp`` with every ``lin_X`` string of :data:`SCHEDULED` made a :class:`LinearToZero`;
+    a malformed one raises ValueError naming the key."""
+    out = dict(hp)
+    for key in SCHEDULED:
+        v = out.get(key)
+        if isinstance(v, str):
+            try:
+                if not v.startswith("lin_"):
+                    raise ValueError
+                start = float(v[4:])
+                if not start > 0:
+                    raise ValueError
+            except ValueError:
+                raise ValueError(f"{key} must be a number or 'lin_X' with X > 0 (linear to 0), got {v!r}") from None
+            out[key] = LinearToZero(start)
+    return out
 
 
 def algo_class(name: str):
@@ -36,6 +73,11 @@ def _stoppable_ars():
 
     - it stops when a callback's ``on_step`` returns False (sb3-contrib's ``learn`` ignores
       that value, so a wall-clock budget could not end a run);
+    - schedules on the wall clock: under a wall-clock budget
+      (:class:`flapgym.rl.callbacks.WallClockBudget`) the learning rate and ``delta_std``
+      schedules see the budget's progress (or the step count's, whichever is further), so
+      ``lin_0.02`` decays to 0 when the budget ends rather than at ``n_timesteps``, which a
+      timed run never reaches;
     - common random numbers (``common_seed``, default on): every candidate of one iteration
       flies its episodes from the same reset seed, so on a disturbed task the 2 n_delta
       candidates meet the same kicks and gusts and the return differences that make the
@@ -55,10 +97,22 @@ def _stoppable_ars():
 
     class ARS(sb3_contrib.ARS):
         _stop_requested = False
+        reads_wall_budget = True
+        wall_budget = None
+
+        def _excluded_save_params(self):
+            return [*super()._excluded_save_params(), "wall_budget"]
 
         def __init__(self, *args, common_seed: bool = True, **kwargs):
             self.common_seed = common_seed
             super().__init__(*args, **kwargs)
+
+        def _update_current_progress_remaining(self, num_timesteps, total_timesteps):
+            super()._update_current_progress_remaining(num_timesteps, total_timesteps)
+            budget = getattr(self, "wall_budget", None)
+            if budget is not None:
+                self._current_progress_remaining = min(self._current_progress_remaining,
+                                                       budget.progress_remaining())
 
         def _trigger_callback(self, _locals, _globals, callback, n_envs):
             self.num_timesteps += n_envs

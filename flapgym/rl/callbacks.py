@@ -91,6 +91,15 @@ class WallClockBudget(BaseCallback):
 
     def _on_training_start(self) -> None:
         self.t0 = time.time()
+        # an algorithm that reads it (flapgym's ARS) runs its schedules on the budget's clock
+        if getattr(self.model, "reads_wall_budget", False):
+            self.model.wall_budget = self
+
+    def progress_remaining(self) -> float:
+        """1 at the start of training, 0 when the budget is spent (1 without a budget)."""
+        if self.seconds is None:
+            return 1.0
+        return min(1.0, max(0.0, 1.0 - (time.time() - self.t0) / self.seconds))
 
     def _on_step(self) -> bool:
         if self.seconds is not None and time.time() - self.t0 >= self.seconds:

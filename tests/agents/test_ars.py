@@ -55,3 +55,45 @@ def test_learn_stops_within_one_iteration_when_a_callback_returns_false():
     model.learn(total_timesteps=100 * per_iteration, callback=_StopAfter(per_iteration + 1))
     assert model._n_updates == 2  # the iteration in which the callback said stop is finished
     assert model.num_timesteps == 2 * per_iteration
+
+
+def test_lin_schedule_strings_become_linear_schedules_and_bad_ones_name_the_key():
+    from flapgym.rl.algos import LinearToZero, schedules
+
+    hp = schedules({"learning_rate": "lin_0.02", "delta_std": 0.03, "n_delta": 8})
+    assert isinstance(hp["learning_rate"], LinearToZero)
+    assert hp["learning_rate"](1.0) == 0.02 and hp["learning_rate"](0.25) == 0.005
+    assert hp["delta_std"] == 0.03 and hp["n_delta"] == 8
+    for bad in ("lin_x", "lin_-1", "exp_0.1"):
+        with pytest.raises(ValueError, match="learning_rate"):
+            schedules({"learning_rate": bad})
+
+
+class _FakeClock:
+    """A WallClockBudget whose clock says 3/4 of the budget has passed."""
+
+    def __init__(self):
+        from flapgym.rl.callbacks import WallClockBudget
+
+        self.budget = WallClockBudget(100.0)
+        self.budget.t0 -= 75.0
+
+
+def test_under_a_wall_clock_budget_the_schedules_follow_the_clock():
+    # n_timesteps is far away (progress by steps ~1), the budget is 3/4 spent: the learning
+    # rate and delta_std schedules must see progress_remaining 0.25 (the clock), so that
+    # lin_X decays to 0 when the budget ends
+    from flapgym.rl.algos import schedules
+
+    import flapgym.envs  # noqa: F401
+
+    venv = make_vec_env(lambda: gym.make(ENV, max_episode_steps=4), n_envs=1, seed=0)
+    model = algo_class("ars")("LinearPolicy", venv, n_delta=2, n_top=2, n_eval_episodes=1, zero_policy=True,
+                              seed=3, **schedules({"learning_rate": "lin_0.02", "delta_std": "lin_0.04"}))
+    clock = _FakeClock()
+    model.wall_budget = clock.budget
+    model._update_current_progress_remaining(10, 10**9)
+    assert model._current_progress_remaining == pytest.approx(0.25, abs=1e-3)
+    assert model.lr_schedule(model._current_progress_remaining) == pytest.approx(0.005, rel=1e-2)
+    # the callback attaches itself at training start, and a saved model does not carry it
+    assert "wall_budget" in model._excluded_save_params()
