@@ -22,9 +22,10 @@ import flapgym
 from flapgym.physics import layout as L
 from flapgym.physics.dynamics import sample_outputs
 from flapgym.sim.models import rhs
+from flapgym.physics.dynamics import live_aux
 from flapgym.sim.simulate import pack_insect
 g = flapgym.load_gait("monarch-hover"); ins = pack_insect(flapgym.load_insect("monarch")); kin = g.kin()
-live = np.zeros(1); T = 1 / g.f
+live = live_aux(ins); T = 1 / g.f
 def f(t, y):
     dy = np.empty(6); rhs(0, t, y, kin, ins, live, dy); return dy
 def traj():

@@ -204,15 +204,6 @@ def wing_velocity_terms(ins, R, W, Q, Wi, mu, v):
     return a[0], a[2], -om[2], om[0]
 
 
-@njit(**_JIT)
-def _sgn(x):
-    if x > 0.0:
-        return 1.0
-    if x < 0.0:
-        return -1.0
-    return 0.0
-
-
 @njit(**_JIT_LOOP, inline="always")
 def _station_force(monarch, CT, CD0, CDP, half_rho, U1, U3, s1, s3, w):
     """:func:`station_force` with the model's constants as scalars (for the station loop)."""
@@ -290,13 +281,16 @@ def _station_loop(monarch, live, ins, a1, a3, b1, b3, sign, s1a, s3a):
 
 @njit(**_JIT_LOOP)
 def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
-    """The blade-element sum, written branch-free so that LLVM vectorises it. One loop per
-    aerodynamic model and sign mode, each with its choice fixed at compile time (a
-    vectorised loop computes both sides of a branch left inside it: the sinusoidal
-    model would pay for the monarch's angle of attack)."""
+    """The blade-element sum, written branch-free so that LLVM vectorises it: at the true
+    signs (``live``) or at the signs ``s1a``, ``s3a``. One loop per aerodynamic model and
+    sign mode, each with its choice fixed at compile time (a vectorised loop computes both
+    sides of a branch left inside it: the sinusoidal model would pay for the monarch's
+    angle of attack). The monarch model has no true-sign loop: :func:`wing_force` writes
+    the true signs first and its frozen-sign loop reads them (a second copy of that
+    expensive vectorised loop cost about 3 s of a cold start, and the two passes are no
+    slower); the sinusoidal model's loop is cheap to compile and its fused true-sign loop
+    about 5 % faster than two passes."""
     if ins[I_AERO] == AERO_MONARCH:
-        if live:
-            return _station_loop(True, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
         return _station_loop(True, False, ins, a1, a3, b1, b3, sign, s1a, s3a)
     if live:
         return _station_loop(False, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
@@ -309,14 +303,18 @@ def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
 
     ``sign`` is +1 for the right wing and -1 for the left (mirrored r axis: U uses
     ``a + sign r b`` and the moment ``sign * sum r e2 x dF``). ``aux[0] == 0``: the
-    true signs of U1, U3 (eqs 11-15 exactly); otherwise the frozen signs
-    ``aux[1 + off + k]`` (U1) and ``aux[1 + off + n + k]`` (U3) of station k.
-    Returns (F1, F3, M1, M3); the e2 components vanish identically.
+    true signs of U1, U3 (eqs 11-15 exactly; ``aux`` then needs the full length
+    ``1 + 4 n``: the monarch model writes the true signs into it first, see
+    :func:`_station_sum`); otherwise the frozen signs ``aux[1 + off + k]`` (U1) and
+    ``aux[1 + off + n + k]`` (U3) of station k. Returns (F1, F3, M1, M3); the e2
+    components vanish identically.
     """
     n = int(ins[I_NST])
-    if aux[0] == 0.0:
-        return _station_sum(ins, a1, a3, b1, b3, sign, aux, aux, True)
-    return _station_sum(ins, a1, a3, b1, b3, sign, aux[1 + off : 1 + off + n], aux[1 + off + n : 1 + off + 2 * n], False)
+    live = aux[0] == 0.0
+    if live and ins[I_AERO] == AERO_MONARCH:
+        classify_wing(ins, a1, a3, b1, b3, sign, aux, off)
+    return _station_sum(ins, a1, a3, b1, b3, sign, aux[1 + off : 1 + off + n], aux[1 + off + n : 1 + off + 2 * n],
+                        live)
 
 
 @njit(**_JIT)
@@ -325,8 +323,11 @@ def classify_wing(ins, a1, a3, b1, b3, sign, aux, off):
     n = int(ins[I_NST])
     for k in range(n):
         r = ins[I_ST + k]
-        aux[1 + off + k] = _sgn(a1 + sign * r * b1)
-        aux[1 + off + n + k] = _sgn(a3 + sign * r * b3)
+        U1 = a1 + sign * r * b1
+        U3 = a3 + sign * r * b3
+        # the sign (0 at 0), branch-free so the loop vectorises
+        aux[1 + off + k] = np.float64(U1 > 0.0) - np.float64(U1 < 0.0)
+        aux[1 + off + n + k] = np.float64(U3 > 0.0) - np.float64(U3 < 0.0)
 
 
 # ---- the registry of aerodynamic models ---------------------------------------------

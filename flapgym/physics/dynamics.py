@@ -31,11 +31,14 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @njit(**_JIT)
-def live_aux():
-    """The ``aux`` of true-sign evaluation (``aux[0] == 0``). A new writable array, of the
-    same type as the integrator's own ``aux``: a module-level constant would be a read-only
-    array to numba and compile a second copy of every force kernel it reaches."""
-    return np.zeros(1)
+def live_aux(ins):
+    """The ``aux`` of true-sign evaluation (``aux[0] == 0``, room for the signs
+    :func:`flapgym.physics.aero.wing_force` writes). A new writable array, of the same type
+    as the integrator's own ``aux``: a module-level constant would be a read-only array to
+    numba and compile a second copy of every force kernel it reaches."""
+    aux = np.empty(1 + 4 * int(ins[I_NST]))  # the sign slots are written before they are read
+    aux[0] = 0.0
+    return aux
 
 
 # A kernel called from another with a constant integer argument is compiled once per value
@@ -194,7 +197,7 @@ def _part_ke(ins, R, W, v, Q, Wi, J, nu, mu, m):
 def sample_outputs(t, x, v, kin, ins, out):
     """All sampled quantities at (t, x, v) (true signs): fills ``out`` per the ``O_*`` layout."""
     fr = frames(kin, t)
-    FR, MR, FL, ML = wing_forces(ins, fr, v, live_aux())
+    FR, MR, FL, ML = wing_forces(ins, fr, v, live_aux(ins))
     xdd = accel(ins, fr, FR, FL)
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)
 

@@ -116,7 +116,7 @@ def sample_outputs_passive(t, x, v, thA, thA1, kin, ins, out):
     """:func:`flapgym.physics.dynamics.sample_outputs` for the passive abdomen: the same
     quantities, with the abdomen on its own (state) motion; tau_A2 is the spring-damper's."""
     fr0 = passive_frames(kin, t, thA, thA1)
-    FR, MR, FL, ML = wing_forces(ins, fr0, v, live_aux())
+    FR, MR, FL, ML = wing_forces(ins, fr0, v, live_aux(ins))
     xdd, thA2 = passive_accel(ins, fr0, FR, FL, spring_torque(kin, thA, thA1))
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr0
     fr = (R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, (0.0, thA2, 0.0))

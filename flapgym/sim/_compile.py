@@ -10,6 +10,7 @@ kernel ahead of time (``flapgym warmup``: for container images and CI caches).
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import time
@@ -24,9 +25,9 @@ __all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_
 
 #: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
 #: ``benchmarks/bench_coldstart.py``); quoted by the notice.
-TYPICAL_COMPILE_CPU_S = 40  # env first step 35 s, simulate 37 s (2026-12-16)
+TYPICAL_COMPILE_CPU_S = 30  # env first step 27 s, simulate 28 s (benchmarks/bench_coldstart.py, 2026-12-16)
 
-_state = {"listener": None, "shown": False}
+_state = {"listener": None, "shown": False, "depth": 0, "gc": None}
 
 
 def cache_dir() -> str:
@@ -37,13 +38,29 @@ def cache_dir() -> str:
     return str(Path(__file__).resolve().parent.parent) + os.sep + "**" + os.sep + "__pycache__"
 
 
+#: Python's cyclic garbage collector runs every 700 net allocations by default; numba's
+#: compiler allocates millions of short-lived objects, and with that threshold the
+#: collector took about 12 % of a cold compile's CPU (perf, 2026-12-16). While a flapgym
+#: kernel compiles, generation 0 is collected every this many allocations instead (memory
+#: is still reclaimed: the peak grew from about 440 to 490 MB, where disabling the
+#: collector doubled it).
+COMPILE_GC_THRESHOLD0 = 200_000
+
+
 class _Notice(event.Listener):
+    """Prints the first-compile line and, for the outermost flapgym compile, raises the
+    collector's generation-0 threshold (restored when that compile ends)."""
+
     def on_start(self, ev):
-        if _state["shown"]:
-            return
         disp = ev.data.get("dispatcher")
         mod = getattr(getattr(disp, "py_func", None), "__module__", "") or ""
-        if not mod.startswith("flapgym."):
+        if _state["depth"] == 0 and not mod.startswith("flapgym."):
+            return
+        _state["depth"] += 1
+        if _state["depth"] == 1:
+            _state["gc"] = gc.get_threshold()
+            gc.set_threshold(max(COMPILE_GC_THRESHOLD0, _state["gc"][0]), *_state["gc"][1:])
+        if _state["shown"]:
             return
         _state["shown"] = True
         print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
@@ -51,7 +68,12 @@ class _Notice(event.Listener):
               f"`flapgym warmup` does this ahead of time)", file=sys.stderr, flush=True)
 
     def on_end(self, ev):
-        pass
+        if _state["depth"] == 0:
+            return
+        _state["depth"] -= 1
+        if _state["depth"] == 0 and _state["gc"] is not None:
+            gc.set_threshold(*_state["gc"])
+            _state["gc"] = None
 
 
 def _compile_notice() -> None:

@@ -26,12 +26,13 @@ def test_tight_solutions_converge_to_an_independent_integrator():
     step limit fine enough to resolve every lift switch."""
     from scipy.integrate import solve_ivp
 
+    from flapgym.physics.dynamics import live_aux
     from flapgym.sim.models import rhs
     from flapgym.sim.simulate import pack_insect
 
     g = flapgym.load_gait("monarch-hover")
     ins = pack_insect(flapgym.load_insect("monarch"))
-    live = np.zeros(1)
+    live = live_aux(ins)
     kin = g.kin()
 
     def f(t, y):
