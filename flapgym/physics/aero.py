@@ -312,6 +312,8 @@ def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
     n = int(ins[I_NST])
     live = aux[0] == 0.0
     if live and ins[I_AERO] == AERO_MONARCH:
+        if aux.shape[0] < 1 + off + 2 * n:
+            raise ValueError("aux too short for the true signs: it needs 1 + 4 x stations entries (live_aux)")
         classify_wing(ins, a1, a3, b1, b3, sign, aux, off)
     return _station_sum(ins, a1, a3, b1, b3, sign, aux[1 + off : 1 + off + n], aux[1 + off + n : 1 + off + 2 * n],
                         live)

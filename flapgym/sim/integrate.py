@@ -179,7 +179,11 @@ def _cubic_roots(u0, u1, u2, u3, roots):
     return nr
 
 
-@njit(**_JIT)
+# dp5_step, locate_switches and dense_output are separate functions to read and test, but
+# inlined into dp5_kernel (numba inline="always"): as compiled layers of their own they cost
+# 3-4 % of a wingbeat (measured side by side, benchmarks/bench_inprocess.py), the price of the
+# calls and of their arrays' reference counts, at no gain in compile time.
+@njit(**_JIT, inline="always")
 def dp5_step(model, t, t1, h, y, K, kin, ins, aux, atol, rtol, tmp, ynew):
     """One Dormand-Prince 5(4) step of size h from (t, y) with stage 0 in ``K[0]`` and the
     signs frozen in ``aux``: the stages ``K[1..6]`` (``K[6]`` at the new point, FSAL),
@@ -212,7 +216,7 @@ def dp5_step(model, t, t1, h, y, K, kin, ins, aux, atol, rtol, tmp, ynew):
     return tn, np.sqrt(err / n), True
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def locate_switches(model, t, tn, h, y, ynew, K, kin, ins, aux, ns, y13, y23, sv, roots,
                     flips, sfrom, sto, sstar):
     """The sign changes of the switching functions inside an accepted step (t, tn].
@@ -266,7 +270,7 @@ def locate_switches(model, t, tn, h, y, ynew, K, kin, ins, aux, ns, y13, y23, sv
     return nf, nq, (nd0, nd1, nd2, nd3)
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, Zs, dAs, tmp, tmp2, ystar, cwk):
     """Write the dense output at the eval points ``t_eval[j:]`` in (t, tn] into ``y_eval``:
     the step's continuous extension (:func:`_dense`) plus each earlier switch's state

@@ -87,7 +87,10 @@ def _by_model(name, nargs, table, default=None, pass_model=False):
 
     ns["select"] = select
     exec(f"def typing(model, {names}):\n    return select(model, {names})\n", ns)
-    overload(stub, prefer_literal=True, jit_options=dict(nogil=True, error_model="numpy"))(ns["typing"])
+    # inline="always": the one-line dispatch body goes into the caller, which then calls the
+    # model's function directly; as a separate compiled layer, every hook call (7 right-hand
+    # sides per step) paid a call with its arrays' reference counts (2-3 % of a wingbeat)
+    overload(stub, prefer_literal=True, inline="always", jit_options=dict(nogil=True, error_model="numpy"))(ns["typing"])
     return stub
 
 

@@ -5,7 +5,7 @@ import pytest
 
 import flapgym
 from flapgym.physics import layout as L
-from flapgym.physics.dynamics import sample_outputs, wing_forces
+from flapgym.physics.dynamics import live_aux, sample_outputs, wing_forces
 from flapgym.physics.kinematics import angles
 from flapgym.physics.passive import abdomen_pitch_torque, passive_accel, passive_frames
 from flapgym.sim.simulate import pack_insect
@@ -18,7 +18,7 @@ def test_forced_undulation_torque_equals_core_tau_A(name):
     g = flapgym.load_gait(name)
     ins = pack_insect(flapgym.load_insect(name.split("-")[0]))
     kin = g.kin()
-    live = np.zeros(1)
+    live = live_aux(ins)
     rng = np.random.default_rng(1)
     for _ in range(5):
         t = rng.uniform(0, 1 / g.f)
@@ -33,3 +33,14 @@ def test_forced_undulation_torque_equals_core_tau_A(name):
         xdd, thA2 = passive_accel(ins, fr, FR, FL, out[L.O_TAUA + 1])
         assert np.allclose(xdd, out[0:3], rtol=1e-9, atol=1e-12)
         assert thA2 == pytest.approx(a[14], rel=1e-9, abs=1e-9)
+
+
+def test_a_true_sign_aux_without_room_for_the_signs_is_refused():
+    # the monarch model writes the true signs into aux before its blade-element loop reads
+    # them: an aux of length 1 would be written past its end, so the kernel refuses it
+    g = flapgym.load_gait("monarch-hover")
+    ins = pack_insect(flapgym.load_insect("monarch"))
+    fr = passive_frames(g.kin(), 0.01, 0.0, 0.0)
+    with pytest.raises(ValueError, match="aux too short"):
+        wing_forces(ins, fr, tuple(g.v0), np.zeros(1))
+    assert np.isfinite(wing_forces(ins, fr, tuple(g.v0), live_aux(ins))[0]).all()
