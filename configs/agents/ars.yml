@@ -16,3 +16,29 @@ flapgym/MonarchHoverGust-v0:
   zero_policy: true
   normalize: false
   policy_kwargs: {with_bias: true}
+
+# The flight tasks (hover, climb): the action is the whole gait over the full admissible
+# range (a = 0 is the middle of the range, not a known gait), so a linear policy is a gait
+# (the bias) plus linear feedback on the observation, and zero_policy starts from the middle
+# of the range. Each candidate flies one 100-wingbeat episode, all 16 from the same reset
+# draw (common random numbers). Measured on the tuning seeds 0 and 1 (docs/agents.md,
+# "ARS on the flight tasks"):
+#   python agents/train.py --env flapgym/MonarchHover-v0 --algo ars --seed 0 --budget-min 25 --out runs/ars-hover-s0
+default: &ars_flight
+  policy: LinearPolicy
+  n_timesteps: 4000000  # --budget-min stops it first on the 2-core machine (~840 wingbeats/s)
+  n_envs: 2
+  n_delta: 8
+  n_top: 4
+  learning_rate: 0.02
+  delta_std: 0.03
+  n_eval_episodes: 1
+  zero_policy: true
+  normalize: false
+  policy_kwargs: {with_bias: true}
+
+flapgym/MonarchHover-v0:
+  <<: *ars_flight
+
+flapgym/MonarchClimb-v0:
+  <<: *ars_flight
