@@ -10,6 +10,7 @@ flapgym comes only from the wheel (each script checks ``flapgym.__file__``).
 
 from __future__ import annotations
 
+import importlib.util
 import sys
 import zipfile
 from pathlib import Path
@@ -74,7 +75,11 @@ def test_plain_id_in_fresh_workers(installed):
 
 
 def test_rl_zoo3_trains_with_the_shipped_config(installed):
-    pytest.importorskip("rl_zoo3")
+    # find_spec, not importorskip: importing rl_zoo3 patches gymnasium's TimeLimit for the rest
+    # of this process (rl_zoo3.gym_patches adds info["TimeLimit.truncated"]), which broke
+    # tests/envs/test_vector_sync.py when xdist ran it later in the same worker
+    if importlib.util.find_spec("rl_zoo3") is None:
+        pytest.skip("rl_zoo3 is not installed")
     _, py, venv, outside = installed
     flapgym_cli = venv / "bin" / "flapgym"
     conf = run([flapgym_cli, "agents-config", "--algo", "sac"], cwd=outside, env=clean_env()).stdout.strip()
