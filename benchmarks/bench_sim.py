@@ -20,9 +20,8 @@ import json, time, numpy as np
 from scipy.integrate import solve_ivp
 import flapgym
 from flapgym.physics import layout as L
-from flapgym.physics.dynamics import sample_outputs
+from flapgym.physics.dynamics import live_aux, sample_outputs
 from flapgym.sim.models import rhs
-from flapgym.physics.dynamics import live_aux
 from flapgym.sim.simulate import pack_insect
 g = flapgym.load_gait("monarch-hover"); ins = pack_insect(flapgym.load_insect("monarch")); kin = g.kin()
 live = live_aux(ins); T = 1 / g.f

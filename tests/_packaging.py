@@ -7,6 +7,7 @@ only from the wheel. Packages installed into the venv itself come first on its p
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
 import shutil
@@ -70,3 +71,14 @@ def build_wheel(tmp: Path, setuptools_spec: str) -> Path:
     wheels = list((tmp / "dist").glob("flapgym-*.whl"))
     assert len(wheels) == 1, wheels
     return wheels[0]
+
+
+def skip_without_rl_zoo3() -> None:
+    """Skip the calling test when rl-zoo3 is not installed, without importing it: importing
+    rl_zoo3 patches gymnasium's TimeLimit for the rest of the process (rl_zoo3.gym_patches adds
+    info["TimeLimit.truncated"]), which broke tests/envs/test_vector_sync.py when xdist ran it
+    later in the same worker. The tests run rl-zoo3 in subprocesses only."""
+    import pytest
+
+    if importlib.util.find_spec("rl_zoo3") is None:
+        pytest.skip("rl_zoo3 is not installed")

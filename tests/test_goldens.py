@@ -15,8 +15,8 @@ And each records from the compile cache: a kernel compiled in the process that r
 the same kernel loaded from numba's cache can differ in the last bits (measured
 2026-12-16: the monarch climb's end state and the passive abdomen's, a few ulp, which
 the passive orbit's Newton iteration and the central-difference Floquet exponents amplify
-to 1e-5). The goldens were recorded from cached kernels, so :func:`warm_cache` runs
-``flapgym warmup`` (a no-op when the cache is already full) before the first recording.
+to 1e-5). The goldens were recorded from cached kernels; ``tests/conftest.py`` runs
+``flapgym warmup`` (a no-op when the cache is already full) before any test.
 """
 
 from __future__ import annotations
@@ -44,20 +44,10 @@ def _goldens_module():
 G = _goldens_module()
 
 
-def _env() -> dict:
-    return dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
-
-
-@pytest.fixture(scope="module", autouse=True)
-def warm_cache():
-    """Fill the compile cache first (see the module docstring)."""
-    subprocess.run([sys.executable, "-m", "flapgym", "warmup"], check=True, env=_env(), capture_output=True)
-
-
 def _check(category: str, tmp_path: Path) -> None:
     path = GOLDENS / f"{category}.json"
     old = json.loads(path.read_text())
-    env = _env()
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     subprocess.run([sys.executable, str(ROOT / "benchmarks" / "goldens.py"), "record", "--out", str(tmp_path),
                     "--only", category], check=True, env=env, capture_output=True)
     new = json.loads((tmp_path / f"{category}.json").read_text())

@@ -69,7 +69,7 @@ def algo_class(name: str):
 
 @functools.lru_cache(maxsize=None)
 def _stoppable_ars():
-    """sb3-contrib's ARS with two changes, both small and flapgym's own:
+    """sb3-contrib's ARS with three changes, all small and flapgym's own:
 
     - it stops when a callback's ``on_step`` returns False (sb3-contrib's ``learn`` ignores
       that value, so a wall-clock budget could not end a run);
@@ -97,8 +97,7 @@ def _stoppable_ars():
 
     class ARS(sb3_contrib.ARS):
         _stop_requested = False
-        reads_wall_budget = True
-        wall_budget = None
+        wall_budget = None  # set by WallClockBudget at training start
 
         def _excluded_save_params(self):
             return [*super()._excluded_save_params(), "wall_budget"]
@@ -109,10 +108,9 @@ def _stoppable_ars():
 
         def _update_current_progress_remaining(self, num_timesteps, total_timesteps):
             super()._update_current_progress_remaining(num_timesteps, total_timesteps)
-            budget = getattr(self, "wall_budget", None)
-            if budget is not None:
+            if self.wall_budget is not None:
                 self._current_progress_remaining = min(self._current_progress_remaining,
-                                                       budget.progress_remaining())
+                                                       self.wall_budget.progress_remaining())
 
         def _trigger_callback(self, _locals, _globals, callback, n_envs):
             self.num_timesteps += n_envs

@@ -91,8 +91,9 @@ class WallClockBudget(BaseCallback):
 
     def _on_training_start(self) -> None:
         self.t0 = time.time()
-        # an algorithm that reads it (flapgym's ARS) runs its schedules on the budget's clock
-        if getattr(self.model, "reads_wall_budget", False):
+        # an algorithm that reads it (flapgym's ARS, which has the attribute) runs its
+        # schedules on the budget's clock
+        if hasattr(self.model, "wall_budget"):
             self.model.wall_budget = self
 
     def progress_remaining(self) -> float:

@@ -1,7 +1,6 @@
 """End-to-end smoke test of the agents pipeline: train a few hundred steps, evaluate,
 compare; best-model selection, reproducibility, checkpoints and resume, clean failures."""
 
-import importlib.util
 import json
 import os
 import signal
@@ -12,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _packaging import skip_without_rl_zoo3
 
 pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[2]
@@ -263,11 +263,7 @@ def test_default_algorithm_is_the_shipped_sac_config():
 
 
 def test_rl_zoo3_reads_the_shipped_config(tmp_path):
-    # find_spec, not importorskip: importing rl_zoo3 patches gymnasium's TimeLimit for the rest
-    # of this process (rl_zoo3.gym_patches adds info["TimeLimit.truncated"]), which broke
-    # tests/envs/test_vector_sync.py when xdist ran it later in the same worker
-    if importlib.util.find_spec("rl_zoo3") is None:
-        pytest.skip("rl_zoo3 is not installed")
+    skip_without_rl_zoo3()
     p = subprocess.run([sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "flapgym/MonarchHover-v0",
                         "--gym-packages", "flapgym", "--conf-file", str(ROOT / "configs" / "agents" / "sac.yml"),
                         "-n", "200", "--log-folder", str(tmp_path / "zoo"), "--eval-freq", "-1", "--seed", "0",

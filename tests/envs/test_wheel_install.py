@@ -10,14 +10,13 @@ flapgym comes only from the wheel (each script checks ``flapgym.__file__``).
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 
-from _packaging import ROOT, build_wheel, clean_env, make_venv, run, setuptools_floor
+from _packaging import ROOT, build_wheel, clean_env, make_venv, run, setuptools_floor, skip_without_rl_zoo3
 
 pytestmark = pytest.mark.slow
 
@@ -75,11 +74,7 @@ def test_plain_id_in_fresh_workers(installed):
 
 
 def test_rl_zoo3_trains_with_the_shipped_config(installed):
-    # find_spec, not importorskip: importing rl_zoo3 patches gymnasium's TimeLimit for the rest
-    # of this process (rl_zoo3.gym_patches adds info["TimeLimit.truncated"]), which broke
-    # tests/envs/test_vector_sync.py when xdist ran it later in the same worker
-    if importlib.util.find_spec("rl_zoo3") is None:
-        pytest.skip("rl_zoo3 is not installed")
+    skip_without_rl_zoo3()
     _, py, venv, outside = installed
     flapgym_cli = venv / "bin" / "flapgym"
     conf = run([flapgym_cli, "agents-config", "--algo", "sac"], cwd=outside, env=clean_env()).stdout.strip()
