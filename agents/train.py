@@ -75,7 +75,22 @@ def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[s
     raise TrainError(f"{path} has no entry for {env_id!r} (keys: {sorted(d)})")
 
 
-def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None):
+def population_rows(algo: str, hp: dict[str, Any]) -> int | None:
+    """ARS's population size times its episodes per candidate: with that many envs, its
+    candidates fly at once as rows of the batched vector env (flapgym.rl.algos)."""
+    if algo != "ars":
+        return None
+    return 2 * int(hp.get("n_delta", 8)) * int(hp.get("n_eval_episodes", 1))
+
+
+def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None,
+                 batched: bool = False):
+    """SB3's ``make_vec_env`` (n_envs single envs stepped in turn) or, with ``batched``,
+    flapgym's batched vector env (all rows in one simulator call, on all cores)."""
+    if batched:
+        from flapgym.rl import make_sb3_vec_env
+
+        return make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, **(env_kwargs or {}))
     import gymnasium as gym
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
 
@@ -233,14 +248,16 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     hp = load_hyperparams(args.algo, args.env, args.conf)
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     total = int(args.timesteps or hp.get("n_timesteps", 100000))
-    resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs, "n_timesteps": total,
+    batched = n_envs == population_rows(args.algo, hp)  # ARS: a row per candidate episode
+    resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs,
+                "vec_env": "batched" if batched else "sequential", "n_timesteps": total,
                 "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
                 "torch_version": str(torch.__version__)}
     callbacks = config_callbacks(hp)  # before any output: a bad entry is an argument error
     (out / "config.yml").write_text(yaml.safe_dump(resolved, sort_keys=False))
 
-    env = make_vec_env(args.env, n_envs, args.seed, env_kwargs)
-    eval_env = make_vec_env(args.env, 1, args.seed + 10_000, env_kwargs)
+    env = make_vec_env(args.env, n_envs, args.seed, env_kwargs, batched=batched)
+    eval_env = make_vec_env(args.env, 1, args.seed + 10_000, env_kwargs, batched=batched)
     norm = hp.get("normalize", False)
     nk = norm if isinstance(norm, dict) else {}
     if norm:

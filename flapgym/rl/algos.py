@@ -86,6 +86,15 @@ def _stoppable_ars():
       of returns between draws of the disturbances exceeds what a small change of the
       feedback gains is worth (docs/closed_loop.md, "RL on the gust task").
 
+    - one batched step for the whole population: when the env has one row per candidate
+      episode (``num_envs == 2 n_delta n_eval_episodes``, the batched vector env of
+      :func:`flapgym.rl.make_sb3_vec_env`), all candidates fly at once, row
+      ``i n_eval_episodes + j`` candidate i's episode j (seed: the iteration's seed + j), so
+      each wingbeat of the population is one batched simulator call on all cores instead of
+      2 n_delta single-row episodes one after another. With fewer rows the candidates fly
+      one after another as in sb3-contrib (where, with more envs than episodes, the extra
+      rows fly uncounted: with ``n_envs: 2, n_eval_episodes: 1`` half the wingbeats).
+
     The saved zip is an ordinary ARS model (``sb3_contrib.ARS.load`` reads it). Candidates
     run in this process (no ``async_eval``)."""
     import copy
@@ -100,7 +109,7 @@ def _stoppable_ars():
         wall_budget = None  # set by WallClockBudget at training start
 
         def _excluded_save_params(self):
-            return [*super()._excluded_save_params(), "wall_budget"]
+            return [*super()._excluded_save_params(), "wall_budget", "_population_policy"]
 
         def __init__(self, *args, common_seed: bool = True, **kwargs):
             self.common_seed = common_seed
@@ -120,11 +129,13 @@ def _stoppable_ars():
         def evaluate_candidates(self, candidate_weights, callback, async_eval):
             if async_eval is not None:
                 raise ValueError("flapgym's ARS runs its candidates in this process (async_eval=None)")
+            seed = int(np.random.default_rng([int(self.seed or 0), self._n_updates]).integers(2**31))
+            if self.env.num_envs == self.pop_size * self.n_eval_episodes and hasattr(self.env, "seed_rows"):
+                return self._evaluate_population(candidate_weights, callback, seed)
             returns = th.zeros(self.pop_size, device=self.device)
             policy = copy.deepcopy(self.policy)
             self.ep_info_buffer = []
             callback.on_rollout_start()
-            seed = int(np.random.default_rng([int(self.seed or 0), self._n_updates]).integers(2**31))
             for i in range(self.pop_size):
                 policy.load_from_vector(candidate_weights[i].cpu())
                 if self.common_seed:
@@ -136,6 +147,56 @@ def _stoppable_ars():
                 self._mimic_monitor_wrapper(rewards, lengths)
             callback.on_rollout_end()
             return returns
+
+        def _population_actions(self, candidate_weights, obs):
+            """Each row's action from its own candidate: rows i k .. i k + k - 1 fly
+            candidate i (k = n_eval_episodes). The linear policy in one batched product
+            (float32, as ``predict``); any other policy one ``predict`` per row."""
+            k = self.n_eval_episodes
+            low, high = self.action_space.low, self.action_space.high
+            net = getattr(self.policy, "action_net", None)
+            if isinstance(net, th.nn.Sequential) and len(net) == 1:
+                net = net[0]  # LinearPolicy: one Linear layer, no squashing
+            linear = (isinstance(net, th.nn.Linear) and not self.policy.squash_output
+                      and sum(p.numel() for p in self.policy.parameters()) == candidate_weights.shape[1])
+            if linear:
+                na, no = net.out_features, net.in_features
+                w = candidate_weights[:, : na * no].reshape(-1, na, no).repeat_interleave(k, dim=0)
+                o = th.as_tensor(obs.reshape(obs.shape[0], -1), dtype=th.float32, device=self.device)
+                a = th.bmm(w, o.unsqueeze(2)).squeeze(2)
+                if net.bias is not None:
+                    a = a + candidate_weights[:, na * no :].repeat_interleave(k, dim=0)
+                return np.clip(a.cpu().numpy(), low, high)
+            if not hasattr(self, "_population_policy"):
+                self._population_policy = copy.deepcopy(self.policy)
+            policy = self._population_policy
+            out = np.empty((obs.shape[0], *self.action_space.shape), dtype=np.float32)
+            for r in range(obs.shape[0]):
+                policy.load_from_vector(candidate_weights[r // k].cpu())
+                out[r] = policy.predict(obs[r : r + 1], deterministic=True)[0][0]
+            return out
+
+        def _evaluate_population(self, candidate_weights, callback, seed):
+            """All candidates' episodes at once, one row each (see the class docstring)."""
+            k, n = self.n_eval_episodes, self.env.num_envs
+            self.ep_info_buffer = []
+            callback.on_rollout_start()
+            if self.common_seed:
+                self.env.seed_rows([seed + r % k for r in range(n)])
+            obs = self.env.reset()
+            rewards = np.zeros(n)
+            lengths = np.zeros(n, dtype=np.int64)
+            active = np.ones(n, dtype=bool)
+            while active.any():
+                obs, r, dones, _ = self.env.step(self._population_actions(candidate_weights, obs))
+                rewards[active] += r[active]
+                lengths[active] += 1
+                active &= ~dones
+                self._trigger_callback(None, None, callback, n)
+            per = (rewards + self.alive_bonus_offset * lengths).reshape(self.pop_size, k).sum(1)
+            self._mimic_monitor_wrapper(rewards, lengths)
+            callback.on_rollout_end()
+            return th.as_tensor(per, dtype=th.float32, device=self.device)
 
         def learn(self, total_timesteps, callback=None, log_interval=1, tb_log_name="ARS",
                   reset_num_timesteps=True, async_eval=None, progress_bar=False):

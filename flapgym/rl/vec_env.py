@@ -50,6 +50,14 @@ class SB3VecEnv(VecEnv):
         self._reset_options()
         return obs
 
+    def seed_rows(self, seeds: Sequence[int | None]) -> None:
+        """The seeds of the next :meth:`reset`, one per row (``seed(s)`` gives row i the seed
+        s + i; a repeated value gives rows the same draw: common random numbers)."""
+        seeds = list(seeds)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seeds must have one entry per row ({self.num_envs}), got {len(seeds)}")
+        self._seeds = [None if s is None else int(s) for s in seeds]
+
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = np.asarray(actions)
 

@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+import yaml
+
 import numpy as np
 import pytest
 from _packaging import skip_without_rl_zoo3
@@ -271,3 +273,22 @@ def test_rl_zoo3_reads_the_shipped_config(tmp_path):
                        env={**os.environ, "OMP_NUM_THREADS": "1"},
                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-2000:]
+
+
+def test_ars_with_a_row_per_candidate_trains_on_the_batched_env(tmp_path):
+    # n_envs = 2 n_delta n_eval_episodes: the population flies as rows of the batched vector
+    # env (flapgym.rl.algos): every step a wingbeat of all 4 rows (iterations end when the
+    # last candidate's episode does, falls included), and a best model
+    pytest.importorskip("sb3_contrib")
+    import train as T
+
+    conf = tmp_path / "ars.yml"
+    conf.write_text("flapgym/MonarchHover-v0:\n  policy: LinearPolicy\n  n_envs: 4\n  n_delta: 2\n  n_top: 2\n"
+                    "  n_eval_episodes: 1\n  zero_policy: true\n  policy_kwargs: {with_bias: true}\n")
+    out = tmp_path / "ars"
+    assert T.main(["--env", "flapgym/MonarchHover-v0", "--algo", "ars", "--timesteps", "400", "--seed", "0",
+                   "--out", str(out), "--eval-freq", "200", "--steady-wingbeats", "11", "--checkpoint-freq", "200",
+                   "--quiet", "--conf", str(conf)]) == 0
+    assert yaml.safe_load((out / "config.yml").read_text())["vec_env"] == "batched"
+    s = json.loads((out / "train_summary.json").read_text())
+    assert s["timesteps"] >= 400 and s["timesteps"] % 4 == 0 and s["best_model"]["timesteps"] is not None

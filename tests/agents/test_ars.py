@@ -97,3 +97,72 @@ def test_under_a_wall_clock_budget_the_schedules_follow_the_clock():
     assert model.lr_schedule(model._current_progress_remaining) == pytest.approx(0.005, rel=1e-2)
     # the callback attaches itself at training start, and a saved model does not carry it
     assert "wall_budget" in model._excluded_save_params()
+
+
+def _hover_pair(n_delta=2, episodes=1, steps=6, policy="LinearPolicy"):
+    """The same ARS twice: one single env (candidates one after another), one batched env
+    with a row per candidate episode (the population path)."""
+    import torch as th
+
+    import flapgym.envs  # noqa: F401
+    from flapgym.rl import make_sb3_vec_env
+
+    kw = dict(n_delta=n_delta, n_top=n_delta, delta_std=0.05, n_eval_episodes=episodes, seed=5,
+              policy_kwargs={"with_bias": True} if policy == "LinearPolicy" else {"net_arch": [8]})
+    seq = algo_class("ars")(policy, make_vec_env(
+        lambda: gym.make("flapgym/MonarchHover-v0", max_episode_steps=steps), n_envs=1, seed=0), **kw)
+    pop = algo_class("ars")(policy, make_sb3_vec_env(
+        "flapgym/MonarchHover-v0", num_envs=2 * n_delta * episodes, seed=0, max_episode_steps=steps), **kw)
+    g = th.Generator().manual_seed(1)
+    w = seq.weights + 0.05 * th.randn((2 * n_delta, seq.n_params), generator=g)
+    return seq, pop, w
+
+
+def _eval(model, w):
+    _, cb = model._setup_learn(10, None)
+    return model.evaluate_candidates(w, cb, None).numpy()
+
+
+@pytest.mark.parametrize("policy", ["LinearPolicy", "MlpPolicy"])  # one batched product; predict per row
+def test_population_rows_give_the_sequential_returns(policy, episodes=1):
+    # the batched path flies each candidate's episodes from the same seeds as the one-by-one
+    # path: the returns agree to float32 rounding of the actions (a batched product vs
+    # nn.Linear); the episode lengths (some candidates fall before the time limit) are the
+    # same, and the wingbeat count is every row's until the last episode ends
+    seq, pop, w = _hover_pair(episodes=episodes, policy=policy)
+    r_seq, r_pop = _eval(seq, w), _eval(pop, w)
+    assert np.ptp(r_seq) > 1e-3  # the candidates differ
+    np.testing.assert_allclose(r_pop, r_seq, rtol=1e-5)
+    l_seq = sorted(e["l"] for e in seq.ep_info_buffer)
+    l_pop = sorted(int(e["l"]) for e in pop.ep_info_buffer)
+    assert l_pop == l_seq and sum(l_seq) == seq.num_timesteps
+    assert pop.num_timesteps == 4 * episodes * max(l_pop)
+
+
+def test_population_rows_share_their_episode_seeds_across_candidates():
+    # two episodes per candidate: row i k + j flies candidate i from the iteration's seed + j,
+    # so identical candidates return identical sums, and the two episodes of one differ
+    _, pop, w = _hover_pair(episodes=2)
+    w[:] = w[0]
+    r = _eval(pop, w)
+    assert np.all(r == r[0]), r
+    ep = [float(e["r"]) for e in pop.ep_info_buffer]
+    assert ep[0::2] == [ep[0]] * 4 and ep[1::2] == [ep[1]] * 4 and ep[0] != ep[1]
+
+
+def test_population_actions_match_predict_row_by_row():
+    seq, pop, w = _hover_pair()
+    obs = pop.env.reset()
+    a = pop._population_actions(w, obs)
+    for r in range(obs.shape[0]):
+        seq.policy.load_from_vector(w[r].cpu())
+        np.testing.assert_allclose(a[r], seq.policy.predict(obs[r : r + 1], deterministic=True)[0][0],
+                                   rtol=1e-6, atol=1e-7)
+
+
+def test_seed_rows_checks_its_length():
+    from flapgym.rl import make_sb3_vec_env
+
+    venv = make_sb3_vec_env("flapgym/MonarchHover-v0", num_envs=2, seed=0)
+    with pytest.raises(ValueError, match="one entry per row"):
+        venv.seed_rows([1, 2, 3])
