@@ -88,9 +88,12 @@ def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]
     """SB3's ``make_vec_env`` (n_envs single envs stepped in turn) or, with ``batched``,
     flapgym's batched vector env (all rows in one simulator call, on all cores)."""
     if batched:
+        from stable_baselines3.common.vec_env import VecMonitor
+
         from flapgym.rl import make_sb3_vec_env
 
-        return make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, **(env_kwargs or {}))
+        # VecMonitor: episode statistics, as the Monitor SB3's make_vec_env wraps each env in
+        return VecMonitor(make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, **(env_kwargs or {})))
     import gymnasium as gym
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
 
