@@ -35,13 +35,24 @@ import numpy as np
 
 RTOL = 1e-9
 ATOL = 1e-14
-#: Central-difference Floquet figures ("... fd" entries): the monodromy is (y_T(v + h) - y_T(v - h)) / 2h
-#: with h = 1e-5 m/s from flights at rel 1e-12, so a last-bit change in the compiled code (which
-#: numba specialisation runs depends on the compile cache's history: a fresh cache and a warm
-#: one can pick different ones) can flip an accepted step and moves them by up to rtol / h ~ 1e-7.
-#: They are compared at this tolerance, relative or absolute (the translation exponents are 0
-#: up to that noise; monodromy entries and exponents are O(1-20)); every other number at RTOL.
-FD_RTOL = 1e-6
+#: Central-difference Floquet figures ("... fd" entries and the passive orbit, whose Newton
+#: Jacobian and monodromy are central differences too): the monodromy is
+#: (y_T(v + h) - y_T(v - h)) / 2h with h = 1e-5 m/s from flights at rel 1e-11 to 1e-12, so a
+#: last-bit change in the compiled code moves its entries by up to rtol / h ~ 1e-6, and the
+#: eigenvalues of that non-normal matrix by more. Last bits change with the CPU: LLVM picks
+#: the blade-element loop's vector width (and so its reduction order) for the host, and
+#: between the CPU these goldens were recorded on and an AMD Zen 4 (znver4), the same
+#: pre-redesign tree gave passive-orbit exponents 7.5e-6 apart, the redesigned tree 1.2e-5,
+#: the climb's fd exponents 1.5e-6 (2026-12-20). They are compared at this tolerance,
+#: relative or absolute (the translation exponents are 0 up to that noise), and the Newton
+#: path (iterations, residual history: where the residual crosses its tolerance) not at
+#: all; every other number at RTOL.
+FD_RTOL = 1e-4
+#: entries computed by central differences besides the " fd" ones
+FD_KEYS = {"passive orbit hover"}
+#: in an FD entry, the Newton path is not compared (a last-bit change can end it an iteration
+#: sooner or later at the same orbit)
+FD_IGNORED = {"iterations", "residual_history"}
 #: keys that are not behaviour (wall times, version strings) and are not compared
 # "closed_loop": the report section added after the goldens were recorded (issue 16's comparison);
 # with no --closed-loop file it only says how to include one
@@ -249,25 +260,27 @@ def record(category: str) -> Any:
     return _clean(RECORDERS[category]())
 
 
-def diff(a: Any, b: Any, path: str = "", rtol: float = RTOL, atol: float = ATOL, out: list | None = None) -> list:
-    """Every place where ``b`` differs from ``a`` beyond rtol (relative) / atol."""
+def diff(a: Any, b: Any, path: str = "", rtol: float = RTOL, atol: float = ATOL, out: list | None = None,
+         in_fd: bool = False) -> list:
+    """Every place where ``b`` differs from ``a`` beyond rtol (relative) / atol (``in_fd``:
+    inside a central-difference entry, see :data:`FD_RTOL`)."""
     out = [] if out is None else out
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted(set(a) | set(b)):
-            if k in IGNORED:
+            if k in IGNORED or (in_fd and k in FD_IGNORED):
                 continue
             if k not in a or k not in b:
                 out.append(f"{path}/{k}: only in {'new' if k not in a else 'old'}")
             else:
-                fd = k.endswith(" fd")
+                fd = in_fd or k.endswith(" fd") or k in FD_KEYS
                 diff(a[k], b[k], f"{path}/{k}", max(rtol, FD_RTOL) if fd else rtol,
-                     max(atol, FD_RTOL) if fd else atol, out)
+                     max(atol, FD_RTOL) if fd else atol, out, fd)
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             out.append(f"{path}: length {len(a)} -> {len(b)}")
         else:
             for i, (x, y) in enumerate(zip(a, b)):
-                diff(x, y, f"{path}[{i}]", rtol, atol, out)
+                diff(x, y, f"{path}[{i}]", rtol, atol, out, in_fd)
     elif isinstance(a, bool) or isinstance(b, bool) or not isinstance(a, (int, float)) or not isinstance(b, (int, float)):
         if a != b and not (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)):
             out.append(f"{path}: {a!r} -> {b!r}")

@@ -75,6 +75,12 @@ def test_diff_detects_a_change():
     assert G.diff({"a": 1}, {"b": 1})
     assert G.diff({"t": True}, {"t": False})
     # central-difference figures carry their own (documented) tolerance, nothing else does
-    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-7}}) == []
-    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-5}})
+    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-5}}) == []
+    assert G.diff({"x fd": {"m": 1.0}}, {"x fd": {"m": 1.0 + 1e-3}})
     assert G.diff({"x": {"m": 1.0}}, {"x": {"m": 1.0 + 1e-7}})
+    # the passive orbit is a central-difference entry; its Newton path is not compared there
+    po = {"passive orbit hover": {"iterations": 4, "residual_history": [1e-3, 1e-11], "moduli": [0.5]}}
+    moved = {"passive orbit hover": {"iterations": 3, "residual_history": [1e-3], "moduli": [0.5 * (1 + 1e-5)]}}
+    assert G.diff(po, moved) == []
+    assert G.diff(po, {"passive orbit hover": {**moved["passive orbit hover"], "moduli": [0.5 * 1.001]}})
+    assert G.diff({"orbit": {"iterations": 4}}, {"orbit": {"iterations": 3}})
