@@ -285,12 +285,13 @@ def _station_sum(ins, a1, a3, b1, b3, sign, s1a, s3a, live):
     signs (``live``) or at the signs ``s1a``, ``s3a``. One loop per aerodynamic model and
     sign mode, each with its choice fixed at compile time (a vectorised loop computes both
     sides of a branch left inside it: the sinusoidal model would pay for the monarch's
-    angle of attack). The monarch model has no true-sign loop: :func:`wing_force` writes
-    the true signs first and its frozen-sign loop reads them (a second copy of that
-    expensive vectorised loop cost about 3 s of a cold start, and the two passes are no
-    slower); the sinusoidal model's loop is cheap to compile and its fused true-sign loop
-    about 5 % faster than two passes."""
+    angle of attack). The true-sign loop computes the signs in the loop (fused): writing
+    them first and running the frozen-sign loop on them compiled one loop fewer (about
+    3 s less of a cold start) but made the objective's sample grid, which evaluates at
+    the true signs, 10-15 % slower on an AMD EPYC (README, Numerics and speed)."""
     if ins[I_AERO] == AERO_MONARCH:
+        if live:
+            return _station_loop(True, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
         return _station_loop(True, False, ins, a1, a3, b1, b3, sign, s1a, s3a)
     if live:
         return _station_loop(False, True, ins, a1, a3, b1, b3, sign, s1a, s3a)
@@ -303,20 +304,15 @@ def wing_force(ins, a1, a3, b1, b3, sign, aux, off):
 
     ``sign`` is +1 for the right wing and -1 for the left (mirrored r axis: U uses
     ``a + sign r b`` and the moment ``sign * sum r e2 x dF``). ``aux[0] == 0``: the
-    true signs of U1, U3 (eqs 11-15 exactly; ``aux`` then needs the full length
-    ``1 + 4 n``: the monarch model writes the true signs into it first, see
-    :func:`_station_sum`); otherwise the frozen signs ``aux[1 + off + k]`` (U1) and
-    ``aux[1 + off + n + k]`` (U3) of station k. Returns (F1, F3, M1, M3); the e2
-    components vanish identically.
+    true signs of U1, U3 (eqs 11-15 exactly; the rest of ``aux`` is not read);
+    otherwise the frozen signs ``aux[1 + off + k]`` (U1) and ``aux[1 + off + n + k]``
+    (U3) of station k. Returns (F1, F3, M1, M3); the e2 components vanish identically.
     """
+    if aux[0] == 0.0:
+        return _station_sum(ins, a1, a3, b1, b3, sign, aux, aux, True)
     n = int(ins[I_NST])
-    live = aux[0] == 0.0
-    if live and ins[I_AERO] == AERO_MONARCH:
-        if aux.shape[0] < 1 + off + 2 * n:
-            raise ValueError("aux too short for the true signs: it needs 1 + 4 x stations entries (live_aux)")
-        classify_wing(ins, a1, a3, b1, b3, sign, aux, off)
     return _station_sum(ins, a1, a3, b1, b3, sign, aux[1 + off : 1 + off + n], aux[1 + off + n : 1 + off + 2 * n],
-                        live)
+                        False)
 
 
 @njit(**_JIT)

@@ -32,12 +32,11 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 @njit(**_JIT)
 def live_aux(ins):
-    """The ``aux`` of true-sign evaluation (``aux[0] == 0``, room for the signs
-    :func:`flapgym.physics.aero.wing_force` writes). A new writable array, of the same type
-    as the integrator's own ``aux``: a module-level constant would be a read-only array to
-    numba and compile a second copy of every force kernel it reaches."""
-    aux = np.empty(1 + 4 * int(ins[I_NST]))  # the sign slots are written before they are read
-    aux[0] = 0.0
+    """The ``aux`` of true-sign evaluation (``aux[0] == 0``; the integrator's layout, the sign
+    slots unused). A new writable array, of the same type as the integrator's own ``aux``:
+    a module-level constant would be a read-only array to numba and compile a second copy
+    of every force kernel it reaches."""
+    aux = np.zeros(1 + 4 * int(ins[I_NST]))
     return aux
 
 

@@ -122,8 +122,7 @@ def rhs(model, t, y, kin, ins, aux, dy):
     """dy/dt for ``model`` at (t, y) with the sign mode/frozen signs in ``aux``; writes ``dy``
     (from Python; compiled code calls :data:`model_rhs`). ``aux`` has room for every
     station's two signs, ``1 + 4 n`` entries (:func:`flapgym.physics.dynamics.live_aux`
-    makes one for the true signs): with ``aux[0] == 0`` the force kernels write the true
-    signs there."""
+    makes one for the true signs; with ``aux[0] == 0`` the sign slots are not read)."""
     need = 1 + 4 * int(ins[I_NST])
     if aux.shape[0] < need:
         raise ValueError(f"aux must have 1 + 4 x stations = {need} entries, got {aux.shape[0]}")

@@ -35,12 +35,13 @@ def test_forced_undulation_torque_equals_core_tau_A(name):
         assert thA2 == pytest.approx(a[14], rel=1e-9, abs=1e-9)
 
 
-def test_a_true_sign_aux_without_room_for_the_signs_is_refused():
-    # the monarch model writes the true signs into aux before its blade-element loop reads
-    # them: an aux of length 1 would be written past its end, so the kernel refuses it
+def test_true_sign_forces_read_only_aux0():
+    # at the true signs (aux[0] == 0) the blade-element loop computes the signs itself: a
+    # one-entry aux gives the same forces as the integrator-sized one, to the last bit
     g = flapgym.load_gait("monarch-hover")
     ins = pack_insect(flapgym.load_insect("monarch"))
     fr = passive_frames(g.kin(), 0.01, 0.0, 0.0)
-    with pytest.raises(ValueError, match="aux too short"):
-        wing_forces(ins, fr, tuple(g.v0), np.zeros(1))
-    assert np.isfinite(wing_forces(ins, fr, tuple(g.v0), live_aux(ins))[0]).all()
+    short = wing_forces(ins, fr, tuple(g.v0), np.zeros(1))
+    full = wing_forces(ins, fr, tuple(g.v0), live_aux(ins))
+    for a, b in zip(short, full):
+        assert np.array_equal(np.asarray(a), np.asarray(b)) and np.isfinite(np.asarray(a)).all()
