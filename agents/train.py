@@ -1,6 +1,6 @@
-"""Train a Stable-Baselines3 agent (SAC by default; PPO, TD3) on a flapgym environment.
+"""Train a Stable-Baselines3 agent (ARS by default; SAC, PPO, TD3, TQC, CrossQ) on a flapgym environment.
 
-    python agents/train.py --env flapgym/MonarchHover-v0 --seed 0 --budget-min 30 --out runs/sac-hover
+    python agents/train.py --env flapgym/MonarchHover-v0 --seed 0 --budget-min 30 --out runs/ars-hover
 
 Hyperparameters come from ``configs/agents/<algo>.yml`` (rl-zoo3 format, keyed by env
 id, including its ``callback`` key); command-line flags override. The output folder
@@ -44,7 +44,9 @@ ROOT = Path(__file__).resolve().parent.parent
 # flapgym.rl.algos.ALGOS, listed here so that --help and argument errors do not import torch
 ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 
-DEFAULT_ALGO = "sac"
+# ARS: on the tuning seeds it came within 2-4 % of the optimizer's hover J in 30 minutes where
+# SAC stayed at 10-14 % (docs/agents.md)
+DEFAULT_ALGO = "ars"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
              "callback", "vec_env_wrapper", "normalize_kwargs"}

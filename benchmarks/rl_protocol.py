@@ -57,7 +57,7 @@ def commands(out: Path, cases: list[str], seeds: list[int], budget_min: float, q
             run, cmp = out / "runs" / f"{case}-s{s}", out / "cmp" / f"{case}-s{s}"
             train = [py, str(ROOT / "agents" / "train.py"), "--env", env_id, "--seed", str(s), "--out", str(run)]
             train += ["--budget-min", f"{budget_min:g}"] if not quick else [
-                "--timesteps", "300", "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"), "--eval-freq", "150",
+                "--timesteps", "300", "--algo", "sac", "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"), "--eval-freq", "150",
                 "--eval-episodes", "1", "--steady-wingbeats", "12"]
             if kw:
                 train += ["--env-kwargs", json.dumps(kw)]
@@ -72,6 +72,8 @@ def run_jobs(jobs: list[dict[str, Any]], n_jobs: int, log) -> None:
     """Each job's train then compare; ``n_jobs`` at a time, job i pinned to core i mod n_jobs."""
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     pin = shutil.which("taskset") if n_jobs > 1 else None
+    if pin:
+        env["NUMBA_NUM_THREADS"] = "1"  # one core each: the batched simulator's threads too
     pending = list(jobs)
     running: list[tuple[subprocess.Popen, dict[str, Any], str, int]] = []
     while pending or running:

@@ -207,7 +207,7 @@ def test_quick_run_writes_nothing_outside_out_and_explains_itself(tmp_path):
     torch's caches go inside --out); the output says when learning starts and names a best model."""
     tmp = tmp_path / "tmp"
     tmp.mkdir()
-    p = _script("--env", "flapgym/MonarchHover-v0", "--timesteps", "150", "--out", str(tmp_path / "q"), "--conf",
+    p = _script("--env", "flapgym/MonarchHover-v0", "--algo", "sac", "--timesteps", "150", "--out", str(tmp_path / "q"), "--conf",
                 str(ROOT / "configs" / "agents" / "smoke.yml"), "--quiet", env={"TMPDIR": str(tmp)}, cwd=tmp_path)
     so, se = p.communicate(timeout=300)
     assert p.returncode == 0, se[-2000:]
@@ -219,7 +219,7 @@ def test_quick_run_writes_nothing_outside_out_and_explains_itself(tmp_path):
 
 def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     out = tmp_path / "k"
-    p = _script("--timesteps", "100000", "--out", str(out), "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"),
+    p = _script("--algo", "sac", "--timesteps", "100000", "--out", str(out), "--conf", str(ROOT / "configs" / "agents" / "smoke.yml"),
                 "--quiet", "--checkpoint-freq", "150", "--eval-freq", "100000")
     t0 = time.time()
     while not list((out / "checkpoints").glob("model_*_steps.zip")) and time.time() - t0 < 240:
@@ -255,12 +255,16 @@ def test_unwritable_out_exits_2_with_one_line(tmp_path):
     assert p.returncode == 2 and se.startswith("train.py: error: --out") and se.count("\n") == 1, se
 
 
-def test_default_algorithm_is_the_shipped_sac_config():
+def test_default_algorithm_is_the_shipped_ars_config_on_the_batched_env():
     import train as T
 
     a = T.parse_args(["--env", "flapgym/MonarchHover-v0", "--seed", "100", "--budget-min", "30", "--out", "x"])
-    assert a.algo == "sac" and a.budget_min == 30
-    hp = T.load_hyperparams(a.algo, a.env)
+    assert a.algo == "ars" and a.budget_min == 30
+    for env_id in ("flapgym/MonarchHover-v0", "flapgym/MonarchClimb-v0"):
+        hp = T.load_hyperparams(a.algo, env_id)
+        # a row of the batched env per candidate episode, from the middle of the action range
+        assert hp["n_envs"] == T.population_rows("ars", hp) == 16 and hp["zero_policy"] is True
+    hp = T.load_hyperparams("sac", a.env)
     assert hp["callback"][0]["flapgym.rl.SACAnneal"]["steps"] == 60000
 
 

@@ -48,7 +48,7 @@ def test_train_applies_the_config_callback(tmp_path):
     kw = {**KW, "steps": 200}
     conf = _conf(tmp_path, [{"flapgym.rl.SACAnneal": kw}])
     out = tmp_path / "run"
-    assert T.main(["--timesteps", "150", "--out", str(out), "--conf", str(conf), "--quiet",
+    assert T.main(["--algo", "sac", "--timesteps", "150", "--out", str(out), "--conf", str(conf), "--quiet",
                    "--eval-freq", "1000", "--checkpoint-freq", "1000"]) == 0
     m = sb3.SAC.load(out / "final_model.zip", device="cpu")
     te, _ = SACAnneal(**kw).values(150)
@@ -86,6 +86,6 @@ def test_bad_callback_entry_is_a_clear_error(tmp_path, capsys):
 
     for cb, msg in (([{"flapgym.rl.NoSuchThing": {}}], "cannot be imported"),
                     ([{"flapgym.rl.SACAnneal": {**KW, "steps": -1}}], "steps must be")):
-        assert T.main(["--timesteps", "10", "--out", str(tmp_path / "x"), "--conf", str(_conf(tmp_path, cb)),
+        assert T.main(["--algo", "sac", "--timesteps", "10", "--out", str(tmp_path / "x"), "--conf", str(_conf(tmp_path, cb)),
                        "--quiet"]) == 2
         assert msg in capsys.readouterr().err

@@ -17,17 +17,20 @@ flapgym/MonarchHoverGust-v0:
   normalize: false
   policy_kwargs: {with_bias: true}
 
-# The flight tasks (hover, climb): the action is the whole gait over the full admissible
-# range (a = 0 is the middle of the range, not a known gait), so a linear policy is a gait
-# (the bias) plus linear feedback on the observation, and zero_policy starts from the middle
-# of the range. Each candidate flies one 100-wingbeat episode, all 16 from the same reset
-# draw (common random numbers). Measured on the tuning seeds 0 and 1 (docs/agents.md,
-# "ARS on the flight tasks"):
-#   python agents/train.py --env flapgym/MonarchHover-v0 --algo ars --seed 0 --budget-min 25 --out runs/ars-hover-s0
+# The flight tasks (hover, climb; agents/train.py's default algorithm for them): the action
+# is the whole gait over the full admissible range (a = 0 is the middle of the range, not a
+# known gait), so a linear policy is a gait (the bias) plus linear feedback on the
+# observation, and zero_policy starts from the middle of the range. Each candidate flies one
+# 100-wingbeat episode, all 16 from the same reset draw (common random numbers), and with
+# n_envs = 2 n_delta n_eval_episodes = 16 train.py flies the 16 as rows of the batched
+# vector env: one simulator call per wingbeat for the whole population, on all cores
+# (rl-zoo3 steps its envs one by one and evaluates one candidate at a time: give it
+# -params n_envs:1 there). Measured on tuning seeds (docs/agents.md, "ARS on the flight tasks"):
+#   python agents/train.py --env flapgym/MonarchHover-v0 --seed 2 --budget-min 30 --out runs/ars-hover-s2
 default: &ars_flight
   policy: LinearPolicy
-  n_timesteps: 4000000  # --budget-min stops it first on the 2-core machine (~840 wingbeats/s)
-  n_envs: 2
+  n_timesteps: 10000000  # --budget-min stops it first on the 2-core machine (~900 wingbeats/s on one core)
+  n_envs: 16
   n_delta: 8
   n_top: 4
   learning_rate: 0.02
