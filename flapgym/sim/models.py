@@ -665,12 +665,15 @@ def _jump_accel_passive(ins, fr, da, row):
     row[7] = dth
 
 
-@njit(**_JIT)
+# inlined: the objective calls them at every grid point (1001 per wingbeat), and as compiled
+# layers of their own (a call with four arrays' reference counts each) they made the
+# objective path 4-8 % slower than before the per-model hooks (bench_inprocess.py)
+@njit(**_JIT, inline="always")
 def _sample_plain(t, x, v, y, kin, ins, out):
     sample_outputs(t, x, v, kin, ins, out)
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def _sample_passive(t, x, v, y, kin, ins, out):
     sample_outputs_passive(t, x, v, y[6], y[7], kin, ins, out)
 
