@@ -24,8 +24,9 @@ from flapgym.physics.kernel_io import kernel_input, read_only  # noqa: F401  (re
 __all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
 
 #: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
-#: ``benchmarks/bench_coldstart.py``); quoted by the notice.
-TYPICAL_COMPILE_CPU_S = 30  # env first step 27 s, simulate 28 s (benchmarks/bench_coldstart.py, 2026-12-16)
+#: ``benchmarks/bench_coldstart.py``), the low and high end of the machines measured; quoted
+#: by the notice.
+TYPICAL_COMPILE_CPU_S = (30, 60)  # env first step 27-31 s on one 2-core machine (2026-12-16), 43-57 s on an AMD Zen 4 one (2026-12-20)
 
 _state = {"listener": None, "shown": False, "depth": 0, "gc": None}
 
@@ -64,7 +65,7 @@ class _Notice(event.Listener):
             return
         _state["shown"] = True
         print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
-              f"usually about {TYPICAL_COMPILE_CPU_S} s of CPU, once; cached in {cache_dir()}; "
+              f"usually {TYPICAL_COMPILE_CPU_S[0]}-{TYPICAL_COMPILE_CPU_S[1]} s of CPU, once; cached in {cache_dir()}; "
               f"`flapgym warmup` does this ahead of time)", file=sys.stderr, flush=True)
 
     def on_end(self, ev):
