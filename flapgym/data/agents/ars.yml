@@ -26,15 +26,18 @@ flapgym/MonarchHoverGust-v0:
 # vector env: one simulator call per wingbeat for the whole population, on all cores
 # (rl-zoo3 steps its envs one by one and evaluates one candidate at a time: give it
 # -params n_envs:1 there). Measured on tuning seeds (docs/agents.md, "ARS on the flight tasks"):
-#   python agents/train.py --env flapgym/MonarchHover-v0 --seed 2 --budget-min 30 --out runs/ars-hover-s2
+#   python agents/train.py --env flapgym/MonarchHover-v0 --seed 3 --budget-min 30 --out runs/ars-hover-s3
 default: &ars_flight
   policy: LinearPolicy
   n_timesteps: 10000000  # --budget-min stops it first on the 2-core machine (~900 wingbeats/s on one core)
   n_envs: 16
   n_delta: 8
   n_top: 4
-  learning_rate: 0.02
-  delta_std: 0.03
+  # step and exploration decay linearly to 0 over the --budget-min wall clock (flapgym's ARS):
+  # constant 0.02 / 0.03 stalled at 1.03-1.04 x the optimizer's J (seed 2), lin_0.03 reached
+  # 1.008 x (seed 3), docs/agents.md
+  learning_rate: lin_0.03
+  delta_std: lin_0.03
   n_eval_episodes: 1
   zero_policy: true
   normalize: false
