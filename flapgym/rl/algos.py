@@ -148,33 +148,40 @@ def _stoppable_ars():
             callback.on_rollout_end()
             return returns
 
-        def _population_actions(self, candidate_weights, obs):
-            """Each row's action from its own candidate: rows i k .. i k + k - 1 fly
-            candidate i (k = n_eval_episodes). The linear policy in one batched product
-            (float32, as ``predict``); any other policy one ``predict`` per row."""
+        def _population_actor(self, candidate_weights):
+            """The map from the rows' observations to their actions for one iteration: rows
+            i k .. i k + k - 1 fly candidate i (k = n_eval_episodes). The linear policy is one
+            batched product (float32, as ``predict``), its weights split and repeated per row
+            once here; any other policy one ``predict`` per row."""
             k = self.n_eval_episodes
             low, high = self.action_space.low, self.action_space.high
             net = getattr(self.policy, "action_net", None)
             if isinstance(net, th.nn.Sequential) and len(net) == 1:
                 net = net[0]  # LinearPolicy: one Linear layer, no squashing
-            linear = (isinstance(net, th.nn.Linear) and not self.policy.squash_output
-                      and sum(p.numel() for p in self.policy.parameters()) == candidate_weights.shape[1])
-            if linear:
+            if (isinstance(net, th.nn.Linear) and not self.policy.squash_output
+                    and sum(p.numel() for p in self.policy.parameters()) == candidate_weights.shape[1]):
                 na, no = net.out_features, net.in_features
                 w = candidate_weights[:, : na * no].reshape(-1, na, no).repeat_interleave(k, dim=0)
-                o = th.as_tensor(obs.reshape(obs.shape[0], -1), dtype=th.float32, device=self.device)
-                a = th.bmm(w, o.unsqueeze(2)).squeeze(2)
-                if net.bias is not None:
-                    a = a + candidate_weights[:, na * no :].repeat_interleave(k, dim=0)
-                return np.clip(a.cpu().numpy(), low, high)
+                b = candidate_weights[:, na * no :].repeat_interleave(k, dim=0) if net.bias is not None else None
+
+                def act(obs):
+                    o = th.as_tensor(obs.reshape(obs.shape[0], -1), dtype=th.float32, device=self.device)
+                    a = th.bmm(w, o.unsqueeze(2)).squeeze(2)
+                    if b is not None:
+                        a = a + b
+                    return np.clip(a.cpu().numpy(), low, high)
+                return act
             if not hasattr(self, "_population_policy"):
                 self._population_policy = copy.deepcopy(self.policy)
             policy = self._population_policy
-            out = np.empty((obs.shape[0], *self.action_space.shape), dtype=np.float32)
-            for r in range(obs.shape[0]):
-                policy.load_from_vector(candidate_weights[r // k].cpu())
-                out[r] = policy.predict(obs[r : r + 1], deterministic=True)[0][0]
-            return out
+
+            def act(obs):
+                out = np.empty((obs.shape[0], *self.action_space.shape), dtype=np.float32)
+                for r in range(obs.shape[0]):
+                    policy.load_from_vector(candidate_weights[r // k].cpu())
+                    out[r] = policy.predict(obs[r : r + 1], deterministic=True)[0][0]
+                return out
+            return act
 
         def _evaluate_population(self, candidate_weights, callback, seed):
             """All candidates' episodes at once, one row each (see the class docstring)."""
@@ -187,8 +194,9 @@ def _stoppable_ars():
             rewards = np.zeros(n)
             lengths = np.zeros(n, dtype=np.int64)
             active = np.ones(n, dtype=bool)
+            act = self._population_actor(candidate_weights)
             while active.any():
-                obs, r, dones, _ = self.env.step(self._population_actions(candidate_weights, obs))
+                obs, r, dones, _ = self.env.step(act(obs))
                 rewards[active] += r[active]
                 lengths[active] += 1
                 active &= ~dones

@@ -153,7 +153,7 @@ def test_population_rows_share_their_episode_seeds_across_candidates():
 def test_population_actions_match_predict_row_by_row():
     seq, pop, w = _hover_pair()
     obs = pop.env.reset()
-    a = pop._population_actions(w, obs)
+    a = pop._population_actor(w)(obs)
     for r in range(obs.shape[0]):
         seq.policy.load_from_vector(w[r].cpu())
         np.testing.assert_allclose(a[r], seq.policy.predict(obs[r : r + 1], deterministic=True)[0][0],
