@@ -23,7 +23,7 @@ from flapgym.physics.layout import (
 from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
-    "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "part_accel", "switch_basis",
+    "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "sample_outputs_into", "part_accel", "switch_basis",
     "switch_values", "classify", "position_rhs", "outputs_from",
 ]
 
@@ -195,8 +195,16 @@ def _part_ke(ins, R, W, v, Q, Wi, J, nu, mu, m):
 @njit(**_JIT)
 def sample_outputs(t, x, v, kin, ins, out):
     """All sampled quantities at (t, x, v) (true signs): fills ``out`` per the ``O_*`` layout."""
+    sample_outputs_into(t, x, v, kin, ins, live_aux(ins), out)
+
+
+@njit(**_JIT)
+def sample_outputs_into(t, x, v, kin, ins, aux, out):
+    """:func:`sample_outputs` with the true-sign ``aux`` (:func:`live_aux`) given: the
+    simulator's sampling loop makes one for all its grid points (a new one at each point
+    cost about 5 % of the objective's time)."""
     fr = frames(kin, t)
-    FR, MR, FL, ML = wing_forces(ins, fr, v, live_aux(ins))
+    FR, MR, FL, ML = wing_forces(ins, fr, v, aux)
     xdd = accel(ins, fr, FR, FL)
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from flapgym.physics.dynamics import _v3, live_aux, outputs_from, part_accel, wing_forces
+from flapgym.physics.dynamics import _v3, outputs_from, part_accel, wing_forces
 from flapgym.physics.kinematics import frames
 from flapgym.physics.layout import (
     I_G, I_JA, I_M, I_MA, I_ML, I_MR, I_MUA, I_MUR, I_NUA, I_NUL, I_NUR, K_SPRING_C, I_MUL,
@@ -112,11 +112,11 @@ def spring_torque(kin, thA, thA1):
 
 
 @njit(**_JIT)
-def sample_outputs_passive(t, x, v, thA, thA1, kin, ins, out):
-    """:func:`flapgym.physics.dynamics.sample_outputs` for the passive abdomen: the same
+def sample_outputs_passive(t, x, v, thA, thA1, kin, ins, aux, out):
+    """:func:`flapgym.physics.dynamics.sample_outputs_into` for the passive abdomen: the same
     quantities, with the abdomen on its own (state) motion; tau_A2 is the spring-damper's."""
     fr0 = passive_frames(kin, t, thA, thA1)
-    FR, MR, FL, ML = wing_forces(ins, fr0, v, live_aux(ins))
+    FR, MR, FL, ML = wing_forces(ins, fr0, v, aux)
     xdd, thA2 = passive_accel(ins, fr0, FR, FL, spring_torque(kin, thA, thA1))
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr0
     fr = (R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, (0.0, thA2, 0.0))

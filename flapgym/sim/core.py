@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import literally, njit, prange
 
+from flapgym.physics.dynamics import live_aux
 from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
@@ -77,10 +78,11 @@ def _run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, m
     if not want_outputs or status != 0:
         return
     x0 = (y0[0], y0[1], y0[2])
+    aux = live_aux(ins)  # one for all grid points (true signs)
     for k in range(m):
         x = (y_grid[k, 0] - x0[0], y_grid[k, 1] - x0[1], y_grid[k, 2] - x0[2])
         v = (y_grid[k, 3], y_grid[k, 4], y_grid[k, 5])
-        sample_outputs_at(model, t_grid[k], x, v, y_grid[k], kin, ins, outs[k])
+        sample_outputs_at(model, t_grid[k], x, v, y_grid[k], kin, ins, aux, outs[k])
     # first-wingbeat integrals (trapezoid) and means over all wingbeats
     eint = 0.0
     tint = 0.0

@@ -25,7 +25,7 @@ from numba import literally, njit, types
 from numba.extending import overload
 
 from flapgym.physics.aero import station_force, station_force_changes, station_jacobian, wing_velocity_terms
-from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sample_outputs, switch_basis
+from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sample_outputs_into, switch_basis
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive, sample_outputs_passive
 from flapgym.physics.layout import (
@@ -491,7 +491,7 @@ def rhs_variational(t, y, kin, ins, aux, dy):
         dy[6 + 30 + c] = A[6] * p3 + A[7] * p4 + A[8] * p5
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def _no_saltation(model, kin, ins, ts, ys, acc, j, s_old, s_new, s_other, sym, Z, dA):
     """:func:`saltation_terms` of the models without saltation: Z = 0, dA = 0."""
     for r in range(3):
@@ -639,17 +639,21 @@ def end_saltation(model, kin, ins, t, y, K6, nq, aux, aux_chk, Z, dA, A):
 # ---- the model hooks: one implementation per model, chosen at compile time ------------
 
 
-@njit(**_JIT)
+# inlined, as the samplers below: one-line hooks the integrator calls at every stage of
+# every step (frames) or at every sign change (the others); as compiled layers of their
+# own each call paid a call with its arrays' reference counts and a copy of the 12
+# returned frames
+@njit(**_JIT, inline="always")
 def _frames_plain(kin, t, y):
     return frames(kin, t)
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def _frames_passive(kin, t, y):
     return passive_frames(kin, t, y[6], y[7])
 
 
-@njit(**_JIT)
+@njit(**_JIT, inline="always")
 def _jump_accel_plain(ins, fr, da, row):
     row[3] = da[0]
     row[4] = da[1]
@@ -669,13 +673,13 @@ def _jump_accel_passive(ins, fr, da, row):
 # layers of their own (a call with four arrays' reference counts each) they made the
 # objective path 4-8 % slower than before the per-model hooks (bench_inprocess.py)
 @njit(**_JIT, inline="always")
-def _sample_plain(t, x, v, y, kin, ins, out):
-    sample_outputs(t, x, v, kin, ins, out)
+def _sample_plain(t, x, v, y, kin, ins, aux, out):
+    sample_outputs_into(t, x, v, kin, ins, aux, out)
 
 
 @njit(**_JIT, inline="always")
-def _sample_passive(t, x, v, y, kin, ins, out):
-    sample_outputs_passive(t, x, v, y[6], y[7], kin, ins, out)
+def _sample_passive(t, x, v, y, kin, ins, aux, out):
+    sample_outputs_passive(t, x, v, y[6], y[7], kin, ins, aux, out)
 
 
 #: dy/dt of ``model`` (``model_rhs(model, t, y, kin, ins, aux, dy)``).
@@ -688,8 +692,9 @@ model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive}, de
 #: Write the jump of the velocity-like derivatives for a jump ``da`` of the aerodynamic
 #: acceleration into ``row`` (n,) (the passive model through its mass matrix).
 model_jump_accel = _by_model("model_jump_accel", 4, {MODEL_PASSIVE: _jump_accel_passive}, default=_jump_accel_plain)
-#: The sampled outputs at one grid point ``y`` (the passive model's abdomen from the state).
-sample_outputs_at = _by_model("sample_outputs_at", 7, {MODEL_PASSIVE: _sample_passive}, default=_sample_plain)
+#: The sampled outputs at one grid point ``y`` (the passive model's abdomen from the state;
+#: ``aux`` the true-sign aux of :func:`flapgym.physics.dynamics.live_aux`).
+sample_outputs_at = _by_model("sample_outputs_at", 8, {MODEL_PASSIVE: _sample_passive}, default=_sample_plain)
 jacobian = _by_model("jacobian", 9, {
     MODEL_VARIATIONAL: _jacobian_analytic, MODEL_VARIATIONAL_PLAIN: _jacobian_analytic,
 }, default=_jacobian_fd, pass_model=True)

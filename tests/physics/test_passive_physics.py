@@ -45,3 +45,25 @@ def test_true_sign_forces_read_only_aux0():
     full = wing_forces(ins, fr, tuple(g.v0), live_aux(ins))
     for a, b in zip(short, full):
         assert np.array_equal(np.asarray(a), np.asarray(b)) and np.isfinite(np.asarray(a)).all()
+
+
+@pytest.mark.parametrize("name", ["monarch-hover", "hawkmoth-hover"])
+def test_sampling_with_one_aux_for_all_points_equals_a_fresh_one_each(name):
+    # the simulator's sampling loop hands one true-sign aux to every grid point: the
+    # true-sign path reads aux[0] only and writes nothing, so the outputs are those of a
+    # fresh aux per point, to the last bit, and the aux stays all zeros
+    from flapgym.physics.dynamics import sample_outputs_into
+
+    g = flapgym.load_gait(name)
+    ins = pack_insect(flapgym.load_insect(name.split("-")[0]))
+    kin = g.kin()
+    aux = live_aux(ins)
+    rng = np.random.default_rng(2)
+    for t in rng.uniform(0, 1 / g.f, 20):
+        v = tuple(np.asarray(g.v0) + rng.normal(0, 0.2, 3))
+        x = tuple(rng.normal(0, 0.01, 3))
+        a, b = np.zeros(L.O_LEN), np.zeros(L.O_LEN)
+        sample_outputs(t, x, v, kin, ins, a)
+        sample_outputs_into(t, x, v, kin, ins, aux, b)
+        assert np.array_equal(a, b) and np.isfinite(a).all()
+    assert not aux.any()
