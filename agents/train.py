@@ -3,7 +3,8 @@
     python agents/train.py --env flapgym/MonarchHover-v0 --seed 0 --budget-min 30 --out runs/ars-hover
 
 Hyperparameters come from ``configs/agents/<algo>.yml`` (rl-zoo3 format, keyed by env
-id, including its ``callback`` key); command-line flags override. The output folder
+id, including its ``callback`` and ``env_kwargs`` keys); command-line flags override
+(``--env-kwargs`` key by key over the config's ``env_kwargs``, where rl-zoo3 replaces them whole). The output folder
 receives the resolved config (``config.yml``), checkpoints (``checkpoints/``, with the
 replay buffer for off-policy algorithms), the best model (``best_model.zip``), the final
 model (``final_model.zip``), the evaluation logs, SB3's log (``logs/progress.csv``) and a
@@ -49,7 +50,7 @@ ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 DEFAULT_ALGO = "ars"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
-             "callback", "vec_env_wrapper", "normalize_kwargs"}
+             "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs"}
 
 
 class TrainError(Exception):
@@ -77,12 +78,23 @@ def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[s
     raise TrainError(f"{path} has no entry for {env_id!r} (keys: {sorted(d)})")
 
 
+def merged_env_kwargs(hp: dict[str, Any], cli: dict[str, Any]) -> dict[str, Any]:
+    """The env keywords of a run: the config's ``env_kwargs`` (e.g. reward weights of an
+    algorithm's shipped default), then ``--env-kwargs`` key by key over them."""
+    conf = hp.get("env_kwargs") or {}
+    if not isinstance(conf, dict):
+        raise TrainError(f"env_kwargs in the hyperparameter file must be a mapping, got {conf!r}")
+    return {**conf, **cli}
+
+
 def population_rows(algo: str, hp: dict[str, Any]) -> int | None:
-    """ARS's population size times its episodes per candidate: with that many envs, its
-    candidates fly at once as rows of the batched vector env (flapgym.rl.algos)."""
+    """For ARS, the number of envs with which its candidates fly at once as rows of the
+    batched vector env (flapgym.rl.algos.population_rows); None for the other algorithms."""
     if algo != "ars":
         return None
-    return 2 * int(hp.get("n_delta", 8)) * int(hp.get("n_eval_episodes", 1))
+    from flapgym.rl.algos import population_rows as rows
+
+    return rows(**{k: hp[k] for k in ("n_delta", "n_eval_episodes") if k in hp})
 
 
 def make_vec_env(env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any] | None = None,
@@ -251,6 +263,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
 
     torch.set_num_threads(max(1, args.threads))
     hp = load_hyperparams(args.algo, args.env, args.conf)
+    env_kwargs = merged_env_kwargs(hp, env_kwargs)
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     total = int(args.timesteps or hp.get("n_timesteps", 100000))
     batched = n_envs == population_rows(args.algo, hp)  # ARS: a row per candidate episode

@@ -17,7 +17,11 @@ optimizer on the learned gait's periodic orbit and whether the bar holds: J <= 1
 for hover, within 2 cm of the start. ``--write-docs`` replaces the block between
 ``<!-- rl-protocol:begin -->`` and ``<!-- rl-protocol:end -->`` of docs/agents.md and README.md
 with it. ``--jobs 2`` runs two trainings at a time, each pinned to its own core (taskset).
-Everything is written inside ``--out``.
+Everything is written inside ``--out``. A rerun with the same ``--out`` keeps every job that
+had finished (its ``compare.json`` written, its training of the same env, seed and budget) and
+runs only the rest, so an interrupted protocol loses nothing it had finished and cases can be
+run in separate sittings (``--cases hover`` now, the others later, then all for the table);
+``--fresh`` runs everything again.
 """
 
 from __future__ import annotations
@@ -66,6 +70,21 @@ def commands(out: Path, cases: list[str], seeds: list[int], budget_min: float, q
                        "--out", str(cmp)] + (["--wingbeats", "12", "--polish-maxiter", "0"] if quick else [])
             jobs.append({"case": case, "seed": s, "run": run, "cmp": cmp, "train": train, "compare": compare})
     return jobs
+
+
+def finished(job: dict[str, Any], budget_min: float | None) -> bool:
+    """Whether ``job`` ran to the end before: its compare.json exists and its training was
+    of the same env, case keywords, seed and budget (None for the quick runs)."""
+    try:
+        ts = json.loads((job["run"] / "train_summary.json").read_text())
+        cmp = json.loads((job["cmp"] / "compare.json").read_text())
+    except (OSError, ValueError):
+        return False
+    env_id, kw = CASES[job["case"]][:2]
+    ck = cmp.get("env_kwargs") or {}  # the case's keywords, and any the shipped config adds
+    same_case = all(ck.get(k) == v for k, v in kw.items()) and ("abdomen" in kw or ck.get("abdomen", True) is True)
+    return (ts.get("env_id") == env_id and ts.get("seed") == job["seed"] and ts.get("budget_min") == budget_min
+            and same_case and cmp.get("seed") == job["seed"])
 
 
 def run_jobs(jobs: list[dict[str, Any]], n_jobs: int, log) -> None:
@@ -151,6 +170,7 @@ def main(argv=None) -> int:
     p.add_argument("--jobs", type=int, default=1, help="trainings at a time, each pinned to its own core")
     p.add_argument("--quick", action="store_true", help="300-step trainings with configs/agents/smoke.yml (a test)")
     p.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
+    p.add_argument("--fresh", action="store_true", help="run every job again, also those that had finished")
     p.add_argument("--write-docs", action="store_true", help="put the table into the docs' protocol blocks")
     p.add_argument("--docs", type=Path, nargs="+", default=[ROOT / "docs" / "agents.md", ROOT / "README.md"],
                    help="files whose protocol block --write-docs replaces")
@@ -166,12 +186,17 @@ def main(argv=None) -> int:
                           *[str(j["cmp"]) for j in jobs], "--out", str(a.out / "summary")]))
         return 0
     a.out.mkdir(parents=True, exist_ok=True)
-    run_jobs(jobs, a.jobs, lambda m: print(m, flush=True))
+    todo = jobs if a.fresh else [j for j in jobs if not finished(j, None if a.quick else a.budget_min)]
+    for j in jobs:
+        if j not in todo:
+            print(f"[{j['case']} seed {j['seed']}] finished before, kept: {j['cmp'] / 'compare.json'}", flush=True)
+    run_jobs(todo, a.jobs, lambda m: print(m, flush=True))
     subprocess.run([sys.executable, str(ROOT / "agents" / "summarize.py"), "--cmp", *[str(j["cmp"]) for j in jobs],
                     "--out", str(a.out / "summary")], check=True, stdout=subprocess.DEVNULL)
     md, res = table(jobs)
     how = "300-step smoke trainings, not results" if a.quick else f"{a.budget_min:g} min each"
-    note = (f"Protocol: `python benchmarks/rl_protocol.py{' --quick' if a.quick else ''}` (seeds "
+    only = "" if a.cases == list(CASES) else " --cases " + " ".join(a.cases)
+    note = (f"Protocol: `python benchmarks/rl_protocol.py{' --quick' if a.quick else ''}{only}` (seeds "
             f"{', '.join(map(str, a.seeds))}, {how}); per-run tables and the abdomen question: "
             f"`summary/summary.md` in its output folder.")
     block = f"{md}\n\n{note}"

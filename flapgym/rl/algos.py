@@ -6,11 +6,18 @@ from __future__ import annotations
 
 import functools
 
-__all__ = ["ALGOS", "WITHOUT_REPLAY_BUFFER", "SCHEDULED", "algo_class", "LinearToZero", "schedules"]
+__all__ = ["ALGOS", "WITHOUT_REPLAY_BUFFER", "SCHEDULED", "algo_class", "LinearToZero", "schedules", "population_rows"]
 
 ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 #: the algorithms without a replay buffer (nothing of it to checkpoint)
 WITHOUT_REPLAY_BUFFER = ("ppo", "ars")
+
+
+def population_rows(n_delta: int = 8, n_eval_episodes: int = 1) -> int:
+    """The number of envs with which flapgym's ARS flies its whole population at once, one
+    row of the batched vector env per candidate episode: 2 n_delta n_eval_episodes (the
+    defaults are sb3-contrib's). With any other number the candidates fly one after another."""
+    return 2 * int(n_delta) * int(n_eval_episodes)
 
 
 #: the hyperparameters a ``lin_X`` string makes a schedule of (as rl-zoo3 reads them)
@@ -130,7 +137,8 @@ def _stoppable_ars():
             if async_eval is not None:
                 raise ValueError("flapgym's ARS runs its candidates in this process (async_eval=None)")
             seed = int(np.random.default_rng([int(self.seed or 0), self._n_updates]).integers(2**31))
-            if self.env.num_envs == self.pop_size * self.n_eval_episodes and hasattr(self.env, "seed_rows"):
+            if (self.env.num_envs == population_rows(self.n_delta, self.n_eval_episodes)
+                    and hasattr(self.env, "seed_rows")):
                 return self._evaluate_population(candidate_weights, callback, seed)
             returns = th.zeros(self.pop_size, device=self.device)
             policy = copy.deepcopy(self.policy)

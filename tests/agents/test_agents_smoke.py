@@ -288,11 +288,25 @@ def test_ars_with_a_row_per_candidate_trains_on_the_batched_env(tmp_path):
 
     conf = tmp_path / "ars.yml"
     conf.write_text("flapgym/MonarchHover-v0:\n  policy: LinearPolicy\n  n_envs: 4\n  n_delta: 2\n  n_top: 2\n"
-                    "  n_eval_episodes: 1\n  zero_policy: true\n  policy_kwargs: {with_bias: true}\n")
+                    "  n_eval_episodes: 1\n  zero_policy: true\n  policy_kwargs: {with_bias: true}\n"
+                    "  env_kwargs: {position_weight: 0.05, abdomen: true}\n")
     out = tmp_path / "ars"
     assert T.main(["--env", "flapgym/MonarchHover-v0", "--algo", "ars", "--timesteps", "400", "--seed", "0",
                    "--out", str(out), "--eval-freq", "200", "--steady-wingbeats", "11", "--checkpoint-freq", "200",
                    "--quiet", "--conf", str(conf)]) == 0
-    assert yaml.safe_load((out / "config.yml").read_text())["vec_env"] == "batched"
+    cfg = yaml.safe_load((out / "config.yml").read_text())
+    assert cfg["vec_env"] == "batched" and cfg["env_kwargs"] == {"position_weight": 0.05, "abdomen": True}
     s = json.loads((out / "train_summary.json").read_text())
     assert s["timesteps"] >= 400 and s["timesteps"] % 4 == 0 and s["best_model"]["timesteps"] is not None
+
+
+def test_config_env_kwargs_under_the_command_line_ones():
+    # rl-zoo3's env_kwargs key: the config's keywords, --env-kwargs key by key over them
+    import train as T
+
+    hp = {"env_kwargs": {"position_weight": 0.05, "abdomen": True}, "n_envs": 16}
+    assert T.merged_env_kwargs(hp, {"abdomen": False}) == {"position_weight": 0.05, "abdomen": False}
+    assert T.merged_env_kwargs({}, {"abdomen": False}) == {"abdomen": False}
+    assert "env_kwargs" in T._ZOO_ONLY  # never handed to the algorithm's constructor
+    with pytest.raises(T.TrainError, match="env_kwargs in the hyperparameter file must be a mapping"):
+        T.merged_env_kwargs({"env_kwargs": [1]}, {})

@@ -31,9 +31,9 @@ def test_quick_protocol_builds_the_table_and_writes_the_docs_block(tmp_path):
     pytest.importorskip("stable_baselines3")
     doc = tmp_path / "doc.md"
     doc.write_text("intro\n<!-- rl-protocol:begin -->\nPLACEHOLDER\n<!-- rl-protocol:end -->\nafter\n")
-    p = subprocess.run([sys.executable, str(SCRIPT), "--out", str(tmp_path / "p"), "--quick", "--cases", "hover",
-                        "--seeds", "100", "--write-docs", "--docs", str(doc)],
-                       capture_output=True, text=True, timeout=600)
+    cmd = [sys.executable, str(SCRIPT), "--out", str(tmp_path / "p"), "--quick", "--cases", "hover",
+           "--seeds", "100", "--write-docs", "--docs", str(doc)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     res = json.loads((tmp_path / "p" / "protocol.json").read_text())
     run = res["cases"]["hover"]["runs"][0]
@@ -45,3 +45,12 @@ def test_quick_protocol_builds_the_table_and_writes_the_docs_block(tmp_path):
     assert text.startswith("intro\n<!-- rl-protocol:begin -->\n| case |") and text.endswith("<!-- rl-protocol:end -->\nafter\n")
     assert "PLACEHOLDER" not in text and "not results" in text
     assert (tmp_path / "p" / "summary" / "summary.md").exists()
+
+    # a rerun keeps the finished job (no training, no compare) and rebuilds the same table
+    first = (tmp_path / "p" / "protocol.json").read_text()
+    log = tmp_path / "p" / "runs" / "hover-s100" / "train.log"
+    stamp = log.stat().st_mtime_ns
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    assert "finished before, kept" in p.stdout and "train:" not in p.stdout
+    assert log.stat().st_mtime_ns == stamp and (tmp_path / "p" / "protocol.json").read_text() == first
