@@ -18,8 +18,9 @@ for hover, within 2 cm of the start. ``--write-docs`` replaces the block between
 ``<!-- rl-protocol:begin -->`` and ``<!-- rl-protocol:end -->`` of docs/agents.md and README.md
 with it. ``--jobs 2`` runs two trainings at a time, each pinned to its own core (taskset).
 Everything is written inside ``--out``. A rerun with the same ``--out`` keeps every job that
-had finished (its ``compare.json`` written, its training of the same env, seed and budget) and
-runs only the rest, so an interrupted protocol loses nothing it had finished and cases can be
+had finished (its ``compare.json`` written, its training of the same budget and of the config
+the job would resolve now: env, seed, the shipped default algorithm, its hyperparameters and
+env keywords) and runs only the rest, so an interrupted protocol loses nothing it had finished and cases can be
 run in separate sittings (``--cases hover`` now, the others later, then all for the table);
 ``--fresh`` runs everything again.
 """
@@ -37,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 GAITS = ROOT / "benchmarks" / "results" / "optimizer_gaits"
@@ -72,19 +74,40 @@ def commands(out: Path, cases: list[str], seeds: list[int], budget_min: float, q
     return jobs
 
 
-def finished(job: dict[str, Any], budget_min: float | None) -> bool:
-    """Whether ``job`` ran to the end before: its compare.json exists and its training was
-    of the same env, case keywords, seed and budget (None for the quick runs)."""
+def _train_module():
+    """agents/train.py as a module: the shipped default algorithm and its config, read the way
+    the trainings read them (it imports neither torch nor SB3 at load)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("flapgym_agents_train", ROOT / "agents" / "train.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def expected_config(job: dict[str, Any], quick: bool, T=None) -> dict[str, Any]:
+    """What the job's training resolves (``config.yml``'s env_id, algo, seed, hyperparams and
+    env_kwargs) with the shipped default of today (``--quick``: SAC with smoke.yml)."""
+    T = T or _train_module()
+    env_id, kw = CASES[job["case"]][:2]
+    algo = "sac" if quick else T.DEFAULT_ALGO
+    hp = T.load_hyperparams(algo, env_id, ROOT / "configs" / "agents" / "smoke.yml" if quick else None)
+    return {"env_id": env_id, "algo": algo, "seed": job["seed"], "hyperparams": hp,
+            "env_kwargs": T.merged_env_kwargs(hp, kw)}
+
+
+def finished(job: dict[str, Any], budget_min: float | None, expected: dict[str, Any]) -> bool:
+    """Whether ``job`` ran to the end before with what it would run now: its compare.json
+    exists, its training had the budget ``budget_min`` (None for the quick runs) and resolved
+    the ``expected`` config (:func:`expected_config`: a changed shipped default runs again)."""
     try:
         ts = json.loads((job["run"] / "train_summary.json").read_text())
+        cfg = yaml.safe_load((job["run"] / "config.yml").read_text())
         cmp = json.loads((job["cmp"] / "compare.json").read_text())
-    except (OSError, ValueError):
+    except (OSError, ValueError, yaml.YAMLError):
         return False
-    env_id, kw = CASES[job["case"]][:2]
-    ck = cmp.get("env_kwargs") or {}  # the case's keywords, and any the shipped config adds
-    same_case = all(ck.get(k) == v for k, v in kw.items()) and ("abdomen" in kw or ck.get("abdomen", True) is True)
-    return (ts.get("env_id") == env_id and ts.get("seed") == job["seed"] and ts.get("budget_min") == budget_min
-            and same_case and cmp.get("seed") == job["seed"])
+    return (isinstance(cfg, dict) and all(cfg.get(k) == v for k, v in expected.items())
+            and ts.get("budget_min") == budget_min and cmp.get("seed") == job["seed"])
 
 
 def run_jobs(jobs: list[dict[str, Any]], n_jobs: int, log) -> None:
@@ -186,7 +209,9 @@ def main(argv=None) -> int:
                           *[str(j["cmp"]) for j in jobs], "--out", str(a.out / "summary")]))
         return 0
     a.out.mkdir(parents=True, exist_ok=True)
-    todo = jobs if a.fresh else [j for j in jobs if not finished(j, None if a.quick else a.budget_min)]
+    T = None if a.fresh else _train_module()
+    todo = jobs if a.fresh else [j for j in jobs if not finished(j, None if a.quick else a.budget_min,
+                                                                  expected_config(j, a.quick, T))]
     for j in jobs:
         if j not in todo:
             print(f"[{j['case']} seed {j['seed']}] finished before, kept: {j['cmp'] / 'compare.json'}", flush=True)

@@ -54,3 +54,17 @@ def test_quick_protocol_builds_the_table_and_writes_the_docs_block(tmp_path):
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     assert "finished before, kept" in p.stdout and "train:" not in p.stdout
     assert log.stat().st_mtime_ns == stamp and (tmp_path / "p" / "protocol.json").read_text() == first
+
+    # kept only while it is what the job would run now: another shipped default runs again
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("rl_protocol_under_test", SCRIPT)
+    P = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(P)
+    job = P.commands(tmp_path / "p", ["hover"], [100], 30, True)[0]
+    exp = P.expected_config(job, True)
+    assert P.finished(job, None, exp)
+    assert not P.finished(job, 30.0, exp)  # another budget
+    assert not P.finished(job, None, {**exp, "algo": "ars"})
+    assert not P.finished(job, None, {**exp, "hyperparams": {**exp["hyperparams"], "learning_rate": 1.0}})
+    assert not P.finished(job, None, {**exp, "env_kwargs": {"abdomen": False}})
