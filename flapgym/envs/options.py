@@ -52,6 +52,10 @@ class RewardConfig:
     angle_scale: float = 0.05  # rad; rates are scaled by 2 pi f_n angle_scale
     # the energy term sees int E dt + m g (dz - x_f,z) T / 2 (env docstring, Rewards)
     detrend_energy: bool = True
+    # "cost": the position term charges each wingbeat's end distance; "potential": it charges
+    # the change of that cost over the wingbeat (potential-based shaping: an episode's
+    # position terms sum to the cost of its last distance minus that of its first)
+    position_shaping: str = "cost"
 
     def __post_init__(self) -> None:
         for k in ("alive_bonus", "energy_weight", "torque_weight", "velocity_weight", "position_weight",
@@ -65,6 +69,8 @@ class RewardConfig:
                 raise FlapgymValueError(f"{k} must be > 0 (or None for the default), got {v!r}")
         if self.angle_scale <= 0:
             raise FlapgymValueError(f"angle_scale must be > 0, got {self.angle_scale!r}")
+        if self.position_shaping not in ("cost", "potential"):
+            raise FlapgymValueError(f"position_shaping must be 'cost' or 'potential', got {self.position_shaping!r}")
         if not isinstance(self.detrend_energy, bool):
             raise FlapgymValueError(f"detrend_energy must be True or False, got {self.detrend_energy!r}")
 

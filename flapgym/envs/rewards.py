@@ -33,7 +33,7 @@ class StepData:
     ``ok``: the simulation succeeded (finite); ``ended``: it failed or left the envelope;
     ``energy_integral_reward`` the energy integral the energy term charges (detrended),
     ``torque_integral``, ``dv`` = xdot(T) - xdot(0) (m/s, (n, 3); ``dv_norm`` its norm),
-    ``position_error`` (norm, m),
+    ``position_error`` (norm, m) at the wingbeat's end, ``position_error_start`` at its start,
     ``continuity_jump`` (the boundary discontinuity), and the scales of the task
     (``J_scale``, ``velocity_scale``, ``position_scale``, ``position_far_scale``).
     ``extra`` holds anything a task adds for its own terms.
@@ -53,6 +53,7 @@ class StepData:
     position_scale: float
     position_far_scale: float
     extra: dict | None = None
+    position_error_start: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -99,11 +100,19 @@ def velocity(d: StepData) -> np.ndarray:
     return -d.cfg.velocity_weight * sat(d.dv_norm / d.velocity_scale)
 
 
-def position(d: StepData) -> np.ndarray:
+def _position_cost(d: StepData, e: np.ndarray) -> np.ndarray:
     # two scales: the near one rewards holding the target precisely, the far one keeps a
     # gradient back to it from anywhere in the flight envelope (docs/envs.md, Reward design)
-    e = d.position_error
-    return -0.5 * d.cfg.position_weight * (sat(e / d.position_scale) + sat(e / d.position_far_scale))
+    return 0.5 * d.cfg.position_weight * (sat(e / d.position_scale) + sat(e / d.position_far_scale))
+
+
+def position(d: StepData) -> np.ndarray:
+    if d.cfg.position_shaping == "potential":
+        # potential-based shaping (Ng, Harada & Russell 1999, gamma = 1): the change of the
+        # cost over the wingbeat, so the terms of an episode telescope to its last distance's
+        # cost minus its first's and holding the target every wingbeat earns nothing extra
+        return _position_cost(d, d.position_error_start) - _position_cost(d, d.position_error)
+    return -_position_cost(d, d.position_error)
 
 
 def continuity(d: StepData) -> np.ndarray:
@@ -122,7 +131,8 @@ TERMS: tuple[Term, ...] = (
     Term("reward_velocity", "velocity_weight", "-velocity_weight s(norm(xdot(T) - xdot(0)) / velocity_scale)",
          velocity),
     Term("reward_position", "position_weight",
-         "-position_weight (s(e / position_scale) + s(e / position_far_scale)) / 2, e = norm(position error)",
+         "-position_weight (s(e / position_scale) + s(e / position_far_scale)) / 2, e = norm(position error)"
+         " (position_shaping='potential': minus its change over the wingbeat)",
          position),
     Term("reward_continuity", "continuity_weight", "-continuity_weight s(jump)", continuity),
     Term("reward_termination", "termination_penalty", "-termination_penalty when the episode terminates",

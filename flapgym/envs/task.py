@@ -220,7 +220,7 @@ class Task:
         out_of_envelope = ok & ((speed > self.max_speed) | (pos_err > self.max_position_error))
         d = R.StepData(cfg=cfg, ok=ok, ended=~ok | out_of_envelope, energy_integral_reward=eint_reward,
                        torque_integral=tint, dv=dv, dv_norm=_norm(dv), position_error=pos_err,
-                       continuity_jump=c_cont,
+                       position_error_start=_norm(e - dx), continuity_jump=c_cont,
                        J_scale=self.J_scale, velocity_scale=self.velocity_scale,
                        position_scale=self.position_scale, position_far_scale=self.position_far_scale,
                        extra={"boundary": bnd, "out_of_envelope": out_of_envelope})

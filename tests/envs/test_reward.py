@@ -101,6 +101,32 @@ def test_position_term_has_two_scales():
     assert (1 / (2.5 * eng.l) / (1 + c2) ** 2) > 4 * (1 / (0.25 * eng.l) / (1 + c1) ** 2)
 
 
+@pytest.mark.parametrize("env_id", ["flapgym/MonarchHover-v0", "flapgym/MonarchClimb-v0"])
+def test_potential_position_shaping_telescopes(env_id):
+    """position_shaping='potential': each wingbeat's term is the drop of the cost over it, so an
+    episode's terms sum to cost(first distance) - cost(last distance); the start distance is 0."""
+    env = gym.make(env_id, reset_noise_scale=0.05, position_shaping="potential", position_weight=0.8)
+    eng = env.unwrapped.engine
+
+    def cost(e):
+        c1, c2 = e / eng.position_scale, e / eng.position_far_scale
+        return 0.4 * (c1 / (1 + c1) + c2 / (1 + c2))
+
+    env.reset(seed=1)
+    a = env.unwrapped.gait_to_action("monarch-hover" if "Hover" in env_id else "monarch-climb")
+    rng = np.random.default_rng(0)
+    total, prev = 0.0, 0.0
+    for _ in range(8):
+        _, _, term, _, info = env.step(np.clip(a + rng.normal(0, 0.05, a.shape), -1, 1))
+        assert not term
+        e = float(np.linalg.norm(info["position_error"]))
+        assert info["reward_position"] == pytest.approx(cost(prev) - cost(e), rel=1e-9, abs=1e-15)
+        total += info["reward_position"]
+        prev = e
+    assert prev > 1e-5
+    assert total == pytest.approx(-cost(prev), rel=1e-9)
+
+
 def test_rewards_bounded_and_nonnegative_with_defaults():
     env = gym.make("flapgym/MonarchHover-v0")
     env.reset(seed=1)
