@@ -2,6 +2,7 @@
 
     python benchmarks/bench_coldstart.py                 # this tree
     python benchmarks/bench_coldstart.py --tree /other   # another checkout, same machine
+    python benchmarks/bench_coldstart.py --jit           # this tree without its ahead-of-time kernels
 
 Each figure is the CPU time (user + system, ``resource.getrusage`` of the child) of a fresh
 Python subprocess with ``NUMBA_CACHE_DIR`` pointed at a new empty folder, so nothing is
@@ -15,7 +16,10 @@ loaded from a compile cache:
 - ``copy``: with that warm cache, the first step of a ``copy.deepcopy`` of a stepped env and of
   a pickled-and-unpickled one (no compile: both reuse the loaded kernels).
 
-CPU seconds, not wall time: the machine may be shared. Prints one JSON object last.
+A tree installed with pip has the prescribed model's kernels compiled ahead of time
+(flapgym/sim/_aot.py; the line ``ahead-of-time kernels`` says whether they are in use);
+``--jit`` sets ``FLAPGYM_AOT=0`` in the children, which measures the just-in-time path of the
+same tree. CPU seconds, not wall time: the machine may be shared. Prints one JSON object last.
 """
 
 from __future__ import annotations
@@ -47,12 +51,19 @@ if "copy" in sys.argv:
     for how in ("deepcopy", "pickle"):
         c = copy.deepcopy(e) if how == "deepcopy" else pickle.loads(pickle.dumps(e))
         t0 = cpu(); c.step(c.action_space.sample()); out[how] = cpu() - t0
+try:
+    from flapgym.sim import _aot
+    out["aot"] = _aot.status()
+except ImportError:
+    out["aot"] = "none in this tree"
 print("RESULT " + json.dumps(out))
 """
 
 
-def _child(args: list[str], cache: str, tree: Path) -> tuple[float, dict]:
+def _child(args: list[str], cache: str, tree: Path, jit: bool = False) -> tuple[float, dict]:
     env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(tree))
+    if jit:
+        env["FLAPGYM_AOT"] = "0"
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run([sys.executable, *args], env=env, capture_output=True, text=True, cwd=tempfile.gettempdir())
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -66,29 +77,32 @@ def _child(args: list[str], cache: str, tree: Path) -> tuple[float, dict]:
     return cpu, res
 
 
-def measure(tree: Path = ROOT) -> dict[str, float]:
-    out: dict[str, float] = {}
+def measure(tree: Path = ROOT, jit: bool = False) -> dict:
+    out: dict = {}
     with tempfile.TemporaryDirectory(prefix="flapgym-cold-") as tmp:
         c1 = os.path.join(tmp, "env")
-        total, r = _child(["-c", _ENV, "vector"], c1, tree)
+        total, r = _child(["-c", _ENV, "vector"], c1, tree, jit)
         out["env"] = r["env"]
         out["vector"] = r["vector"]
         out["env_process_total"] = total
-        _, r = _child(["-c", _ENV, "copy"], c1, tree)
+        out["aot"] = r["aot"]
+        _, r = _child(["-c", _ENV, "copy"], c1, tree, jit)
         out["warm_env"] = r["env"]
         out["deepcopy_first_step"] = r["deepcopy"]
         out["unpickled_first_step"] = r["pickle"]
         out["simulate"], _ = _child(["-m", "flapgym", "simulate", "--gait", "monarch-hover"],
-                                    os.path.join(tmp, "sim"), tree)
+                                    os.path.join(tmp, "sim"), tree, jit)
     return out
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tree", type=Path, default=ROOT, help="flapgym checkout to measure (default: this one)")
+    ap.add_argument("--jit", action="store_true", help="FLAPGYM_AOT=0: without the ahead-of-time kernels")
     a = ap.parse_args()
-    r = measure(a.tree.resolve())
+    r = measure(a.tree.resolve(), a.jit)
     print(f"cold start, CPU seconds ({a.tree.resolve()}; fresh NUMBA_CACHE_DIR per run):")
+    print(f"  ahead-of-time kernels: {r['aot']}")
     print(f"  import + make + reset + first step, MonarchHover-v0   {r['env']:7.1f}")
     print(f"  + first step of the batched vector env (4 envs)       {r['vector']:7.1f}")
     print(f"  flapgym simulate --gait monarch-hover                 {r['simulate']:7.1f}")

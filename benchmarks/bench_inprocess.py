@@ -11,6 +11,10 @@ differ by 5-10 %; the rounds' spread is about 1-2 %. The paths are ``flapgym ben
 wingbeat (``traj``), one wingbeat with the 1001-sample objective (``obj``), and 16 rows
 batched on one thread (``btraj``, ``bobj``).
 
+A tree with ahead-of-time kernels (flapgym/sim/_aot.py) gets them compiled into its copy
+(about a minute of CPU per tree, before any timing), as its install would: the copy's renamed
+sources are what its stamp must match. ``--aot off`` runs every tree just in time.
+
 Prints one line per gait: the first tree's time per call, then each other tree's speed
 relative to it (above 1: faster).
 """
@@ -19,8 +23,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -68,6 +74,9 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=16)
     p.add_argument("--gaits", default="monarch-hover,monarch-climb,hawkmoth-hover")
     p.add_argument("--paths", default="traj,obj,btraj,bobj")
+    p.add_argument("--aot", choices=("build", "off"), default="build",
+                   help="build: compile each tree's ahead-of-time kernels into its copy (if it has them); "
+                        "off: every tree just in time (FLAPGYM_AOT=0)")
     a = p.parse_args(argv)
     if len(a.tree) < 2:
         raise SystemExit("--tree: give at least two trees")
@@ -80,8 +89,16 @@ def main(argv=None) -> int:
         for i, t in enumerate(a.tree):
             names.append(f"flapgym_{i}")
             _copy_as(t.resolve(), names[-1], tmp)
+            if a.aot == "build" and (tmp / names[-1] / "sim" / "_aot.py").is_file():
+                subprocess.run([sys.executable, "-m", f"{names[-1]}.sim._aot"], check=True,
+                               env=dict(os.environ, PYTHONPATH=str(tmp)))
+        if a.aot == "off":
+            os.environ["FLAPGYM_AOT"] = "0"
         sys.path.insert(0, str(tmp))
         print("trees:", ", ".join(f"{n} = {t}" for n, t in zip(names, a.tree)), flush=True)
+        for n in names:
+            if (tmp / n / "sim" / "_aot.py").is_file():
+                print(f"  {n} ahead-of-time kernels:", importlib.import_module(f"{n}.sim._aot").status(), flush=True)
         for gait in a.gaits.split(","):
             calls = [_paths(n, gait) for n in names]
             line = []

@@ -17,17 +17,21 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "model (single and batched paths, used by simulate and the envs), the variational model "
                     "(Floquet) and the passive abdomen. The compiled code is cached on disk in NUMBA_CACHE_DIR "
                     "if set, else in __pycache__ folders beside flapgym's sources; later processes load it "
-                    "instead of compiling. Point NUMBA_CACHE_DIR at a writable folder for a read-only install.")
+                    "instead of compiling. Point NUMBA_CACHE_DIR at a writable folder for a read-only install. "
+                    "The prescribed model's two entries are compiled at install (ahead of time, into "
+                    "flapgym/sim/_kernels_aot*.so): this command says whether they are in use.")
     p.add_argument("--only", nargs="+", choices=_GROUPS, default=list(_GROUPS), metavar="GROUP",
                    help=f"kernel groups to compile (default all: {', '.join(_GROUPS)})")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from flapgym.sim import _aot
     from flapgym.sim._compile import cache_dir, warmup
 
     t0 = time.process_time()
     print(f"flapgym warmup: compile cache: {cache_dir()}")
+    print(f"  prescribed model compiled at install: {_aot.status()}")
     took = warmup(tuple(args.only), verbose=False)
     for name, s in took.items():
         print(f"  {name:12s} {s:7.1f} s CPU")

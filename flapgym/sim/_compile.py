@@ -3,9 +3,10 @@
 The simulator's kernels are compiled by numba on first use and cached on disk
 (``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
 an empty cache the first simulation compiles for a while; :func:`_compile_notice`
-makes that visible: the first compilation of any flapgym kernel in a process prints one
-line to stderr saying so and how long it usually takes. :func:`warmup` compiles every
-kernel ahead of time (``flapgym warmup``: for container images and CI caches).
+makes that visible: the first compilation of a flapgym kernel that runs for more than a
+second prints one line to stderr saying so and how long it usually takes. :func:`warmup`
+compiles every kernel (``flapgym warmup``: for container images and CI caches). The
+prescribed model's entries are compiled at install instead (:mod:`flapgym.sim._aot`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import gc
 import os
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -28,7 +30,7 @@ __all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_
 #: by the notice.
 TYPICAL_COMPILE_CPU_S = (30, 60)  # env first step 27-31 s on one 2-core machine (2026-12-16), 43-57 s on an AMD Zen 4 one (2026-12-20)
 
-_state = {"listener": None, "shown": False, "depth": 0, "gc": None}
+_state = {"listener": None, "shown": False, "depth": 0, "gc": None, "timer": None}
 
 
 def cache_dir() -> str:
@@ -48,9 +50,29 @@ def cache_dir() -> str:
 COMPILE_GC_THRESHOLD0 = 200_000
 
 
+#: a compile still running after this many seconds prints the notice (the helpers that
+#: compile in a fraction of a second, e.g. the kinematics a task evaluates from Python
+#: next to the ahead-of-time kernels, stay silent)
+NOTICE_AFTER_S = 1.0
+
+
+def _show_notice() -> None:
+    if _state["shown"]:
+        return
+    _state["shown"] = True
+    from flapgym.sim import _aot
+
+    aot = _aot.status()
+    why = "" if aot.startswith("in use") else f"; ahead-of-time kernels: {aot}"
+    print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
+          f"usually {TYPICAL_COMPILE_CPU_S[0]}-{TYPICAL_COMPILE_CPU_S[1]} s of CPU, once; cached in {cache_dir()}; "
+          f"`flapgym warmup` does this ahead of time{why})", file=sys.stderr, flush=True)
+
+
 class _Notice(event.Listener):
-    """Prints the first-compile line and, for the outermost flapgym compile, raises the
-    collector's generation-0 threshold (restored when that compile ends)."""
+    """Prints the first-compile line (once a flapgym compile has run for
+    :data:`NOTICE_AFTER_S`) and, for the outermost flapgym compile, raises the collector's
+    generation-0 threshold (restored when that compile ends)."""
 
     def on_start(self, ev):
         disp = ev.data.get("dispatcher")
@@ -61,24 +83,28 @@ class _Notice(event.Listener):
         if _state["depth"] == 1:
             _state["gc"] = gc.get_threshold()
             gc.set_threshold(max(COMPILE_GC_THRESHOLD0, _state["gc"][0]), *_state["gc"][1:])
-        if _state["shown"]:
-            return
-        _state["shown"] = True
-        print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
-              f"usually {TYPICAL_COMPILE_CPU_S[0]}-{TYPICAL_COMPILE_CPU_S[1]} s of CPU, once; cached in {cache_dir()}; "
-              f"`flapgym warmup` does this ahead of time)", file=sys.stderr, flush=True)
+            if not _state["shown"]:
+                timer = threading.Timer(NOTICE_AFTER_S, _show_notice)
+                timer.daemon = True
+                timer.start()
+                _state["timer"] = timer
 
     def on_end(self, ev):
         if _state["depth"] == 0:
             return
         _state["depth"] -= 1
-        if _state["depth"] == 0 and _state["gc"] is not None:
-            gc.set_threshold(*_state["gc"])
-            _state["gc"] = None
+        if _state["depth"] == 0:
+            if _state["gc"] is not None:
+                gc.set_threshold(*_state["gc"])
+                _state["gc"] = None
+            if _state["timer"] is not None:
+                _state["timer"].cancel()
+                _state["timer"] = None
 
 
 def _compile_notice() -> None:
-    """Print one line to stderr when a flapgym kernel starts compiling (once per process).
+    """Print one line to stderr when a flapgym kernel compiles for longer than
+    :data:`NOTICE_AFTER_S` (once per process).
 
     Idempotent; :mod:`flapgym.sim.core` calls it on import, so every simulation entry
     has it."""

@@ -15,7 +15,10 @@ Everything here is private to :mod:`flapgym.sim`; the public entry is
 from __future__ import annotations
 
 import numpy as np
-from numba import literally, njit, prange
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+from numba import get_num_threads, literally, njit, prange
 
 from flapgym.physics.dynamics import live_aux
 from flapgym.physics.layout import (
@@ -23,7 +26,8 @@ from flapgym.physics.layout import (
 )
 from flapgym.sim._compile import _compile_notice, kernel_input as _inp, read_only
 from flapgym.sim.integrate import dp5_kernel
-from flapgym.sim.models import MODEL_STATE_SIZE, sample_outputs_at
+from flapgym.sim import _aot
+from flapgym.sim.models import MODEL_PRESCRIBED, MODEL_STATE_SIZE, sample_outputs_at
 
 __all__ = ["run_wingbeats", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
@@ -137,6 +141,40 @@ def _run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_s
 
 
 _compile_notice()
+_POOL: dict = {"pid": None, "pool": None}
+
+
+def _aot_rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
+    """The ahead-of-time N-gait entry (compiled serially) over ``numba.get_num_threads()``
+    threads: contiguous chunks of rows, as ``prange`` splits them; each row is computed by
+    the same code either way, so the split does not change a bit."""
+    rows = _AOT.rows
+    N = kins.shape[0]
+    k = min(N, get_num_threads())
+    if k <= 1:
+        rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+             w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
+        return
+    pool = _POOL["pool"]
+    if pool is None or _POOL["pid"] != os.getpid() or pool._max_workers < k - 1:  # a forked child gets a new pool
+        pool = _POOL["pool"] = ThreadPoolExecutor(max_workers=max(k - 1, 1), thread_name_prefix="flapgym-rows")
+        _POOL["pid"] = os.getpid()
+    cuts = [N * j // k for j in range(k + 1)]
+
+    def chunk(j):
+        a, b = cuts[j], cuts[j + 1]
+        if keep:
+            tg, yg, og = t_grids[a:b], y_grids[a:b], outss[a:b]
+        else:
+            tg, yg, og = t_grids, y_grids, outss
+        rows(kins[a:b], ins, y0s[a:b], periods, n_samples, rtol, atols[a:b], h0s[a:b], max_steps,
+             w1, w2, want_outputs, keep, tg, yg, og, y_ends[a:b], y_firsts[a:b], scals[a:b])
+
+    futures = [pool.submit(chunk, j) for j in range(1, k)]
+    chunk(0)
+    for f in futures:
+        f.result()
 
 
 def _entries(code):
@@ -160,6 +198,9 @@ def _entries(code):
 
 
 _ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
+_AOT = _aot.load()
+if _AOT is not None:  # the prescribed model compiled at install (flapgym.sim._aot)
+    _ENTRY[MODEL_PRESCRIBED] = (_AOT.wingbeats, _aot_rows)
 
 
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,

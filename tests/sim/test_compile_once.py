@@ -11,13 +11,28 @@ import sys
 import gymnasium as gym
 import numpy as np
 import pytest
+from numba.core import event
 
 import flapgym  # noqa: F401  (registers the envs)
 from flapgym.sim import core
 
 
+class _Count(event.Listener):
+    n = 0
+
+    def on_start(self, ev):
+        _Count.n += 1
+
+    def on_end(self, ev):
+        pass
+
+
 def _n_compiled() -> int:
-    return len(core._run_wingbeats.signatures) + len(core._run_rows.signatures)
+    """numba compiles so far in this process (either path: ahead-of-time kernels or not)."""
+    return _Count.n + len(core._run_wingbeats.signatures) + len(core._run_rows.signatures)
+
+
+event.register("numba:compile", _Count())
 
 
 def test_deep_copied_and_unpickled_envs_step_without_compiling_again():
@@ -42,7 +57,8 @@ def test_a_writable_insect_array_uses_the_read_only_kernel():
 
 @pytest.mark.slow  # a cold compile (about a minute of CPU)
 def test_first_compile_prints_one_line_and_warmup_names_the_cache(tmp_path):
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    # the just-in-time path (the ahead-of-time kernels switched off)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), FLAPGYM_AOT="0")
     p = subprocess.run([sys.executable, "-m", "flapgym", "warmup", "--only", "prescribed"], env=env,
                        capture_output=True, text=True, timeout=3000)
     assert p.returncode == 0, p.stderr
@@ -54,3 +70,23 @@ def test_first_compile_prints_one_line_and_warmup_names_the_cache(tmp_path):
     p2 = subprocess.run([sys.executable, "-m", "flapgym", "warmup", "--only", "prescribed"], env=env,
                         capture_output=True, text=True, timeout=3000)
     assert p2.returncode == 0 and "flapgym: compiling" not in p2.stderr
+
+
+def test_with_the_ahead_of_time_kernels_the_env_path_compiles_nothing_heavy(tmp_path):
+    """From an empty compile cache, make + reset + step of the env and the batched vector env
+    compile only helpers (well under the second after which the notice would print)."""
+    from flapgym.sim import _aot
+
+    if _aot.load() is None:
+        pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
+    code = (
+        "import time, gymnasium as gym, flapgym\n"
+        "t0 = time.process_time()\n"
+        "e = gym.make('flapgym/MonarchHover-v0'); e.reset(seed=0); e.step(e.action_space.sample())\n"
+        "v = gym.make_vec('flapgym/MonarchHover-v0', num_envs=4); v.reset(seed=0); v.step(v.action_space.sample())\n"
+        "print(time.process_time() - t0)\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert "flapgym: compiling" not in p.stderr
+    assert float(p.stdout.strip().splitlines()[-1]) < 20.0

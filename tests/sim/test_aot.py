@@ -1,0 +1,127 @@
+"""The ahead-of-time kernels (flapgym/sim/_aot.py): built by the install, current, and equal to
+the just-in-time path bit for bit, on one gait and on row batches split over threads."""
+
+from __future__ import annotations
+
+import os
+
+import numba
+import numpy as np
+import pytest
+from numba import typeof
+from numba.core.typing.typeof import Purpose
+
+import flapgym
+from flapgym.physics import layout as L
+from flapgym.sim import _aot, core
+from flapgym.sim.models import MODEL_PRESCRIBED
+from flapgym.sim.simulate import Simulator
+
+_BUILT_OFF = os.environ.get("FLAPGYM_AOT", "1") == "0" or os.environ.get("FLAPGYM_BUILD_AOT", "1") == "0"
+
+
+def test_install_built_the_module_and_it_is_in_use():
+    """The README's install compiles it; then the prescribed model runs through it."""
+    if _BUILT_OFF:
+        pytest.skip("FLAPGYM_AOT=0 or FLAPGYM_BUILD_AOT=0 in the environment")
+    assert _aot.load() is not None, _aot.status()
+    assert core._ENTRY[MODEL_PRESCRIBED][0] is _aot.load().wingbeats
+    assert _aot.load().stamp() == _aot.source_stamp()
+
+
+class _Got(Exception):
+    pass
+
+
+def test_signatures_are_the_types_the_simulator_passes(monkeypatch):
+    """The module was compiled for exactly the argument types Simulator.run hands the entries
+    (an array of another layout would be misread, not converted)."""
+    seen = {}
+
+    def recorder(kind):
+        def f(*args):
+            seen[kind] = tuple(typeof(a, Purpose.argument) for a in args)
+            raise _Got
+
+        return f
+
+    monkeypatch.setitem(core._ENTRY, MODEL_PRESCRIBED, (recorder("one"), recorder("rows")))
+    g = flapgym.load_gait("monarch-hover")
+    kin, y0 = g.kin(), np.array([0.0, 0.0, 0.0, *g.v0])
+    sim = Simulator("monarch")
+    for call in (lambda: sim.run(kin, y0, n_samples=11), lambda: sim.run(kin, y0, n_samples=11, outputs=True),
+                 lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11),
+                 lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11, outputs=True)):
+        with pytest.raises(_Got):
+            call()
+    sig_one, sig_rows = _aot._signatures()
+    assert seen["one"] == sig_one.args
+    assert seen["rows"] == sig_rows.args
+
+
+def test_a_source_edit_makes_the_module_stale(monkeypatch):
+    monkeypatch.setattr(_aot, "_state", {"loaded": False, "module": None, "reason": ""})
+    monkeypatch.setattr(_aot, "source_stamp", lambda: -1)
+    assert _aot.load() is None
+    assert "other sources" in _aot.status() or "not built" in _aot.status()
+    monkeypatch.setattr(_aot, "_state", {"loaded": False, "module": None, "reason": ""})
+    monkeypatch.setenv("FLAPGYM_AOT", "0")
+    assert _aot.load() is None and "FLAPGYM_AOT=0" in _aot.status()
+
+
+def test_every_kernel_source_is_stamped():
+    """A module with numba kernels that the stamp missed would let stale code run."""
+    stamped = {p.resolve() for p in _aot.SOURCES}
+    root = os.path.dirname(flapgym.__file__)
+    for sub in ("sim", "physics"):
+        for name in os.listdir(os.path.join(root, sub)):
+            p = os.path.join(root, sub, name)
+            if name.endswith(".py") and "@njit" in open(p, encoding="utf-8").read():
+                assert os.path.realpath(p) in {str(s) for s in stamped}, name
+
+
+def _gaits(n):
+    rng = np.random.default_rng(7)
+    out = []
+    for name in ("monarch-hover", "monarch-climb"):
+        g = flapgym.load_gait(name)
+        out.append((g.kin(), np.array([0.0, 0.0, 0.0, *g.v0])))
+    while len(out) < n:
+        k, y = out[len(out) % 2]
+        k = k.copy()
+        k[L.K_F] *= 1 + rng.uniform(-0.05, 0.05)
+        k[L.K_BETA] += rng.uniform(-0.05, 0.05)
+        y = y.copy()
+        y[3:6] += rng.normal(0, 0.05, 3)
+        out.append((k, y))
+    return out
+
+
+@pytest.mark.parametrize("outputs", [False, True])
+def test_aot_equals_jit_bit_for_bit(monkeypatch, outputs):
+    mod = _aot.load()
+    if mod is None:
+        pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
+    jit = core._entries(MODEL_PRESCRIBED)
+    sim = Simulator("monarch")
+    gaits = _gaits(5)
+    kins = np.array([k for k, _ in gaits])
+    y0s = np.array([y for _, y in gaits])
+    res = {}
+    for name, entry in (("aot", (mod.wingbeats, core._aot_rows)), ("jit", jit)):
+        monkeypatch.setitem(core._ENTRY, MODEL_PRESCRIBED, entry)
+        one = [sim.run(k, y, n_samples=101, outputs=outputs, periods=2) for k, y in gaits[:2]]
+        prev = numba.get_num_threads()
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        try:
+            rows = sim.run(kins, y0s, n_samples=101, outputs=outputs, periods=2)
+        finally:
+            numba.set_num_threads(prev)
+        res[name] = (one, rows)
+    for a, b in zip(res["aot"][0] + [res["aot"][1]], res["jit"][0] + [res["jit"][1]]):
+        for key in ("J", "x_T", "v_T", "y_T", "energy_integral", "torque_integral", "mean_power", "nfev", "status"):
+            np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+        if outputs:
+            np.testing.assert_array_equal(a.outputs, b.outputs)
+            np.testing.assert_array_equal(a.y, b.y)
+    assert np.isfinite(res["aot"][1].J).all()
