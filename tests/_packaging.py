@@ -40,7 +40,7 @@ def copy_source(dst: Path) -> Path:
     for name in ("pyproject.toml", "setup.py", "README.md", "LICENSE", "_flapgym_hook.py"):
         shutil.copy(ROOT / name, dst / name)
     shutil.copytree(ROOT / "flapgym", dst / "flapgym",
-                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc"))
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc", "_kernels_aot.*"))
     return dst
 
 
@@ -63,9 +63,10 @@ def make_venv(path: Path, *, borrow: bool = True) -> Path:
 
 
 def build_wheel(tmp: Path, setuptools_spec: str) -> Path:
-    """Build the wheel with exactly ``setuptools_spec`` (e.g. "setuptools~=77.0") in a venv of its own."""
+    """Build the wheel with exactly ``setuptools_spec`` (e.g. "setuptools~=77.0") in a venv of its own
+    (which borrows numba and the rest for the ahead-of-time kernels; its own setuptools comes first)."""
     src = copy_source(tmp / "src")
-    py = make_venv(tmp / "build-venv", borrow=False)
+    py = make_venv(tmp / "build-venv")
     run([py, "-m", "pip", "install", "-q", setuptools_spec])
     run([py, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", tmp / "dist", src], cwd=tmp)
     wheels = list((tmp / "dist").glob("flapgym-*.whl"))

@@ -27,6 +27,8 @@ obs, info = env.reset(seed=0)
 obs, r, term, trunc, info = env.step(env.action_space.sample())
 import flapgym
 assert "{venv}" in flapgym.__file__, flapgym.__file__
+from flapgym.sim import _aot
+assert _aot.status().startswith("in use"), _aot.status()
 assert np.isfinite(obs).all() and np.isfinite(r)
 print("OK", flapgym.__file__, float(info["J"]))
 """
@@ -56,6 +58,8 @@ def test_wheel_contents(installed):
     shipped = {n.rsplit("/", 1)[1] for n in names if n.startswith("flapgym/data/agents/")}
     assert shipped == {p.name for p in (ROOT / "configs" / "agents").glob("*.yml")}
     assert not any(n.endswith((".nbi", ".nbc")) for n in names)
+    # the prescribed model's kernels, compiled ahead of time by the build (flapgym/sim/_aot.py)
+    assert any(n.startswith("flapgym/sim/_kernels_aot.") and n.endswith((".so", ".pyd")) for n in names)
 
 
 @pytest.mark.parametrize("env_id", ["flapgym/MonarchHover-v0", "flapgym:flapgym/MonarchHover-v0",
