@@ -141,7 +141,7 @@ def _run_rows(model, kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_s
 
 
 _compile_notice()
-_POOL: dict = {"pid": None, "pool": None}
+_POOL: dict = {"pid": None, "pool": None, "size": 0}
 
 
 def _aot_rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
@@ -157,9 +157,9 @@ def _aot_rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
         return
     pool = _POOL["pool"]
-    if pool is None or _POOL["pid"] != os.getpid() or pool._max_workers < k - 1:  # a forked child gets a new pool
-        pool = _POOL["pool"] = ThreadPoolExecutor(max_workers=max(k - 1, 1), thread_name_prefix="flapgym-rows")
-        _POOL["pid"] = os.getpid()
+    if pool is None or _POOL["pid"] != os.getpid() or _POOL["size"] < k - 1:  # a forked child gets a new pool
+        pool = _POOL["pool"] = ThreadPoolExecutor(max_workers=k - 1, thread_name_prefix="flapgym-rows")
+        _POOL["pid"], _POOL["size"] = os.getpid(), k - 1
     cuts = [N * j // k for j in range(k + 1)]
 
     def chunk(j):
