@@ -78,6 +78,9 @@ def measure(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4,
     r = flapgym.simulate(insect, g)
     out["rhs_evaluations_per_wingbeat"] = r.nfev
     out["flapgym_version"] = flapgym.__version__
+    from flapgym.sim import _aot
+
+    out["ahead_of_time_kernels"] = _aot.status()
     return out
 
 
@@ -99,4 +102,5 @@ def run(args: argparse.Namespace) -> int:
     print(f"  batched ({args.batch}), objective            {d['batch_objective_per_s_1thread']:10.0f} wingbeats/s")
     print(f"  batched ({args.batch}), objective, {d['threads_all_cores']} threads  {d['batch_objective_per_s_all_cores']:10.0f} wingbeats/s")
     print(f"  right-hand-side evaluations per wingbeat: {d['rhs_evaluations_per_wingbeat']}")
+    print(f"  ahead-of-time kernels: {d['ahead_of_time_kernels']}")
     return 0

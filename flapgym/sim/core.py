@@ -8,25 +8,30 @@ powers, forces) and reduces them to the scalars of the objective (paper eq 19):
 trapezoid rule. :func:`run_rows` runs N independent gaits in parallel threads
 through the same function (optionally keeping every row's sample grid).
 
+For the prescribed model both entries are normally the ahead-of-time compiled ones that the
+install built from this source (:mod:`flapgym.sim._aot`; the N-gait one serial, its rows
+spread over threads by :func:`_aot_rows`); the other models, and the prescribed one when that
+module is missing or stale, are compiled just in time.
+
 Everything here is private to :mod:`flapgym.sim`; the public entry is
 :meth:`flapgym.sim.simulate.Simulator.run`.
 """
 
 from __future__ import annotations
 
-import numpy as np
 import os
 from concurrent.futures import ThreadPoolExecutor
 
+import numpy as np
 from numba import get_num_threads, literally, njit, prange
 
 from flapgym.physics.dynamics import live_aux
 from flapgym.physics.layout import (
     O_E, O_LEN, O_PA, O_PL, O_PR, O_TAUA, O_TAUL, O_TAUR,
 )
+from flapgym.sim import _aot
 from flapgym.sim._compile import _compile_notice, kernel_input as _inp, read_only
 from flapgym.sim.integrate import dp5_kernel
-from flapgym.sim import _aot
 from flapgym.sim.models import MODEL_PRESCRIBED, MODEL_STATE_SIZE, sample_outputs_at
 
 __all__ = ["run_wingbeats", "run_rows", "objective", "S_LEN", "W1", "W2"]

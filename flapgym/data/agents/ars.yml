@@ -43,8 +43,14 @@ default: &ars_flight
   normalize: false
   policy_kwargs: {with_bias: true}
 
+# Hover: the position term as potential-based shaping (an episode's position terms sum to the
+# cost of its last distance, so holding the start every wingbeat no longer outweighs J; with the
+# per-wingbeat cost ARS traded J for position hold, 1.06-1.08 x the optimizer's J on the report
+# seeds). Tuning seeds 0, 1, 2 (docs/agents.md, "Potential-based position shaping"). Not yet
+# measured on the climb, which keeps the per-wingbeat cost.
 flapgym/MonarchHover-v0:
   <<: *ars_flight
+  env_kwargs: {position_shaping: potential, position_weight: 1.0}
 
 flapgym/MonarchClimb-v0:
   <<: *ars_flight
