@@ -13,7 +13,10 @@ At run time :func:`load` hands the module to :mod:`flapgym.sim.core` when
 
 - it was built from exactly the sources of this tree (a stamp of the kernel sources is
   compiled into it: an edited kernel falls back to just-in-time compilation, with a line
-  saying why, instead of running stale code), and
+  saying why, instead of running stale code),
+- it was built for this machine's CPU (its name and features, as LLVM reports them, are
+  stamped in too: a venv on a shared file system, built on a newer CPU, would otherwise run
+  instructions an older one lacks; numba's own cache keys on the same), and
 - ``FLAPGYM_AOT`` is not ``0`` (set it to force the just-in-time path).
 
 The variational and passive models (Floquet, passive abdomen) stay just-in-time: they
@@ -34,7 +37,7 @@ import os
 import sys
 from pathlib import Path
 
-__all__ = ["MODULE", "source_stamp", "load", "status", "build"]
+__all__ = ["MODULE", "source_stamp", "host_stamp", "load", "status", "build"]
 
 #: the extension module's import name
 MODULE = "flapgym.sim._kernels_aot"
@@ -56,6 +59,15 @@ def source_stamp() -> int:
     return int(h.hexdigest()[:15], 16)
 
 
+def host_stamp() -> int:
+    """A 60-bit hash of this machine's CPU name and features as LLVM reports them (what the
+    module is compiled for with ``target_cpu = "host"``)."""
+    import llvmlite.binding as ll
+
+    h = hashlib.sha256(f"{ll.get_host_cpu_name()}|{ll.get_host_cpu_features().flatten()}".encode())
+    return int(h.hexdigest()[:15], 16)
+
+
 def load():
     """The ahead-of-time module if it is there, current and enabled, else None (see
     :func:`status` for why). Checked once per process."""
@@ -73,6 +85,10 @@ def load():
     if mod.stamp() != source_stamp():
         _state["reason"] = (f"built from other sources than this tree's ({mod.__file__}); "
                             "rebuild it with `pip install -e .` or `python -m flapgym.sim._aot`")
+        return None
+    if mod.host() != host_stamp():
+        _state["reason"] = (f"built for another CPU than this machine's ({mod.__file__}); "
+                            "rebuild it here with `pip install .` or `python -m flapgym.sim._aot`")
         return None
     _state["module"] = mod
     _state["reason"] = f"in use ({mod.__file__})"
@@ -136,6 +152,7 @@ def build(out_dir: str, *, verbose: bool = False) -> str:
     # the same function as the parallel entry, compiled without threads: prange is range
     run_rows = njit(nogil=True, error_model="numpy")(core._run_rows.py_func)
     stamp_value = source_stamp()
+    host_value = host_stamp()
 
     def wingbeats(kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
                   w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
@@ -150,6 +167,9 @@ def build(out_dir: str, *, verbose: bool = False) -> str:
     def stamp():
         return stamp_value
 
+    def host():
+        return host_value
+
     sig_w, sig_r = _signatures()
     cc = CC(MODULE.rpartition(".")[2])
     cc.output_dir = out_dir
@@ -160,6 +180,7 @@ def build(out_dir: str, *, verbose: bool = False) -> str:
     from numba import types
 
     cc.export("stamp", types.int64())(stamp)
+    cc.export("host", types.int64())(host)
     cc.compile()
     out = [p for p in Path(out_dir).glob(MODULE.rpartition(".")[2] + ".*") if p.suffix in (".so", ".pyd")]
     if not out:

@@ -27,6 +27,7 @@ def test_install_built_the_module_and_it_is_in_use():
     assert _aot.load() is not None, _aot.status()
     assert core._ENTRY[MODEL_PRESCRIBED][0] is _aot.load().wingbeats
     assert _aot.load().stamp() == _aot.source_stamp()
+    assert _aot.load().host() == _aot.host_stamp()
 
 
 class _Got(Exception):
@@ -59,12 +60,24 @@ def test_signatures_are_the_types_the_simulator_passes(monkeypatch):
     assert seen["rows"] == sig_rows.args
 
 
-def test_a_source_edit_makes_the_module_stale(monkeypatch):
-    monkeypatch.setattr(_aot, "_state", {"loaded": False, "module": None, "reason": ""})
+_real_stamp = _aot.source_stamp
+
+
+def test_a_source_edit_or_another_cpu_keeps_the_module_out(monkeypatch):
+    def fresh():
+        monkeypatch.setattr(_aot, "_state", {"loaded": False, "module": None, "reason": ""})
+
+    in_use = _aot.load() is not None
+    fresh()
     monkeypatch.setattr(_aot, "source_stamp", lambda: -1)
     assert _aot.load() is None
-    assert "other sources" in _aot.status() or "not built" in _aot.status()
-    monkeypatch.setattr(_aot, "_state", {"loaded": False, "module": None, "reason": ""})
+    if in_use:
+        assert "other sources" in _aot.status()
+        fresh()
+        monkeypatch.setattr(_aot, "source_stamp", _real_stamp)
+        monkeypatch.setattr(_aot, "host_stamp", lambda: -2)
+        assert _aot.load() is None and "another CPU" in _aot.status()
+    fresh()
     monkeypatch.setenv("FLAPGYM_AOT", "0")
     assert _aot.load() is None and "FLAPGYM_AOT=0" in _aot.status()
 
