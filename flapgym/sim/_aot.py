@@ -7,7 +7,9 @@ simulation of the prescribed model goes through, :func:`flapgym.sim.core._run_wi
 (one gait) and :func:`flapgym.sim.core._run_rows` (N gaits), into a native extension
 module, ``flapgym/sim/_kernels_aot*.so``, with numba's ahead-of-time compiler
 (``numba.pycc``, for this machine's CPU). It is the same source compiled by the same
-LLVM: the results equal the just-in-time path's bit for bit (tests/sim/test_aot.py).
+LLVM: the results equal the just-in-time kernels loaded from numba's cache bit for bit, and
+every golden holds (tests/sim/test_aot.py; a kernel compiled in the running process can
+differ from its own cached version in the last bits).
 
 At run time :func:`load` hands the module to :mod:`flapgym.sim.core` when
 

@@ -3,8 +3,8 @@
 The simulator's kernels are compiled by numba on first use and cached on disk
 (``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
 an empty cache the first simulation compiles for a while; :func:`_compile_notice`
-makes that visible: the first compilation of a flapgym kernel that runs for more than a
-second prints one line to stderr saying so and how long it usually takes. :func:`warmup`
+makes that visible: the first compilation of a flapgym kernel that takes more than two
+seconds of CPU prints one line to stderr saying so and how long it usually takes. :func:`warmup`
 compiles every kernel (``flapgym warmup``: for container images and CI caches). The
 prescribed model's entries are compiled at install instead (:mod:`flapgym.sim._aot`).
 """
@@ -50,10 +50,28 @@ def cache_dir() -> str:
 COMPILE_GC_THRESHOLD0 = 200_000
 
 
-#: a compile still running after this many seconds prints the notice (the helpers that
-#: compile in a fraction of a second, e.g. the kinematics a task evaluates from Python
-#: next to the ahead-of-time kernels, stay silent)
-NOTICE_AFTER_S = 1.0
+#: a compile that has taken this many seconds of the process's CPU prints the notice (the
+#: helpers that compile in a fraction of a second, e.g. the kinematics a task evaluates from
+#: Python next to the ahead-of-time kernels, stay silent); CPU, not wall time, so that a
+#: loaded machine does not make a short compile look long
+NOTICE_AFTER_S = 2.0
+
+
+def _arm_notice(cpu0: float, wait: float) -> None:
+    timer = threading.Timer(wait, _check_notice, args=(cpu0,))
+    timer.daemon = True
+    timer.start()
+    _state["timer"] = timer
+
+
+def _check_notice(cpu0: float) -> None:
+    if _state["shown"] or _state["depth"] == 0:
+        return
+    left = NOTICE_AFTER_S - (time.process_time() - cpu0)
+    if left > 0:
+        _arm_notice(cpu0, max(left, 0.1))
+    else:
+        _show_notice()
 
 
 def _show_notice() -> None:
@@ -70,8 +88,8 @@ def _show_notice() -> None:
 
 
 class _Notice(event.Listener):
-    """Prints the first-compile line (once a flapgym compile has run for
-    :data:`NOTICE_AFTER_S`) and, for the outermost flapgym compile, raises the collector's
+    """Prints the first-compile line (once a flapgym compile has taken
+    :data:`NOTICE_AFTER_S` of CPU) and, for the outermost flapgym compile, raises the collector's
     generation-0 threshold (restored when that compile ends)."""
 
     def on_start(self, ev):
@@ -84,10 +102,7 @@ class _Notice(event.Listener):
             _state["gc"] = gc.get_threshold()
             gc.set_threshold(max(COMPILE_GC_THRESHOLD0, _state["gc"][0]), *_state["gc"][1:])
             if not _state["shown"]:
-                timer = threading.Timer(NOTICE_AFTER_S, _show_notice)
-                timer.daemon = True
-                timer.start()
-                _state["timer"] = timer
+                _arm_notice(time.process_time(), NOTICE_AFTER_S)
 
     def on_end(self, ev):
         if _state["depth"] == 0:
@@ -103,8 +118,8 @@ class _Notice(event.Listener):
 
 
 def _compile_notice() -> None:
-    """Print one line to stderr when a flapgym kernel compiles for longer than
-    :data:`NOTICE_AFTER_S` (once per process).
+    """Print one line to stderr when a flapgym kernel's compile takes more than
+    :data:`NOTICE_AFTER_S` of CPU (once per process).
 
     Idempotent; :mod:`flapgym.sim.core` calls it on import, so every simulation entry
     has it."""

@@ -1,5 +1,10 @@
 """The ahead-of-time kernels (flapgym/sim/_aot.py): built by the install, current, and equal to
-the just-in-time path bit for bit, on one gait and on row batches split over threads."""
+the just-in-time path, on one gait and on row batches split over threads.
+
+Equal bit for bit to the just-in-time kernels loaded from numba's cache (the goldens, recorded
+from cached kernels, hold on the ahead-of-time path); a kernel compiled in the running process
+can differ from its own cached version in the last bits (README, Developing flapgym: seen for
+the monarch climb), so against a cold cache the comparison allows rel 1e-12."""
 
 from __future__ import annotations
 
@@ -110,8 +115,15 @@ def _gaits(n):
     return out
 
 
+def _close(a, b, what):
+    """Equal to rel 1e-12 of the array's scale (a component near 0 of a vector of order 1 may
+    differ in its last bits absolutely, not relatively)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * float(np.max(np.abs(b))) + 1e-300, err_msg=what)
+
+
 @pytest.mark.parametrize("outputs", [False, True])
-def test_aot_equals_jit_bit_for_bit(monkeypatch, outputs):
+def test_aot_equals_jit(monkeypatch, outputs):
     mod = _aot.load()
     if mod is None:
         pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
@@ -132,9 +144,11 @@ def test_aot_equals_jit_bit_for_bit(monkeypatch, outputs):
             numba.set_num_threads(prev)
         res[name] = (one, rows)
     for a, b in zip(res["aot"][0] + [res["aot"][1]], res["jit"][0] + [res["jit"][1]]):
-        for key in ("J", "x_T", "v_T", "y_T", "energy_integral", "torque_integral", "mean_power", "nfev", "status"):
-            np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+        np.testing.assert_array_equal(a.status, b.status)
+        np.testing.assert_array_equal(a.nfev, b.nfev)
+        for key in ("J", "x_T", "v_T", "y_T", "energy_integral", "torque_integral", "mean_power"):
+            _close(getattr(a, key), getattr(b, key), key)
         if outputs:
-            np.testing.assert_array_equal(a.outputs, b.outputs)
-            np.testing.assert_array_equal(a.y, b.y)
+            _close(a.outputs, b.outputs, "outputs")
+            _close(a.y, b.y, "y")
     assert np.isfinite(res["aot"][1].J).all()
