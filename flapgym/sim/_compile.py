@@ -3,7 +3,7 @@
 The simulator's kernels are compiled by numba on first use and cached on disk
 (``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
 an empty cache the first simulation compiles for a while; :func:`_compile_notice`
-makes that visible: the first compilation of a flapgym kernel that takes more than two
+makes that visible: the first compilation of a flapgym kernel that takes more than five
 seconds of CPU prints one line to stderr saying so and how long it usually takes. :func:`warmup`
 compiles every kernel (``flapgym warmup``: for container images and CI caches). The
 prescribed model's entries are compiled at install instead (:mod:`flapgym.sim._aot`).
@@ -51,10 +51,11 @@ COMPILE_GC_THRESHOLD0 = 200_000
 
 
 #: a compile that has taken this many seconds of the process's CPU prints the notice (the
-#: helpers that compile in a fraction of a second, e.g. the kinematics a task evaluates from
-#: Python next to the ahead-of-time kernels, stay silent); CPU, not wall time, so that a
+#: helpers that compile next to the ahead-of-time kernels, e.g. the kinematics a task
+#: evaluates from Python, take 1-2.5 s with numba's own first-compile set-up, and stay
+#: silent; a model compiled just in time takes 30-60 s); CPU, not wall time, so that a
 #: loaded machine does not make a short compile look long
-NOTICE_AFTER_S = 2.0
+NOTICE_AFTER_S = 5.0
 
 
 def _arm_notice(cpu0: float, wait: float) -> None:
