@@ -150,16 +150,12 @@ def build(out_dir: str, *, verbose: bool = False) -> str:
     from flapgym.sim.models import MODEL_PRESCRIBED
 
     code = MODEL_PRESCRIBED
-    run_wingbeats = core._run_wingbeats
+    # the one-gait entry is the just-in-time entry's own function
+    wingbeats = core._entries(code)[0].py_func
     # the same function as the parallel entry, compiled without threads: prange is range
     run_rows = njit(nogil=True, error_model="numpy")(core._run_rows.py_func)
     stamp_value = source_stamp()
     host_value = host_stamp()
-
-    def wingbeats(kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
-                  w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal):
-        run_wingbeats(code, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,
-                      w1, w2, want_outputs, t_grid, y_grid, outs, y_end, scal)
 
     def rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):

@@ -14,7 +14,6 @@ import pytest
 from numba.core import event
 
 import flapgym  # noqa: F401  (registers the envs)
-from flapgym.sim import core
 
 
 class _Count(event.Listener):
@@ -29,7 +28,7 @@ class _Count(event.Listener):
 
 def _n_compiled() -> int:
     """numba compiles so far in this process (either path: ahead-of-time kernels or not)."""
-    return _Count.n + len(core._run_wingbeats.signatures) + len(core._run_rows.signatures)
+    return _Count.n
 
 
 event.register("numba:compile", _Count())
