@@ -46,11 +46,13 @@ default: &ars_flight
 # Hover: the position term as potential-based shaping (an episode's position terms sum to the
 # cost of its last distance, so holding the start every wingbeat no longer outweighs J; with the
 # per-wingbeat cost ARS traded J for position hold, 1.06-1.08 x the optimizer's J on the report
-# seeds). Tuning seeds 0, 1, 2 (docs/agents.md, "Potential-based position shaping"). Not yet
-# measured on the climb, which keeps the per-wingbeat cost.
+# seeds). Tuning seeds 0, 1, 2 (docs/agents.md, "Potential-based position shaping").
 flapgym/MonarchHover-v0:
   <<: *ars_flight
   env_kwargs: {position_shaping: potential, position_weight: 1.0}
 
+# Climb: the same shaping (the distance from the climb path). Tuning seed 0: 1.012 x the
+# optimizer's J with it, 1.027 x with the per-wingbeat cost; seed 1: 1.045 x (docs/agents.md).
 flapgym/MonarchClimb-v0:
   <<: *ars_flight
+  env_kwargs: {position_shaping: potential, position_weight: 1.0}
