@@ -221,9 +221,9 @@ def main(argv=None) -> int:
     md, res = table(jobs)
     how = "300-step smoke trainings, not results" if a.quick else f"{a.budget_min:g} min each"
     only = "" if a.cases == list(CASES) else " --cases " + " ".join(a.cases)
-    note = (f"Protocol: `python benchmarks/rl_protocol.py{' --quick' if a.quick else ''}{only}` (seeds "
+    note = (f"Protocol: `python benchmarks/rl_protocol.py --out OUT{' --quick' if a.quick else ''}{only}` (seeds "
             f"{', '.join(map(str, a.seeds))}, {how}); per-run tables and the abdomen question: "
-            f"`summary/summary.md` in its output folder.")
+            f"`OUT/summary/summary.md`.")
     block = f"{md}\n\n{note}"
     (a.out / "protocol.md").write_text(block + "\n")
     res.update(seeds=a.seeds, budget_min=None if a.quick else a.budget_min, quick=a.quick)
