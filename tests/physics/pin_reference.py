@@ -1,0 +1,198 @@
+"""An independent second opinion on the free-thorax dynamics, by Pinocchio (test-only).
+
+The four bodies of the insect (thorax B, right wing R, left wing L, abdomen A) are built as a
+Pinocchio multibody: a free-flyer root at the thorax centre of mass x, and three spherical
+joints at the joint positions mu_i (thorax frame). With the three joint motions prescribed
+(Q_i, W_i, W_i-dot from the gait, paper eqs 4-8) and the thorax unactuated, the floating-base
+rows of the equations of motion,
+
+    M_bb a_b + M_bj a_j + b_b(q, v) = J_b^T f_ext,
+
+give the thorax's spatial acceleration a_b (docs/model.md, Free thorax; the x and W rows of
+the paper's eq 17 with the joint torques absent from them). Nothing here uses flapgym's
+dynamics: only the bodies' data (masses, inertias, centres of mass, joint positions) and the
+external wrenches come in, so the result checks flapgym's free model from outside.
+
+Frames and conventions are flapgym's (paper eqs 2-3 and 16-17):
+
+- inertial frame NED, gravity ``+g e3``; thorax attitude R (thorax -> inertial), ``dR/dt = R hat(W)``;
+- part attitude Q_i relative to the thorax, ``dQ_i/dt = Q_i hat(W_i)``, W_i in the part frame;
+- J_B about the thorax centre of mass (thorax frame); J_i about joint i (part frame);
+  nu_i the part's centre of mass relative to its joint (part frame); the part's inertia about
+  its centre of mass is ``J_i + m_i hat(nu_i)^2`` (``hat(a)^2 = a a^T - |a|^2 I``).
+
+Pinocchio's side of the mapping, written once here:
+
+- configuration ``q = [x (3), quat(R) (x, y, z, w), quat(Q_R), quat(Q_L), quat(Q_A)]`` (nq = 19);
+- velocity ``v = [R^T xdot, W, W_R, W_L, W_A]`` (nv = 15): the free flyer's twist is in its own
+  (thorax) frame, a spherical joint's velocity is the child's angular velocity relative to the
+  parent, in the child (part) frame, which is flapgym's W_i;
+- the base acceleration is ``a_b = d/dt (R^T xdot, W)``, so ``xddot = R (a_lin + W x R^T xdot)``
+  and ``Wdot = a_ang``;
+- external wrenches are ``pin.Force(linear, angular)`` in each joint's local frame, the moment
+  about the joint origin: exactly the blade-element F_i (part frame) and M_i (about the wing
+  root, part frame) of the paper's eqs 9-15.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+import pinocchio as pin
+
+__all__ = [
+    "PARTS",
+    "params_from_packed",
+    "params_from_insect",
+    "build_model",
+    "configuration",
+    "velocity",
+    "pin_free_accelerations",
+    "com_inertia",
+]
+
+PARTS = ("R", "L", "A")
+# joint ids in the model: 0 the universe, 1 the free flyer (thorax), then the parts
+JOINT_ID = {"B": 1, "R": 2, "L": 3, "A": 4}
+_NAMES = {"R": "right_wing", "L": "left_wing", "A": "abdomen"}
+
+
+def params_from_packed(ins: np.ndarray) -> dict:
+    """``params`` (see :func:`pin_free_accelerations`) from flapgym's packed insect ``ins``
+    (the flat array the compiled kernels read, ``flapgym.physics.layout``): the very numbers
+    the simulator uses, so the wing centre of mass follows the ``wing_centroid`` option it
+    was packed with. Also carries ``g`` (m/s^2)."""
+    from flapgym.physics import layout as L
+
+    ins = np.asarray(ins, dtype=float)
+
+    def v3(i):
+        return ins[i : i + 3].copy()
+
+    def m3(i):
+        return ins[i : i + 9].reshape(3, 3).copy()
+
+    return {
+        "m_B": float(ins[L.I_MB]), "m_R": float(ins[L.I_MR]), "m_L": float(ins[L.I_ML]), "m_A": float(ins[L.I_MA]),
+        "J_B": m3(L.I_JB), "J_R": m3(L.I_JR), "J_L": m3(L.I_JL), "J_A": m3(L.I_JA),
+        "nu_R": v3(L.I_NUR), "nu_L": v3(L.I_NUL), "nu_A": v3(L.I_NUA),
+        "mu_R": v3(L.I_MUR), "mu_L": v3(L.I_MUL), "mu_A": v3(L.I_MUA),
+        "g": float(ins[L.I_G]),
+    }
+
+
+def params_from_insect(insect, wing_centroid: str = "paper") -> dict:
+    """``params`` of a flapgym :class:`~flapgym.model.insect.Insect`, read from the same packed
+    array the simulator flies (``pack_insect`` with ``ModelOptions(wing_centroid=...)``):
+    ``"paper"`` is the paper's halved spanwise wing centroid (flapgym's default),
+    ``"physical"`` the plate's own."""
+    from flapgym.sim.simulate import ModelOptions, pack_insect
+
+    return params_from_packed(pack_insect(insect, ModelOptions(wing_centroid=wing_centroid)))
+
+
+def com_inertia(J_joint: np.ndarray, m: float, nu: np.ndarray) -> np.ndarray:
+    """Rotational inertia about the centre of mass from the one about the joint (parallel
+    axes): ``J_joint + m hat(nu)^2`` (kg m^2, part frame)."""
+    S = pin.skew(np.asarray(nu, dtype=float))
+    return np.asarray(J_joint, dtype=float) + m * S @ S
+
+
+def build_model(params: Mapping, gravity: float = 9.81) -> pin.Model:
+    """The four-body Pinocchio model: free flyer at the thorax centre of mass (joint 1), and
+    spherical joints for R, L, A (joints 2, 3, 4) placed at mu_i in the thorax frame with
+    identity orientation (so that the joint rotation is Q_i). Gravity ``+g e3`` (NED)."""
+    model = pin.Model()
+    model.gravity = pin.Motion(np.array([0.0, 0.0, gravity]), np.zeros(3))
+    jb = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "thorax")
+    model.appendBodyToJoint(jb, pin.Inertia(float(params["m_B"]), np.zeros(3), np.asarray(params["J_B"], float)),
+                            pin.SE3.Identity())
+    for p in PARTS:
+        placement = pin.SE3(np.eye(3), np.asarray(params["mu_" + p], dtype=float))
+        jid = model.addJoint(jb, pin.JointModelSpherical(), placement, _NAMES[p])
+        assert jid == JOINT_ID[p]
+        m, nu = float(params["m_" + p]), np.asarray(params["nu_" + p], dtype=float)
+        model.appendBodyToJoint(jid, pin.Inertia(m, nu, com_inertia(params["J_" + p], m, nu)), pin.SE3.Identity())
+    return model
+
+
+def _quat(M: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) of a rotation matrix, Pinocchio's storage order."""
+    return pin.Quaternion(np.asarray(M, dtype=float)).normalized().coeffs().copy()
+
+
+def configuration(R: np.ndarray, Q: Mapping, x=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Pinocchio's q (19,) for thorax position x (inertial), attitude R and part attitudes Q."""
+    return np.concatenate([np.asarray(x, dtype=float), _quat(R)] + [_quat(Q[p]) for p in PARTS])
+
+
+def velocity(R: np.ndarray, W, xdot, Wrel: Mapping) -> np.ndarray:
+    """Pinocchio's v (15,): the thorax twist in its own frame (R^T xdot, W), then W_R, W_L, W_A."""
+    R = np.asarray(R, dtype=float)
+    return np.concatenate([R.T @ np.asarray(xdot, dtype=float), np.asarray(W, dtype=float)]
+                          + [np.asarray(Wrel[p], dtype=float) for p in PARTS])
+
+
+def _fext(model: pin.Model, forces: Mapping, moments: Mapping) -> pin.StdVec_Force:
+    fext = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        fext.append(pin.Force.Zero())
+    for key, jid in JOINT_ID.items():
+        F = np.asarray(forces.get(key, np.zeros(3)), dtype=float)
+        M = np.asarray(moments.get(key, np.zeros(3)), dtype=float)
+        fext[jid] = pin.Force(F, M)
+    return fext
+
+
+def base_acceleration(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a_joints: np.ndarray,
+                      fext: pin.StdVec_Force) -> np.ndarray:
+    """The unactuated base's spatial acceleration a_b (6,) (Pinocchio's (linear, angular), base
+    frame) with the joint accelerations given: the base rows of ``M a + b = tau + J^T f_ext``
+    with ``tau_b = 0``. RNEA at ``a = (0, a_j)`` gives ``M_bj a_j + b_b - (J^T f)_b``; then
+    ``a_b = -M_bb^{-1}`` of it."""
+    a0 = np.concatenate([np.zeros(6), a_joints])
+    tau0 = pin.rnea(model, data, q, v, a0, fext)[:6].copy()
+    M = pin.crba(model, data, q)
+    Mbb = np.triu(M[:6, :6]) + np.triu(M[:6, :6], 1).T  # crba fills the upper triangle
+    return -np.linalg.solve(Mbb, tau0)
+
+
+def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moments, gravity=9.81, *,
+                           x=(0.0, 0.0, 0.0), model=None, return_state=False):
+    """Floating-base accelerations of the 4-body insect (thorax B, right wing R, left wing L,
+    abdomen A) with the three joint motions prescribed, by Pinocchio.
+
+    params: dict with m_B, m_R, m_L, m_A (kg); J_B (3,3) about the thorax centre of mass, thorax
+        frame; J_R, J_L, J_A (3,3) about each part's joint, in the part frame; nu_R, nu_L, nu_A (3,)
+        part centre of mass in the part frame relative to its joint; mu_R, mu_L, mu_A (3,) joint
+        positions in the thorax frame relative to the thorax centre of mass x
+        (:func:`params_from_insect` builds it).
+    R: (3,3) thorax attitude (thorax -> inertial; NED inertial frame, gravity +g e3).
+    W: (3,) thorax angular velocity, thorax frame (rad/s). xdot: (3,) velocity of x, inertial (m/s).
+    Q: dict part -> (3,3) attitude relative to the thorax; Wrel: part -> (3,) relative angular
+        velocity in the part frame (dQ/dt = Q hat(Wrel)); Wdot_rel: part -> (3,) its time derivative.
+    forces / moments: dict part -> (3,) external force on the part in the part frame (N), and its
+        moment about the part's joint in the part frame (N m) (the blade-element F_R, M_R of the
+        paper's eqs 9-15; zero or absent for the abdomen); the thorax may get a force and a moment
+        too under key "B" (thorax frame, moment about x).
+    gravity: g (m/s^2), along +e3. x: (3,) thorax position (inertial, m); the accelerations do
+        not depend on it. model: a model from :func:`build_model` to reuse (its gravity is used).
+    returns (xddot (3,) inertial, m/s^2; Wdot (3,) thorax frame, rad/s^2); with
+        ``return_state=True`` also (model, data, q, v, a) of the solved state.
+    """
+    R = np.asarray(R, dtype=float)
+    W = np.asarray(W, dtype=float)
+    if model is None:
+        model = build_model(params, gravity)
+    data = model.createData()
+    q = configuration(R, Q, x)
+    v = velocity(R, W, xdot, Wrel)
+    aj = np.concatenate([np.asarray(Wdot_rel[p], dtype=float) for p in PARTS])
+    ab = base_acceleration(model, data, q, v, aj, _fext(model, forces, moments))
+    v_lin = v[:3]
+    xddot = R @ (ab[:3] + np.cross(W, v_lin))
+    Wdot = ab[3:].copy()
+    if return_state:
+        return xddot, Wdot, (model, data, q, v, np.concatenate([ab, aj]))
+    return xddot, Wdot
