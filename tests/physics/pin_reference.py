@@ -50,6 +50,8 @@ __all__ = [
     "velocity",
     "pin_free_accelerations",
     "com_inertia",
+    "default_initial_state",
+    "pin_free_flight",
 ]
 
 PARTS = ("R", "L", "A")
@@ -145,6 +147,9 @@ def _fext(model: pin.Model, forces: Mapping, moments: Mapping) -> pin.StdVec_For
     return fext
 
 
+_UPPER6 = np.triu(np.ones((6, 6), dtype=bool))
+
+
 def base_acceleration(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a_joints: np.ndarray,
                       fext: pin.StdVec_Force) -> np.ndarray:
     """The unactuated base's spatial acceleration a_b (6,) (Pinocchio's (linear, angular), base
@@ -153,13 +158,13 @@ def base_acceleration(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.nda
     ``a_b = -M_bb^{-1}`` of it."""
     a0 = np.concatenate([np.zeros(6), a_joints])
     tau0 = pin.rnea(model, data, q, v, a0, fext)[:6].copy()
-    M = pin.crba(model, data, q)
-    Mbb = np.triu(M[:6, :6]) + np.triu(M[:6, :6], 1).T  # crba fills the upper triangle
+    M6 = pin.crba(model, data, q)[:6, :6]
+    Mbb = np.where(_UPPER6, M6, M6.T)  # crba fills the upper triangle
     return -np.linalg.solve(Mbb, tau0)
 
 
 def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moments, gravity=9.81, *,
-                           x=(0.0, 0.0, 0.0), model=None, return_state=False):
+                           x=(0.0, 0.0, 0.0), model=None, data=None, return_state=False):
     """Floating-base accelerations of the 4-body insect (thorax B, right wing R, left wing L,
     abdomen A) with the three joint motions prescribed, by Pinocchio.
 
@@ -177,7 +182,8 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
         paper's eqs 9-15; zero or absent for the abdomen); the thorax may get a force and a moment
         too under key "B" (thorax frame, moment about x).
     gravity: g (m/s^2), along +e3. x: (3,) thorax position (inertial, m); the accelerations do
-        not depend on it. model: a model from :func:`build_model` to reuse (its gravity is used).
+        not depend on it. model: a model from :func:`build_model` to reuse (its gravity is used),
+        data: its ``model.createData()`` to reuse.
     returns (xddot (3,) inertial, m/s^2; Wdot (3,) thorax frame, rad/s^2); with
         ``return_state=True`` also (model, data, q, v, a) of the solved state.
     """
@@ -185,14 +191,92 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
     W = np.asarray(W, dtype=float)
     if model is None:
         model = build_model(params, gravity)
-    data = model.createData()
+    if data is None:
+        data = model.createData()
     q = configuration(R, Q, x)
     v = velocity(R, W, xdot, Wrel)
     aj = np.concatenate([np.asarray(Wdot_rel[p], dtype=float) for p in PARTS])
     ab = base_acceleration(model, data, q, v, aj, _fext(model, forces, moments))
     v_lin = v[:3]
-    xddot = R @ (ab[:3] + np.cross(W, v_lin))
+    xddot = R @ (ab[:3] + pin.skew(W) @ v_lin)
     Wdot = ab[3:].copy()
     if return_state:
         return xddot, Wdot, (model, data, q, v, np.concatenate([ab, aj]))
     return xddot, Wdot
+
+
+# -- free flight over time: Pinocchio's accelerations, flapgym's blade elements and kinematics ---
+def default_initial_state(kin) -> dict:
+    """The free thorax's default initial state from the gait's thorax law (docs/model.md, Free
+    thorax): x = 0, R = exp(theta_B(0) e2-hat), W = theta_B'(0) e2 (the velocity is the gait's
+    v0, not in ``kin``)."""
+    from flapgym.physics.kinematics import angles_of
+
+    a = angles_of(kin, 0.0)
+    return {"x": np.zeros(3), "R": pin.exp3(np.array([0.0, a[9], 0.0])), "W": np.array([0.0, a[10], 0.0])}
+
+
+def _project_so3(M: np.ndarray) -> np.ndarray:
+    """The rotation nearest to M (polar factor): the integrator carries R as 9 numbers."""
+    U, _, Vt = np.linalg.svd(M)
+    return U @ Vt
+
+
+def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, thorax_moment=None,
+                    rtol=1e-9, atol=1e-14, t_eval=None):
+    """Fly the free thorax from t = 0 to t1 (s) with Pinocchio's floating-base accelerations.
+
+    The joint motions are flapgym's gait kinematics (``frames_of(kin, t)``, paper eqs 2-8) and
+    the wrenches its blade elements (``wing_forces``, paper eqs 9-15) at the free state (R, W,
+    xdot); only the multibody dynamics is Pinocchio's. Integrated by scipy's DOP853 on
+    y = (x, xdot, R (9, row-major), W); each right-hand side uses the rotation nearest to the
+    carried R, and the returned R is projected onto SO(3). The lift switches are not located
+    (adaptive steps only), so agreement with an event-located integrator is ~rtol-limited.
+
+    ins: flapgym's packed insect (``pack_insect``); kin: kinematics (``Gait.kin()``).
+    v0 (3,) initial velocity, inertial (m/s); x0 (3,) m; R0 (3,3), W0 (3,) rad/s thorax frame,
+        default :func:`default_initial_state`.
+    thorax_moment: optional callable ``(t, frames, xdot, FR, MR, FL, ML) -> (3,)`` giving an
+        external moment on the thorax (thorax frame, about x); ``frames`` is flapgym's
+        prescribed-frame tuple at t. None: the thorax is unactuated.
+    returns a dict: ``t``, ``x`` (n, 3), ``v`` (n, 3), ``R`` (n, 3, 3), ``W`` (n, 3) at t_eval
+        (default: t1 only), ``status``, ``nfev``.
+    """
+    from scipy.integrate import solve_ivp
+
+    from flapgym.physics.dynamics import live_aux, wing_forces
+    from flapgym.physics.kinematics import frames_of
+
+    ins = np.asarray(ins, dtype=float)
+    params = params_from_packed(ins)
+    model = build_model(params, params["g"])
+    data = model.createData()
+    aux = live_aux(ins)
+    init = default_initial_state(kin)
+    R0 = init["R"] if R0 is None else np.asarray(R0, dtype=float)
+    W0 = init["W"] if W0 is None else np.asarray(W0, dtype=float)
+
+    def rhs(t, y):
+        xdot, R, W = y[3:6], _project_so3(y[6:15].reshape(3, 3)), y[15:18]
+        fr = frames_of(kin, t)
+        FR, MR, FL, ML = wing_forces(ins, (tuple(R.ravel()), tuple(W), (0.0, 0.0, 0.0)) + tuple(fr[3:]),
+                                     tuple(xdot), aux)
+        Q = {p: np.reshape(fr[3 + 3 * k], (3, 3)) for k, p in enumerate(PARTS)}
+        Wrel = {p: fr[4 + 3 * k] for k, p in enumerate(PARTS)}
+        Wdot_rel = {p: fr[5 + 3 * k] for k, p in enumerate(PARTS)}
+        moments = {"R": MR, "L": ML}
+        if thorax_moment is not None:
+            moments["B"] = thorax_moment(t, fr, xdot, FR, MR, FL, ML)
+        xdd, Wdot = pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, moments,
+                                           model=model, data=data)
+        return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot])
+
+    y0 = np.concatenate([np.asarray(x0, dtype=float), np.asarray(v0, dtype=float), R0.ravel(), W0])
+    t_eval = np.array([t1]) if t_eval is None else np.asarray(t_eval, dtype=float)
+    sol = solve_ivp(rhs, (0.0, t1), y0, method="DOP853", rtol=rtol, atol=atol, t_eval=t_eval)
+    y = sol.y.T
+    return {
+        "t": sol.t, "x": y[:, :3], "v": y[:, 3:6],
+        "R": np.array([_project_so3(r.reshape(3, 3)) for r in y[:, 6:15]]), "W": y[:, 15:18],
+        "status": sol.status, "nfev": sol.nfev,
+    }

@@ -304,3 +304,34 @@ def test_params_follow_the_wing_centroid_option(monarch):
     assert ph["nu_R"][0] == p["nu_R"][0]
     assert np.array_equal(p["nu_L"], p["nu_R"] * [1, -1, 1])
     assert p["m_B"] + p["m_R"] + p["m_L"] + p["m_A"] == pytest.approx(3.079e-4, rel=1e-12)
+
+
+def test_held_free_flight_returns_the_prescribed_wingbeat(monarch):
+    """Flown free by Pinocchio under the thorax moment that the prescribed run implies (flapgym's
+    body-holding torque at the prescribed attitude), the hover wingbeat comes back: after one
+    wingbeat x and xdot equal the prescribed model's (eq 18, flapgym's integrator) and R, W the
+    prescribed thorax law's (eq 7)."""
+    from flapgym.physics.dynamics import accel, live_aux, outputs_from, wing_forces
+    from pin_reference import pin_free_flight
+
+    gait = flapgym.load_gait("monarch-hover")
+    ins, kin = pack_insect(monarch), gait.kin()
+    aux, out = live_aux(ins), np.zeros(L.O_LEN)
+
+    def holding(t, fr, xdot, *_):
+        FR, MR, FL, ML = wing_forces(ins, fr, tuple(xdot), aux)
+        outputs_from(ins, fr, (0.0, 0.0, 0.0), tuple(xdot), accel(ins, fr, FR, FL), FR, MR, FL, ML, out)
+        return out[L.O_TAUB:L.O_TAUB + 3].copy()
+
+    # rtol 1e-8: 2.4 s of CPU, x and xdot within 2e-6 (the lift switches are not located;
+    # 1e-10 takes 22 s for 1e-7)
+    fl = pin_free_flight(ins, kin, gait.T, v0=gait.v0, thorax_moment=holding, rtol=1e-8)
+    assert fl["status"] == 0
+    ref = flapgym.simulate(monarch, gait, options=ModelOptions().tight(1e-11), outputs=False)
+    R, W = (np.array(a) for a in frames_of(kin, gait.T)[:2])
+    scale_x = np.abs(ref.x).max()
+    scale_v = np.abs(ref.v).max()
+    assert np.abs(fl["x"][-1] - ref.x_T).max() < 1e-5 * scale_x
+    assert np.abs(fl["v"][-1] - ref.v_T).max() < 1e-5 * scale_v
+    assert np.abs(fl["R"][-1] - R.reshape(3, 3)).max() < 1e-9
+    assert np.abs(fl["W"][-1] - W).max() < 1e-9 * np.abs(W).max()
