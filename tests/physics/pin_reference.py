@@ -9,7 +9,11 @@ rows of the equations of motion,
     M_bb a_b + M_bj a_j + b_b(q, v) = J_b^T f_ext,
 
 give the thorax's spatial acceleration a_b (docs/model.md, Free thorax; the x and W rows of
-the paper's eq 17 with the joint torques absent from them). Nothing here uses flapgym's
+the paper's eq 17 with the joint torques absent from them). Each part's external wrench acts
+on the part, so its moment about the joint reaches the thorax through the joint: the W row's
+aerodynamic generalized force is ``sum_i mu_i x Q_i F_i + Q_i M_i`` by virtual work, where eq
+16's f_a prints ``sum_i mu_i x Q_i F_i`` alone; ``thorax_row="paper"`` flies the latter (the
+free-thorax check value of docs/model.md is that one's). Nothing here uses flapgym's
 dynamics: only the bodies' data (masses, inertias, centres of mass, joint positions) and the
 external wrenches come in, so the result checks flapgym's free model from outside.
 
@@ -43,6 +47,7 @@ import pinocchio as pin
 
 __all__ = [
     "PARTS",
+    "THORAX_ROWS",
     "params_from_packed",
     "params_from_insect",
     "build_model",
@@ -55,6 +60,10 @@ __all__ = [
 ]
 
 PARTS = ("R", "L", "A")
+#: the thorax (W) row's aerodynamic generalized force (:func:`pin_free_accelerations`):
+#: ``virtual-work`` includes the wings' root moments ``Q_i M_i``, ``paper`` is eq 16's f_a
+#: as printed (``mu_i x Q_i F_i`` only)
+THORAX_ROWS = ("virtual-work", "paper")
 # joint ids in the model: 0 the universe, 1 the free flyer (thorax), then the parts
 JOINT_ID = {"B": 1, "R": 2, "L": 3, "A": 4}
 _NAMES = {"R": "right_wing", "L": "left_wing", "A": "abdomen"}
@@ -164,7 +173,8 @@ def base_acceleration(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.nda
 
 
 def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moments, gravity=9.81, *,
-                           x=(0.0, 0.0, 0.0), model=None, data=None, return_state=False):
+                           x=(0.0, 0.0, 0.0), model=None, data=None, thorax_row="virtual-work",
+                           return_state=False):
     """Floating-base accelerations of the 4-body insect (thorax B, right wing R, left wing L,
     abdomen A) with the three joint motions prescribed, by Pinocchio.
 
@@ -184,6 +194,12 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
     gravity: g (m/s^2), along +e3. x: (3,) thorax position (inertial, m); the accelerations do
         not depend on it. model: a model from :func:`build_model` to reuse (its gravity is used),
         data: its ``model.createData()`` to reuse.
+    thorax_row: ``"virtual-work"`` (default) applies each part's wrench to the part, so that its
+        moment about the joint reaches the thorax through the joint, as virtual work says: the W
+        row's aerodynamic generalized force is ``sum_i mu_i x Q_i F_i + Q_i M_i``.
+        ``"paper"``: the W row as eq 16's f_a prints it, ``sum_i mu_i x Q_i F_i`` without the
+        ``Q_i M_i``; done here by adding ``-sum_i Q_i M_i`` to the thorax moment (not physical:
+        the angular momentum then misses those moments; see :data:`THORAX_ROWS`).
     returns (xddot (3,) inertial, m/s^2; Wdot (3,) thorax frame, rad/s^2); with
         ``return_state=True`` also (model, data, q, v, a) of the solved state.
     """
@@ -196,6 +212,12 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
     q = configuration(R, Q, x)
     v = velocity(R, W, xdot, Wrel)
     aj = np.concatenate([np.asarray(Wdot_rel[p], dtype=float) for p in PARTS])
+    if thorax_row not in THORAX_ROWS:
+        raise ValueError(f"thorax_row must be one of {list(THORAX_ROWS)}, got {thorax_row!r}")
+    if thorax_row == "paper":
+        moments = dict(moments)
+        moments["B"] = np.asarray(moments.get("B", np.zeros(3)), dtype=float) - sum(
+            np.asarray(Q[p], dtype=float) @ np.asarray(moments[p], dtype=float) for p in PARTS if p in moments)
     ab = base_acceleration(model, data, q, v, aj, _fext(model, forces, moments))
     v_lin = v[:3]
     xddot = R @ (ab[:3] + pin.skew(W) @ v_lin)
@@ -223,7 +245,7 @@ def _project_so3(M: np.ndarray) -> np.ndarray:
 
 
 def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, thorax_moment=None,
-                    rtol=1e-9, atol=1e-14, t_eval=None):
+                    thorax_row="virtual-work", rtol=1e-9, atol=1e-14, t_eval=None):
     """Fly the free thorax from t = 0 to t1 (s) with Pinocchio's floating-base accelerations.
 
     The joint motions are flapgym's gait kinematics (``frames_of(kin, t)``, paper eqs 2-8) and
@@ -239,6 +261,7 @@ def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, t
     thorax_moment: optional callable ``(t, frames, xdot, FR, MR, FL, ML) -> (3,)`` giving an
         external moment on the thorax (thorax frame, about x); ``frames`` is flapgym's
         prescribed-frame tuple at t. None: the thorax is unactuated.
+    thorax_row: as in :func:`pin_free_accelerations`.
     returns a dict: ``t``, ``x`` (n, 3), ``v`` (n, 3), ``R`` (n, 3, 3), ``W`` (n, 3) at t_eval
         (default: t1 only), ``status``, ``nfev``.
     """
@@ -268,7 +291,7 @@ def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, t
         if thorax_moment is not None:
             moments["B"] = thorax_moment(t, fr, xdot, FR, MR, FL, ML)
         xdd, Wdot = pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, moments,
-                                           model=model, data=data)
+                                           model=model, data=data, thorax_row=thorax_row)
         return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot])
 
     y0 = np.concatenate([np.asarray(x0, dtype=float), np.asarray(v0, dtype=float), R0.ravel(), W0])

@@ -335,3 +335,57 @@ def test_held_free_flight_returns_the_prescribed_wingbeat(monarch):
     assert np.abs(fl["v"][-1] - ref.v_T).max() < 1e-5 * scale_v
     assert np.abs(fl["R"][-1] - R.reshape(3, 3)).max() < 1e-9
     assert np.abs(fl["W"][-1] - W).max() < 1e-9 * np.abs(W).max()
+
+
+def test_paper_thorax_row_misses_exactly_the_wing_root_moments(params):
+    """eq 16's f_a as printed puts only ``mu_i x Q_i F_i`` in the thorax (W) row; virtual work
+    of a part's wrench also gives ``Q_i M_i`` there. With the paper's row, dL_O/dt falls short of
+    the external moments by exactly ``R sum_i Q_i M_i`` (dP/dt unchanged); the default row
+    balances (test_momentum_balance)."""
+    rng = np.random.default_rng(13)
+    for _ in range(6):
+        st = _random_state(rng, loaded=True)
+        xdd, Wd = pin_free_accelerations(params, st["R"], st["W"], st["xdot"], st["Q"], st["Wrel"], st["Wdot_rel"],
+                                         st["forces"], st["moments"], G, x=st["x"], thorax_row="paper")
+        rate = _momentum_rate_fd(params, st, xdd, Wd, 1e-5)
+        F, T = _external_wrench(params, st, G)
+        missing = st["R"] @ sum(st["Q"][p] @ st["moments"][p] for p in PARTS if p in st["moments"])
+        assert np.abs(rate[0].sum(axis=-1) - F).max() < 1e-10 * np.abs(rate[0]).max()
+        assert np.abs(rate[1].sum(axis=-1) - (T - missing)).max() < 1e-10 * np.abs(rate[1]).max()
+        assert np.abs(missing).max() > 1e-3 * np.abs(rate[1]).max()  # the test would see it
+
+
+# the free-thorax check value after one hover wingbeat (docs/model.md, Free thorax)
+SPEC6B = dict(x=[-8.25298e-3, 0.0, 1.490057e-2], v=[-0.2437646, 0.0, 0.6097376], W=[0.0, 16.68758, 0.0],
+              R11=-0.8570013, R13=0.5153142)
+
+
+def _spec6b(monarch, rtol, thorax_row):
+    from pin_reference import pin_free_flight
+
+    gait = flapgym.load_gait("monarch-hover")
+    fl = pin_free_flight(pack_insect(monarch), gait.kin(), gait.T, v0=gait.v0, rtol=rtol, thorax_row=thorax_row)
+    assert fl["status"] == 0
+    return fl["x"][-1], fl["v"][-1], fl["W"][-1], fl["R"][-1]
+
+
+def test_spec6b_check_value_is_the_paper_thorax_row(monarch):
+    """The free-thorax check value (one hover wingbeat from R(0) = exp(theta_B(0) e2-hat),
+    W(0) = theta_B'(0) e2) is what Pinocchio flies with the paper's thorax row, to the 2e-6
+    that DOP853 at rtol 1e-8 reaches across the unlocated lift switches."""
+    x, v, W, R = _spec6b(monarch, 1e-8, "paper")
+    assert np.abs(x - SPEC6B["x"]).max() < 1e-5 * np.abs(SPEC6B["x"]).max()
+    assert np.abs(v - SPEC6B["v"]).max() < 1e-5 * np.abs(SPEC6B["v"]).max()
+    assert np.abs(W - SPEC6B["W"]).max() < 1e-5 * np.abs(SPEC6B["W"]).max()
+    assert abs(R[0, 0] - SPEC6B["R11"]) < 1e-5 and abs(R[0, 2] - SPEC6B["R13"]) < 1e-5
+
+
+@pytest.mark.slow
+def test_spec6b_check_value_tight(monarch):
+    """As above at rtol 1e-10 (22 s of CPU): v within 1e-6 m/s of the check value, x within
+    half a unit of its printed last digit (5e-9 m)."""
+    x, v, W, R = _spec6b(monarch, 1e-10, "paper")
+    assert np.abs(v - SPEC6B["v"]).max() < 1e-6
+    assert np.abs(x - SPEC6B["x"]).max() < 5e-9
+    assert np.abs(W - SPEC6B["W"]).max() < 1e-6 * np.abs(SPEC6B["W"]).max()
+    assert abs(R[0, 0] - SPEC6B["R11"]) < 1e-6 and abs(R[0, 2] - SPEC6B["R13"]) < 1e-6
