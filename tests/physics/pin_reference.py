@@ -36,6 +36,15 @@ Pinocchio's side of the mapping, written once here:
 - external wrenches are ``pin.Force(linear, angular)`` in each joint's local frame, the moment
   about the joint origin: exactly the blade-element F_i (part frame) and M_i (about the wing
   root, part frame) of the paper's eqs 9-15.
+
+Use from any test (tests/ is on sys.path, see tests/conftest.py)::
+
+    pytest.importorskip("pinocchio")
+    from physics.pin_reference import PinFreeThorax   # in tests/physics: from pin_reference import ...
+    xddot, Wdot = PinFreeThorax(pack_insect(insect, options), gait.kin()).accelerations(t, xdot, R, W)
+
+Checked in tests/physics/test_pin_reference.py (conventions, momentum balance, com at g, Newton,
+the prescribed model recovered under the body-holding moment, the free-thorax check value).
 """
 
 from __future__ import annotations
@@ -56,6 +65,7 @@ __all__ = [
     "pin_free_accelerations",
     "com_inertia",
     "default_initial_state",
+    "PinFreeThorax",
     "pin_free_flight",
 ]
 
@@ -244,54 +254,81 @@ def _project_so3(M: np.ndarray) -> np.ndarray:
     return U @ Vt
 
 
+class PinFreeThorax:
+    """The free thorax of one insect and gait on Pinocchio: :meth:`accelerations` at a state (t,
+    xdot, R, W) with the joint motions of flapgym's gait kinematics (``frames_of(kin, t)``, paper
+    eqs 2-8) and the wrenches of its blade elements (``wing_forces``, paper eqs 9-15) at that
+    free state; only the multibody dynamics is Pinocchio's. :func:`pin_free_flight` integrates it.
+
+    ins: flapgym's packed insect (``pack_insect``); kin: kinematics (``Gait.kin()``);
+    thorax_row: as in :func:`pin_free_accelerations`.
+    """
+
+    def __init__(self, ins, kin, thorax_row="virtual-work"):
+        from flapgym.physics.dynamics import live_aux
+
+        self.ins = np.asarray(ins, dtype=float)
+        self.kin = np.asarray(kin, dtype=float)
+        self.thorax_row = thorax_row
+        self.params = params_from_packed(self.ins)
+        self.model = build_model(self.params, self.params["g"])
+        self.data = self.model.createData()
+        self._aux = live_aux(self.ins)
+
+    def accelerations(self, t, xdot, R, W, thorax_moment=None):
+        """(xddot (3,) inertial m/s^2, Wdot (3,) thorax frame rad/s^2) at time t (s), thorax
+        velocity xdot (3,) inertial, attitude R (3,3) thorax -> inertial (used as given: pass a
+        rotation), angular velocity W (3,) thorax frame. thorax_moment: None, a (3,) moment
+        (thorax frame, about x), or a callable ``(t, frames, xdot, FR, MR, FL, ML) -> (3,)``
+        with ``frames`` flapgym's prescribed-frame tuple at t."""
+        from flapgym.physics.dynamics import wing_forces
+        from flapgym.physics.kinematics import frames_of
+
+        R = np.asarray(R, dtype=float)
+        xdot = np.asarray(xdot, dtype=float)
+        fr = frames_of(self.kin, t)
+        free = (tuple(R.ravel()), tuple(map(float, W)), (0.0, 0.0, 0.0)) + tuple(fr[3:])
+        FR, MR, FL, ML = wing_forces(self.ins, free, tuple(xdot), self._aux)
+        Q = {p: np.reshape(fr[3 + 3 * k], (3, 3)) for k, p in enumerate(PARTS)}
+        Wrel = {p: fr[4 + 3 * k] for k, p in enumerate(PARTS)}
+        Wdot_rel = {p: fr[5 + 3 * k] for k, p in enumerate(PARTS)}
+        moments = {"R": MR, "L": ML}
+        if callable(thorax_moment):
+            moments["B"] = thorax_moment(t, fr, xdot, FR, MR, FL, ML)
+        elif thorax_moment is not None:
+            moments["B"] = thorax_moment
+        return pin_free_accelerations(self.params, R, W, xdot, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, moments,
+                                      model=self.model, data=self.data, thorax_row=self.thorax_row)
+
+
 def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, thorax_moment=None,
                     thorax_row="virtual-work", rtol=1e-9, atol=1e-14, t_eval=None):
-    """Fly the free thorax from t = 0 to t1 (s) with Pinocchio's floating-base accelerations.
+    """Fly the free thorax from t = 0 to t1 (s) on :class:`PinFreeThorax`'s accelerations.
 
-    The joint motions are flapgym's gait kinematics (``frames_of(kin, t)``, paper eqs 2-8) and
-    the wrenches its blade elements (``wing_forces``, paper eqs 9-15) at the free state (R, W,
-    xdot); only the multibody dynamics is Pinocchio's. Integrated by scipy's DOP853 on
-    y = (x, xdot, R (9, row-major), W); each right-hand side uses the rotation nearest to the
-    carried R, and the returned R is projected onto SO(3). The lift switches are not located
-    (adaptive steps only), so agreement with an event-located integrator is ~rtol-limited.
+    Integrated by scipy's DOP853 on y = (x, xdot, R (9, row-major), W); each right-hand side
+    uses the rotation nearest to the carried R, and the returned R is projected onto SO(3).
+    The lift switches are not located (adaptive steps only): at rtol 1e-8 (2.4 s of CPU per
+    hover wingbeat) a wingbeat's x and xdot are good to about 2e-6 relative, at 1e-10 (22 s)
+    to 1e-7.
 
     ins: flapgym's packed insect (``pack_insect``); kin: kinematics (``Gait.kin()``).
     v0 (3,) initial velocity, inertial (m/s); x0 (3,) m; R0 (3,3), W0 (3,) rad/s thorax frame,
         default :func:`default_initial_state`.
-    thorax_moment: optional callable ``(t, frames, xdot, FR, MR, FL, ML) -> (3,)`` giving an
-        external moment on the thorax (thorax frame, about x); ``frames`` is flapgym's
-        prescribed-frame tuple at t. None: the thorax is unactuated.
+    thorax_moment: as in :meth:`PinFreeThorax.accelerations`; None: the thorax is unactuated.
     thorax_row: as in :func:`pin_free_accelerations`.
     returns a dict: ``t``, ``x`` (n, 3), ``v`` (n, 3), ``R`` (n, 3, 3), ``W`` (n, 3) at t_eval
         (default: t1 only), ``status``, ``nfev``.
     """
     from scipy.integrate import solve_ivp
 
-    from flapgym.physics.dynamics import live_aux, wing_forces
-    from flapgym.physics.kinematics import frames_of
-
-    ins = np.asarray(ins, dtype=float)
-    params = params_from_packed(ins)
-    model = build_model(params, params["g"])
-    data = model.createData()
-    aux = live_aux(ins)
+    ref = PinFreeThorax(ins, kin, thorax_row)
     init = default_initial_state(kin)
     R0 = init["R"] if R0 is None else np.asarray(R0, dtype=float)
     W0 = init["W"] if W0 is None else np.asarray(W0, dtype=float)
 
     def rhs(t, y):
         xdot, R, W = y[3:6], _project_so3(y[6:15].reshape(3, 3)), y[15:18]
-        fr = frames_of(kin, t)
-        FR, MR, FL, ML = wing_forces(ins, (tuple(R.ravel()), tuple(W), (0.0, 0.0, 0.0)) + tuple(fr[3:]),
-                                     tuple(xdot), aux)
-        Q = {p: np.reshape(fr[3 + 3 * k], (3, 3)) for k, p in enumerate(PARTS)}
-        Wrel = {p: fr[4 + 3 * k] for k, p in enumerate(PARTS)}
-        Wdot_rel = {p: fr[5 + 3 * k] for k, p in enumerate(PARTS)}
-        moments = {"R": MR, "L": ML}
-        if thorax_moment is not None:
-            moments["B"] = thorax_moment(t, fr, xdot, FR, MR, FL, ML)
-        xdd, Wdot = pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, moments,
-                                           model=model, data=data, thorax_row=thorax_row)
+        xdd, Wdot = ref.accelerations(t, xdot, R, W, thorax_moment)
         return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot])
 
     y0 = np.concatenate([np.asarray(x0, dtype=float), np.asarray(v0, dtype=float), R0.ravel(), W0])

@@ -10,7 +10,7 @@ import pytest
 pin = pytest.importorskip("pinocchio")
 
 from pin_reference import (  # noqa: E402
-    PARTS, JOINT_ID, build_model, com_inertia, configuration, params_from_insect, pin_free_accelerations, velocity,
+    PARTS, JOINT_ID, PinFreeThorax, build_model, com_inertia, configuration, params_from_insect, pin_free_accelerations, velocity,
 )
 
 import flapgym  # noqa: E402
@@ -280,6 +280,7 @@ def test_prescribed_model_is_the_held_free_model(monarch, case, options):
     the holding moment that pin solves for equals flapgym's body-holding torque."""
     params = params_from_insect(monarch, options.wing_centroid)
     gait = flapgym.load_gait(case)
+    ref = PinFreeThorax(pack_insect(monarch, options), gait.kin())
     rng = np.random.default_rng(21)
     for _ in range(12):
         t = rng.uniform(0.0, gait.T)
@@ -292,6 +293,10 @@ def test_prescribed_model_is_the_held_free_model(monarch, case, options):
                                          st["forces"], st["moments"], st["g"])
         assert _rel(xdd, st["xdd"]) < 1e-10
         assert np.abs(Wd - st["Wd"]).max() < 1e-10 * np.abs(st["Wd"]).max() + 1e-12
+        # the same through PinFreeThorax, which evaluates the blade elements at the free state
+        xdd2, Wd2 = ref.accelerations(t, v, st["R"], st["W"], st["tauB"])
+        assert _rel(xdd2, st["xdd"]) < 1e-10
+        assert np.abs(Wd2 - st["Wd"]).max() < 1e-10 * np.abs(st["Wd"]).max() + 1e-12
 
 
 def test_params_follow_the_wing_centroid_option(monarch):
