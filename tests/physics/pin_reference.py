@@ -57,6 +57,7 @@ import pinocchio as pin
 __all__ = [
     "PARTS",
     "THORAX_ROWS",
+    "V_ABDOMEN_PITCH",
     "params_from_packed",
     "params_from_insect",
     "build_model",
@@ -155,36 +156,55 @@ def velocity(R: np.ndarray, W, xdot, Wrel: Mapping) -> np.ndarray:
                           + [np.asarray(Wrel[p], dtype=float) for p in PARTS])
 
 
+_ZERO6 = np.zeros(6)
+
+
 def _fext(model: pin.Model, forces: Mapping, moments: Mapping) -> pin.StdVec_Force:
+    """One pin.Force (linear, angular) per joint in its local frame (none on the universe)."""
     fext = pin.StdVec_Force()
-    for _ in range(model.njoints):
-        fext.append(pin.Force.Zero())
-    for key, jid in JOINT_ID.items():
-        F = np.asarray(forces.get(key, np.zeros(3)), dtype=float)
-        M = np.asarray(moments.get(key, np.zeros(3)), dtype=float)
-        fext[jid] = pin.Force(F, M)
+    fext.append(pin.Force(_ZERO6))
+    for key in JOINT_ID:  # joints 1..4 in order
+        w = np.zeros(6)
+        if key in forces:
+            w[:3] = forces[key]
+        if key in moments:
+            w[3:] = moments[key]
+        fext.append(pin.Force(w))
     return fext
 
 
-_UPPER6 = np.triu(np.ones((6, 6), dtype=bool))
+_UPPER = np.triu(np.ones((15, 15), dtype=bool))
+
+
+#: index in Pinocchio's v of the abdomen's relative pitch rate (W_A's e2 component)
+V_ABDOMEN_PITCH = 6 + 3 * PARTS.index("A") + 1
 
 
 def base_acceleration(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a_joints: np.ndarray,
-                      fext: pin.StdVec_Force) -> np.ndarray:
+                      fext: pin.StdVec_Force, abdomen_pitch_torque=None) -> np.ndarray:
     """The unactuated base's spatial acceleration a_b (6,) (Pinocchio's (linear, angular), base
     frame) with the joint accelerations given: the base rows of ``M a + b = tau + J^T f_ext``
     with ``tau_b = 0``. RNEA at ``a = (0, a_j)`` gives ``M_bj a_j + b_b - (J^T f)_b``; then
-    ``a_b = -M_bb^{-1}`` of it."""
+    ``a_b = -M_bb^{-1}`` of it.
+
+    With ``abdomen_pitch_torque`` (N m) the abdomen's relative pitch acceleration is unknown
+    too (``a_joints``' entry for it is ignored), driven by that joint torque about the
+    abdomen's e2 axis: the rows of the base and of that degree of freedom are solved together,
+    and the 7-vector (a_b, theta_A'') is returned."""
+    free = list(range(6)) if abdomen_pitch_torque is None else list(range(6)) + [V_ABDOMEN_PITCH]
     a0 = np.concatenate([np.zeros(6), a_joints])
-    tau0 = pin.rnea(model, data, q, v, a0, fext)[:6].copy()
-    M6 = pin.crba(model, data, q)[:6, :6]
-    Mbb = np.where(_UPPER6, M6, M6.T)  # crba fills the upper triangle
-    return -np.linalg.solve(Mbb, tau0)
+    a0[free] = 0.0
+    rhs = -pin.rnea(model, data, q, v, a0, fext)[free]
+    if abdomen_pitch_torque is not None:
+        rhs[6] += float(abdomen_pitch_torque)
+    M = pin.crba(model, data, q)
+    M = np.where(_UPPER, M, M.T)  # crba fills the upper triangle
+    return np.linalg.solve(M[np.ix_(free, free)], rhs)
 
 
 def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moments, gravity=9.81, *,
                            x=(0.0, 0.0, 0.0), model=None, data=None, thorax_row="virtual-work",
-                           return_state=False):
+                           abdomen_pitch_torque=None, return_state=False):
     """Floating-base accelerations of the 4-body insect (thorax B, right wing R, left wing L,
     abdomen A) with the three joint motions prescribed, by Pinocchio.
 
@@ -210,8 +230,13 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
         ``"paper"``: the W row as eq 16's f_a prints it, ``sum_i mu_i x Q_i F_i`` without the
         ``Q_i M_i``; done here by adding ``-sum_i Q_i M_i`` to the thorax moment (not physical:
         the angular momentum then misses those moments; see :data:`THORAX_ROWS`).
-    returns (xddot (3,) inertial, m/s^2; Wdot (3,) thorax frame, rad/s^2); with
-        ``return_state=True`` also (model, data, q, v, a) of the solved state.
+    abdomen_pitch_torque: None (the abdomen's motion prescribed), or the joint torque tau_A2
+        (N m, about the abdomen's e2 axis; the passive abdomen's spring-damper, paper section
+        3.2): the abdomen's relative pitch acceleration theta_A'' is then solved for (the e2
+        entry of ``Wdot_rel["A"]`` is ignored, the others kept) and returned third.
+    returns (xddot (3,) inertial, m/s^2; Wdot (3,) thorax frame, rad/s^2), then theta_A''
+        (rad/s^2) with ``abdomen_pitch_torque``; with ``return_state=True`` also
+        (model, data, q, v, a) of the solved state.
     """
     R = np.asarray(R, dtype=float)
     W = np.asarray(W, dtype=float)
@@ -228,13 +253,19 @@ def pin_free_accelerations(params, R, W, xdot, Q, Wrel, Wdot_rel, forces, moment
         moments = dict(moments)
         moments["B"] = np.asarray(moments.get("B", np.zeros(3)), dtype=float) - sum(
             np.asarray(Q[p], dtype=float) @ np.asarray(moments[p], dtype=float) for p in PARTS if p in moments)
-    ab = base_acceleration(model, data, q, v, aj, _fext(model, forces, moments))
+    sol = base_acceleration(model, data, q, v, aj, _fext(model, forces, moments), abdomen_pitch_torque)
+    ab = sol[:6]
     v_lin = v[:3]
     xddot = R @ (ab[:3] + pin.skew(W) @ v_lin)
     Wdot = ab[3:].copy()
+    out = (xddot, Wdot)
+    if abdomen_pitch_torque is not None:
+        aj = aj.copy()
+        aj[V_ABDOMEN_PITCH - 6] = sol[6]
+        out = out + (float(sol[6]),)
     if return_state:
-        return xddot, Wdot, (model, data, q, v, np.concatenate([ab, aj]))
-    return xddot, Wdot
+        return out + ((model, data, q, v, np.concatenate([ab, aj])),)
+    return out
 
 
 # -- free flight over time: Pinocchio's accelerations, flapgym's blade elements and kinematics ---
@@ -249,9 +280,12 @@ def default_initial_state(kin) -> dict:
 
 
 def _project_so3(M: np.ndarray) -> np.ndarray:
-    """The rotation nearest to M (polar factor): the integrator carries R as 9 numbers."""
-    U, _, Vt = np.linalg.svd(M)
-    return U @ Vt
+    """The rotation nearest to M (its polar factor) for M within ~1e-6 of a rotation, by two
+    Newton-Schulz steps ``M (3 I - M^T M) / 2`` (each squares the distance from SO(3)): the
+    integrator carries R as 9 numbers, which drift off the group by about rtol."""
+    for _ in range(2):
+        M = M @ (1.5 * np.eye(3) - 0.5 * (M.T @ M))
+    return M
 
 
 class PinFreeThorax:
@@ -275,18 +309,25 @@ class PinFreeThorax:
         self.data = self.model.createData()
         self._aux = live_aux(self.ins)
 
-    def accelerations(self, t, xdot, R, W, thorax_moment=None):
+    def accelerations(self, t, xdot, R, W, thorax_moment=None, abdomen=None):
         """(xddot (3,) inertial m/s^2, Wdot (3,) thorax frame rad/s^2) at time t (s), thorax
         velocity xdot (3,) inertial, attitude R (3,3) thorax -> inertial (used as given: pass a
         rotation), angular velocity W (3,) thorax frame. thorax_moment: None, a (3,) moment
         (thorax frame, about x), or a callable ``(t, frames, xdot, FR, MR, FL, ML) -> (3,)``
-        with ``frames`` flapgym's prescribed-frame tuple at t."""
+        with ``frames`` flapgym's prescribed-frame tuple at t. abdomen: None (the gait's
+        abdomen law), or (theta_A, theta_A', tau_A2) of a passive abdomen (rad, rad/s, N m):
+        its attitude exp(theta_A e2-hat) and rate from the state, its pitch acceleration
+        solved under the joint torque tau_A2 and returned third (rad/s^2)."""
         from flapgym.physics.dynamics import wing_forces
         from flapgym.physics.kinematics import frames_of
 
         R = np.asarray(R, dtype=float)
         xdot = np.asarray(xdot, dtype=float)
         fr = frames_of(self.kin, t)
+        tau_A = None
+        if abdomen is not None:
+            thA, thA1, tau_A = (float(a) for a in abdomen)
+            fr = tuple(fr[:9]) + (tuple(pin.exp3(np.array([0.0, thA, 0.0])).ravel()), (0.0, thA1, 0.0), (0.0, 0.0, 0.0))
         free = (tuple(R.ravel()), tuple(map(float, W)), (0.0, 0.0, 0.0)) + tuple(fr[3:])
         FR, MR, FL, ML = wing_forces(self.ins, free, tuple(xdot), self._aux)
         Q = {p: np.reshape(fr[3 + 3 * k], (3, 3)) for k, p in enumerate(PARTS)}
@@ -298,11 +339,12 @@ class PinFreeThorax:
         elif thorax_moment is not None:
             moments["B"] = thorax_moment
         return pin_free_accelerations(self.params, R, W, xdot, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, moments,
-                                      model=self.model, data=self.data, thorax_row=self.thorax_row)
+                                      model=self.model, data=self.data, thorax_row=self.thorax_row,
+                                      abdomen_pitch_torque=tau_A)
 
 
 def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, thorax_moment=None,
-                    thorax_row="virtual-work", rtol=1e-9, atol=1e-14, t_eval=None):
+                    thorax_row="virtual-work", passive=False, rtol=1e-9, atol=1e-14, t_eval=None):
     """Fly the free thorax from t = 0 to t1 (s) on :class:`PinFreeThorax`'s accelerations.
 
     Integrated by scipy's DOP853 on y = (x, xdot, R (9, row-major), W); each right-hand side
@@ -316,8 +358,12 @@ def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, t
         default :func:`default_initial_state`.
     thorax_moment: as in :meth:`PinFreeThorax.accelerations`; None: the thorax is unactuated.
     thorax_row: as in :func:`pin_free_accelerations`.
+    passive: the abdomen's relative pitch is state too (paper section 3.2), from the gait's
+        theta_A(0), theta_A'(0), under flapgym's spring-damper law in ``kin``
+        (``flapgym.physics.passive.spring_torque``); ``thorax_moment`` then also gets
+        (theta_A, theta_A') as keyword ``abdomen``.
     returns a dict: ``t``, ``x`` (n, 3), ``v`` (n, 3), ``R`` (n, 3, 3), ``W`` (n, 3) at t_eval
-        (default: t1 only), ``status``, ``nfev``.
+        (default: t1 only), ``theta_A``, ``theta_A_dot`` (n,) when passive, ``status``, ``nfev``.
     """
     from scipy.integrate import solve_ivp
 
@@ -326,12 +372,26 @@ def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, t
     R0 = init["R"] if R0 is None else np.asarray(R0, dtype=float)
     W0 = init["W"] if W0 is None else np.asarray(W0, dtype=float)
 
+    from flapgym.physics.kinematics import angles_of
+    from flapgym.physics.passive import spring_torque
+
     def rhs(t, y):
         xdot, R, W = y[3:6], _project_so3(y[6:15].reshape(3, 3)), y[15:18]
-        xdd, Wdot = ref.accelerations(t, xdot, R, W, thorax_moment)
-        return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot])
+        if not passive:
+            xdd, Wdot = ref.accelerations(t, xdot, R, W, thorax_moment)
+            return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot])
+        thA, thA1 = y[18], y[19]
+        tm = thorax_moment
+        if callable(thorax_moment):
+            def tm(*args):
+                return thorax_moment(*args, abdomen=(thA, thA1))
+        xdd, Wdot, thA2 = ref.accelerations(t, xdot, R, W, tm, abdomen=(thA, thA1, spring_torque(ref.kin, thA, thA1)))
+        return np.concatenate([xdot, xdd, (R @ pin.skew(W)).ravel(), Wdot, [thA1, thA2]])
 
     y0 = np.concatenate([np.asarray(x0, dtype=float), np.asarray(v0, dtype=float), R0.ravel(), W0])
+    if passive:
+        a = angles_of(kin, 0.0)
+        y0 = np.concatenate([y0, [a[12], a[13]]])
     t_eval = np.array([t1]) if t_eval is None else np.asarray(t_eval, dtype=float)
     sol = solve_ivp(rhs, (0.0, t1), y0, method="DOP853", rtol=rtol, atol=atol, t_eval=t_eval)
     y = sol.y.T
@@ -339,4 +399,5 @@ def pin_free_flight(ins, kin, t1, *, v0, x0=(0.0, 0.0, 0.0), R0=None, W0=None, t
         "t": sol.t, "x": y[:, :3], "v": y[:, 3:6],
         "R": np.array([_project_so3(r.reshape(3, 3)) for r in y[:, 6:15]]), "W": y[:, 15:18],
         "status": sol.status, "nfev": sol.nfev,
+        **({"theta_A": y[:, 18], "theta_A_dot": y[:, 19]} if passive else {}),
     }

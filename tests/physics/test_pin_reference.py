@@ -394,3 +394,87 @@ def test_spec6b_check_value_tight(monarch):
     assert np.abs(x - SPEC6B["x"]).max() < 5e-9
     assert np.abs(W - SPEC6B["W"]).max() < 1e-6 * np.abs(SPEC6B["W"]).max()
     assert abs(R[0, 0] - SPEC6B["R11"]) < 1e-6 and abs(R[0, 2] - SPEC6B["R13"]) < 1e-6
+
+
+# -- passive abdomen: its relative pitch solved with the thorax's accelerations ----------------
+def test_passive_abdomen_torque_is_internal(params):
+    """A torque in the abdomen joint is internal: with the abdomen's pitch acceleration solved
+    under a random joint torque, forces and gravity off, the total momenta are conserved."""
+    rng = np.random.default_rng(17)
+    for _ in range(6):
+        st = _random_state(rng, loaded=False)
+        tau = rng.normal(0.0, 3e-5)
+        xdd, Wd, thA2 = pin_free_accelerations(params, st["R"], st["W"], st["xdot"], st["Q"], st["Wrel"],
+                                               st["Wdot_rel"], {}, {}, 0.0, x=st["x"], abdomen_pitch_torque=tau)
+        st["Wdot_rel"]["A"] = st["Wdot_rel"]["A"] * [1, 0, 1] + [0, thA2, 0]
+        rate = _momentum_rate_fd(params, st, xdd, Wd, 1e-5)
+        assert np.abs(rate[0].sum(axis=-1)).max() < 1e-10 * np.abs(rate[0]).max()
+        assert np.abs(rate[1].sum(axis=-1)).max() < 1e-10 * np.abs(rate[1]).max()
+
+
+def test_passive_abdomen_equals_flapgym_passive_under_the_holding_moment(monarch, params):
+    """flapgym's passive abdomen (prescribed thorax, theta_A a degree of freedom under joint
+    torque tau_A2, paper section 3.2) is pin's free thorax with the passive abdomen, held on the
+    prescribed attitude by the body-holding moment: the same xddot and theta_A''."""
+    from flapgym.physics.dynamics import live_aux, outputs_from, wing_forces
+    from flapgym.physics.passive import passive_accel, passive_frames
+
+    gait = flapgym.load_gait("monarch-hover")
+    ins, kin = pack_insect(monarch), gait.kin()
+    aux, out = live_aux(ins), np.zeros(L.O_LEN)
+    rng = np.random.default_rng(23)
+    for _ in range(10):
+        t, thA, thA1, tau = rng.uniform(0, gait.T), rng.uniform(-0.3, 1.0), rng.normal(0, 20), rng.normal(0, 2e-5)
+        v = np.asarray(gait.v0) + rng.normal(0.0, 0.3, 3)
+        fr = passive_frames(kin, t, thA, thA1)
+        FR, MR, FL, ML = wing_forces(ins, fr, tuple(v), aux)
+        xdd_f, thA2_f = passive_accel(ins, fr, FR, FL, tau)
+        frd = tuple(fr[:11]) + ((0.0, thA2_f, 0.0),)
+        outputs_from(ins, frd, (0.0, 0.0, 0.0), tuple(v), xdd_f, FR, MR, FL, ML, out)
+        R, W, Wd = np.reshape(fr[0], (3, 3)), np.array(fr[1]), np.array(fr[2])
+        Q = {p: np.reshape(fr[3 + 3 * k], (3, 3)) for k, p in enumerate(PARTS)}
+        Wrel = {p: np.array(fr[4 + 3 * k]) for k, p in enumerate(PARTS)}
+        Wdot_rel = {p: np.array(fr[5 + 3 * k]) for k, p in enumerate(PARTS)}
+        Wdot_rel["A"] = np.array([0.0, 1e3, 0.0])  # ignored: solved for
+        xdd, Wdp, thA2 = pin_free_accelerations(
+            params, R, W, v, Q, Wrel, Wdot_rel, {"R": FR, "L": FL}, {"R": MR, "L": ML, "B": out[L.O_TAUB:L.O_TAUB + 3]},
+            ins[L.I_G], abdomen_pitch_torque=tau)
+        assert _rel(xdd, xdd_f) < 1e-10
+        assert thA2 == pytest.approx(thA2_f, rel=1e-10)
+        assert np.abs(Wdp - Wd).max() < 1e-10 * np.abs(Wd).max() + 1e-12
+
+
+@pytest.mark.slow
+def test_held_passive_free_flight_returns_flapgym_passive(monarch):
+    """(slow: 3 s of CPU; the instantaneous passive check above runs by default.) The paper's hover spring-damper on the abdomen (section 3.2), thorax flown free by pin
+    under the moment that holds it on its prescribed attitude (flapgym's body-holding torque of
+    the passive model): after one wingbeat x, xdot, theta_A, theta_A' equal flapgym's passive
+    model's (prescribed thorax)."""
+    from flapgym.passive import SpringDamperLaw, simulate_passive
+    from flapgym.passive.study import _kin_with_law
+    from flapgym.physics.dynamics import live_aux, outputs_from, wing_forces
+    from flapgym.physics.passive import passive_accel, passive_frames, spring_torque
+    from pin_reference import pin_free_flight
+
+    gait, law = flapgym.load_gait("monarch-hover"), SpringDamperLaw.paper("hover")
+    ins, kin = pack_insect(monarch), _kin_with_law(flapgym.load_gait("monarch-hover"), law)
+    aux, out = live_aux(ins), np.zeros(L.O_LEN)
+
+    def holding(t, fr, xdot, *_, abdomen):
+        fr = passive_frames(kin, t, *abdomen)
+        FR, MR, FL, ML = wing_forces(ins, fr, tuple(xdot), aux)
+        xdd, thA2 = passive_accel(ins, fr, FR, FL, spring_torque(kin, *abdomen))
+        outputs_from(ins, tuple(fr[:11]) + ((0.0, thA2, 0.0),), (0.0, 0.0, 0.0), tuple(xdot), xdd,
+                     FR, MR, FL, ML, out)
+        return out[L.O_TAUB:L.O_TAUB + 3].copy()
+
+    fl = pin_free_flight(ins, kin, gait.T, v0=gait.v0, thorax_moment=holding, passive=True, rtol=1e-8)
+    assert fl["status"] == 0
+    ref = simulate_passive(monarch, gait, law, periods=1, outputs=False, options=ModelOptions().tight(1e-10))
+    y = ref.y
+    assert np.abs(fl["x"][-1] - y[-1, :3]).max() < 1e-5 * np.abs(y[:, :3]).max()
+    assert np.abs(fl["v"][-1] - y[-1, 3:6]).max() < 1e-5 * np.abs(y[:, 3:6]).max()
+    assert fl["theta_A"][-1] == pytest.approx(y[-1, 6], rel=1e-5)
+    assert fl["theta_A_dot"][-1] == pytest.approx(y[-1, 7], abs=1e-5 * np.abs(y[:, 7]).max())
+    R = np.reshape(frames_of(gait.kin(), gait.T)[0], (3, 3))
+    assert np.abs(fl["R"][-1] - R).max() < 1e-9
