@@ -451,13 +451,13 @@ def test_held_passive_free_flight_returns_flapgym_passive(monarch):
     the passive model): after one wingbeat x, xdot, theta_A, theta_A' equal flapgym's passive
     model's (prescribed thorax)."""
     from flapgym.passive import SpringDamperLaw, simulate_passive
-    from flapgym.passive.study import _kin_with_law
     from flapgym.physics.dynamics import live_aux, outputs_from, wing_forces
     from flapgym.physics.passive import passive_accel, passive_frames, spring_torque
     from pin_reference import pin_free_flight
 
     gait, law = flapgym.load_gait("monarch-hover"), SpringDamperLaw.paper("hover")
-    ins, kin = pack_insect(monarch), _kin_with_law(flapgym.load_gait("monarch-hover"), law)
+    ins, kin = pack_insect(monarch), gait.kin()
+    kin[L.K_SPRING_K], kin[L.K_SPRING_C], kin[L.K_SPRING_T0] = law.k, law.c, law.tau_0  # the law's slots
     aux, out = live_aux(ins), np.zeros(L.O_LEN)
 
     def holding(t, fr, xdot, *_, abdomen):
