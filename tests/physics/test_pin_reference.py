@@ -1,8 +1,8 @@
 """The Pinocchio reference of the free-thorax dynamics (``pin_reference``) checked on its own:
 frame and inertia conventions, momentum balance (conservation with the forces off), the
-centre of mass falling at g, Newton's law, and agreement with flapgym's prescribed model
-(eq 18) when the thorax is held on its prescribed motion by the moment the prescribed run
-implies (SPEC-free: the check values are the paper model's, docs/model.md)."""
+centre of mass falling at g, Newton's law, agreement with flapgym's prescribed model (eq 18)
+and passive abdomen when the thorax is held on its prescribed motion by the moment the
+prescribed run implies, and the free-thorax check value (docs/model.md, Free thorax)."""
 
 import numpy as np
 import pytest
