@@ -332,6 +332,10 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
                "best_model": {k: steady.best_record.get(k) for k in keys},
                "final_model": {k: steady.final_record.get(k) for k in keys},
                "checkpoints": [f"model_{s}_steps.zip" for s in checkpoint.saved]}
+    from flapgym.rl.evaluation import optimizer_reference
+
+    ref = optimizer_reference(args.env, env_kwargs)  # the yardstick of the summary's last line
+    summary["optimizer"] = None if ref is None else {"gait": ref[0], "J": ref[1]}
     ev = out / "evaluations.npz"
     if ev.exists():
         z = np.load(ev)
@@ -342,6 +346,8 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def describe(summary: dict[str, Any]) -> str:
+    """The end of a run in three lines; the last states the learned gait's J against the
+    optimizer's gait of the same problem (``summary["optimizer"]``, shipped with flapgym)."""
     b, f = summary["best_model"], summary["final_model"]
     why = ("the lowest steady J among evaluations that are periodic and hold the start" if b["criteria_met"] else
            "no evaluation was periodic and within reach of the start: this is the final policy")
@@ -349,7 +355,26 @@ def describe(summary: dict[str, Any]) -> str:
         f"best_model.zip: step {b['timesteps']}, steady J {b['J_mean']:.5g} ({why})",
         f"final_model.zip: step {f['timesteps']}, steady J {f['J_mean']:.5g}, max |dv| {f['dv_max']:.2g} m/s, "
         f"drift {f['position_drift_per_wingbeat_max']:.2g} m/wingbeat, {f['position_error_max']:.3g} m from the start",
+        against_optimizer(summary),
     ])
+
+
+def against_optimizer(summary: dict[str, Any]) -> str:
+    """``best model: J 0.0294 = 1.030x the optimizer's 0.02865, periodic, 4 mm from the start``:
+    the best model's steady J (the env's 101 samples per wingbeat, within 0.1 % of the
+    1001-sample J) over the optimizer gait's, whether it flies periodically (the selection's
+    --select-dv and --select-drift) and how far from the start it holds."""
+    b, ref, sel = summary["best_model"], summary.get("optimizer"), summary["selection"]
+    periodic = b["dv_max"] <= sel["dv_max"] and b["position_drift_per_wingbeat_max"] <= sel["drift_max"]
+    state = "periodic" if periodic else (f"not periodic (max |dv| {b['dv_max']:.2g} m/s, "
+                                         f"drift {b['position_drift_per_wingbeat_max']:.2g} m/wingbeat)")
+    where = f"{1000 * b['position_error_max']:.0f} mm from the start"
+    if b["position_error_max"] > sel["position_error_max"]:
+        where += f" (more than the {1000 * sel['position_error_max']:.0f} mm the best model must hold: train longer)"
+    if ref is None:
+        return f"best model: J {b['J_mean']:.4g}, {state}, {where} (flapgym ships no optimizer gait for this task)"
+    return (f"best model: J {b['J_mean']:.4g} = {b['J_mean'] / ref['J']:.3f}x the optimizer's {ref['J']:.4g}, "
+            f"{state}, {where}")
 
 
 def main(argv=None) -> int:

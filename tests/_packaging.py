@@ -3,6 +3,9 @@
 A venv "borrows" the dependencies (numpy, numba, gymnasium, torch, ...) of the running
 interpreter through a ``.pth`` line, so no network is needed for them; flapgym itself comes
 only from the wheel. Packages installed into the venv itself come first on its path.
+:func:`borrow_only` borrows just the distributions a set of requirements needs (their
+closure over the running interpreter's installed ones): what ``pip install "flapgym[rl]"``
+would bring, and nothing else.
 """
 
 from __future__ import annotations
@@ -60,6 +63,68 @@ def make_venv(path: Path, *, borrow: bool = True) -> Path:
         site = run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip()
         Path(site, "_borrowed_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     return py
+
+
+def wheel_requirements(wheel: Path, extras: tuple[str, ...] = ()) -> list[str]:
+    """The wheel's ``Requires-Dist`` lines for the core and ``extras`` (markers evaluated here)."""
+    import zipfile
+
+    from packaging.requirements import Requirement
+
+    with zipfile.ZipFile(wheel) as z:
+        meta = z.read(next(n for n in z.namelist() if n.endswith(".dist-info/METADATA"))).decode()
+    out = []
+    for line in meta.splitlines():
+        if line.startswith("Requires-Dist:"):
+            r = Requirement(line.split(":", 1)[1].strip())
+            if r.marker is None or any(r.marker.evaluate({"extra": e}) for e in ("", *extras)):
+                out.append(f"{r.name}{'[' + ','.join(sorted(r.extras)) + ']' if r.extras else ''}")
+    return out
+
+
+def requirement_closure(requirements: list[str]) -> set[str]:
+    """The installed distributions (names) that ``requirements`` need, transitively, with their
+    extras' requirements; raises if one is not installed in the running interpreter."""
+    from importlib import metadata
+
+    from packaging.requirements import Requirement
+    from packaging.utils import canonicalize_name
+
+    seen: set[tuple[str, frozenset]] = set()
+    names: set[str] = set()
+    todo = [Requirement(r) for r in requirements]
+    while todo:
+        req = todo.pop()
+        key = (canonicalize_name(req.name), frozenset(req.extras))
+        if key in seen:
+            continue
+        seen.add(key)
+        dist = metadata.distribution(req.name)  # PackageNotFoundError: the closure is not installed here
+        names.add(dist.metadata["Name"])
+        for line in dist.requires or []:
+            r = Requirement(line)
+            if r.marker is None or any(r.marker.evaluate({"extra": e}) for e in ("", *req.extras)):
+                todo.append(r)
+    return names
+
+
+def borrow_only(py: Path, requirements: list[str], folder: Path) -> set[str]:
+    """Let the venv of ``py`` import exactly the running interpreter's distributions that
+    ``requirements`` need (:func:`requirement_closure`): their top-level files are symlinked
+    into ``folder``, which a ``.pth`` of the venv adds to its path. Returns their names."""
+    from importlib import metadata
+
+    names = requirement_closure(requirements)
+    folder.mkdir(parents=True)
+    for name in names:
+        dist = metadata.distribution(name)
+        for top in {f.parts[0] for f in dist.files or [] if f.parts and f.parts[0] != ".."}:
+            src, dst = Path(dist.locate_file(top)), folder / top
+            if src.exists() and not dst.exists() and not top.endswith(".pth"):
+                dst.symlink_to(src)
+    site = run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip()
+    Path(site, "_borrowed_deps.pth").write_text(f"{folder}\n")
+    return names
 
 
 def build_wheel(tmp: Path, setuptools_spec: str) -> Path:

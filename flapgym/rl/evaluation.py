@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["make_eval_env", "rollout", "steady_figures", "STEADY_WINGBEATS"]
+__all__ = ["make_eval_env", "rollout", "steady_figures", "optimizer_reference", "STEADY_WINGBEATS"]
 
 STEADY_WINGBEATS = 10  # the wingbeats at the end of a rollout that count as its steady state
 
@@ -76,3 +76,28 @@ def steady_figures(rows: list[dict[str, Any]], last: int = STEADY_WINGBEATS) -> 
         "mean_power": float(np.mean([r["mean_power"] for r in tail])),
         "reward_mean": float(np.mean([r["reward"] for r in tail])),
     }
+
+
+def optimizer_reference(env_id: str, env_kwargs: dict[str, Any] | None = None) -> tuple[str, float] | None:
+    """The optimizer's gait of an env's problem and its J, as the yardstick of a learned gait:
+    ``(gait name, J)`` for the shipped optimizer gait of the env's task
+    (``flapgym/data/gaits/optimized/<task>[-fixed-abdomen].yaml``, ``flapgym optimize``), J on
+    the paper's 1001-sample grid (eq 19); None when the package ships none for that task."""
+    import gymnasium as gym
+
+    import flapgym.envs  # noqa: F401  (registers the ids)
+    from flapgym.envs.gust import optimizer_gait_path
+    from flapgym.model.gait import load_gait
+    from flapgym.sim.simulate import simulate
+
+    env = gym.make(env_id, **(env_kwargs or {}))
+    try:
+        task = env.unwrapped.task
+        abdomen = bool(task.options.abdomen)
+        path = optimizer_gait_path(task.name, abdomen)
+        if path is None:
+            return None
+        gait = load_gait(path)
+        return path.stem, float(simulate(task.insect, gait, abdomen=abdomen, options=task.options.model_options()).J)
+    finally:
+        env.close()

@@ -16,7 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from _packaging import ROOT, build_wheel, clean_env, make_venv, run, setuptools_floor, skip_without_rl_zoo3
+from _packaging import (ROOT, borrow_only, build_wheel, clean_env, make_venv, run, setuptools_floor,
+                        skip_without_rl_zoo3, wheel_requirements)
 
 pytestmark = pytest.mark.slow
 
@@ -43,6 +44,30 @@ def installed(tmp_path_factory):
     outside = tmp / "elsewhere"
     outside.mkdir()
     return wheel, py, tmp / "venv", outside
+
+
+def test_rl_extra_alone_trains_the_default(installed, tmp_path):
+    """``pip install "flapgym[rl]"`` brings everything train.py's default (ARS, sb3-contrib) needs:
+    a venv with the wheel and only the distributions of the core and the ``rl`` extra (borrowed
+    from this interpreter, their closure and nothing more: no rl-zoo3, which also brings
+    sb3-contrib) starts the default training from outside the repo and writes a checkpoint."""
+    wheel = installed[0]
+    py = make_venv(tmp_path / "venv", borrow=False)
+    run([py, "-m", "pip", "install", "-q", "--no-deps", wheel])
+    names = borrow_only(py, wheel_requirements(wheel, ("rl",)), tmp_path / "rl-deps")
+    assert "sb3_contrib" in {n.replace("-", "_").lower() for n in names}
+    code = ("import importlib.util as u, flapgym; assert {venv!r} in flapgym.__file__; "
+            "assert u.find_spec('sb3_contrib') and not u.find_spec('rl_zoo3'); print('OK')")
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    assert run([py, "-c", code.format(venv=str(tmp_path / "venv"))], cwd=outside, env=clean_env()).stdout.startswith("OK")
+    out = outside / "run"
+    # one ARS iteration: 16 candidates x 100 wingbeats
+    r = run([py, ROOT / "agents" / "train.py", "--env", "flapgym/MonarchHover-v0", "--timesteps", "1600",
+             "--out", out, "--quiet"], cwd=outside, env=clean_env(), timeout=1800)
+    assert sorted(p.name for p in (out / "checkpoints").glob("model_*_steps.zip")), r.stdout[-2000:]
+    assert (out / "config.yml").read_text().startswith("env_id: flapgym/MonarchHover-v0\nalgo: ars\n")
+    assert r.stdout.strip().splitlines()[-1].startswith("best model: J "), r.stdout[-2000:]
 
 
 def test_setuptools_below_the_floor_fails(tmp_path):
