@@ -15,8 +15,10 @@ optimizer's gait of the same problem (benchmarks/results/optimizer_gaits/) and
 optimizer on the learned gait's periodic orbit and whether the bar holds: J <= 1.02 x
 (hover) or 1.03 x (the others), steady |dv| <= 1e-4 m/s, drift <= 1e-5 m per wingbeat and,
 for hover, within 2 cm of the start. ``--write-docs`` replaces the block between
-``<!-- rl-protocol:begin -->`` and ``<!-- rl-protocol:end -->`` of docs/agents.md and README.md
-with it. ``--jobs 2`` runs two trainings at a time, each pinned to its own core (taskset).
+``<!-- rl-protocol:begin -->`` and ``<!-- rl-protocol:end -->`` of docs/agents.md with it (copy
+``OUT/protocol.md``, ``protocol.json`` and ``summary/summary.md`` to benchmarks/results/rl_protocol/
+too: ``benchmarks/docs_blocks.py`` regenerates the docs' blocks from there, and its test fails
+on a block that differs). ``--jobs 2`` runs two trainings at a time, each pinned to its own core (taskset).
 Everything is written inside ``--out``. A rerun with the same ``--out`` keeps every job that
 had finished (its ``compare.json`` written, its training of the same budget and of the config
 the job would resolve now: env, seed, the shipped default algorithm, its hyperparameters and
@@ -195,7 +197,7 @@ def main(argv=None) -> int:
     p.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
     p.add_argument("--fresh", action="store_true", help="run every job again, also those that had finished")
     p.add_argument("--write-docs", action="store_true", help="put the table into the docs' protocol blocks")
-    p.add_argument("--docs", type=Path, nargs="+", default=[ROOT / "docs" / "agents.md", ROOT / "README.md"],
+    p.add_argument("--docs", type=Path, nargs="+", default=[ROOT / "docs" / "agents.md"],
                    help="files whose protocol block --write-docs replaces")
     a = p.parse_args(argv)
     if a.budget_min <= 0 or a.jobs < 1:
