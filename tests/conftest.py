@@ -15,7 +15,7 @@ def compiled_from_the_cache():
     so that every test process loads the simulator's kernels from the cache.
 
     A kernel compiled in the process that runs it and the same kernel loaded from the cache
-    can differ in the last bits (docs: README, "Developing flapgym"). With two xdist workers
+    can differ in the last bits (docs/performance.md, "Developing flapgym"). With two xdist workers
     sharing one cache, one worker could load the single-row entry that the other had just
     written while compiling the batched one itself, and the bit-for-bit comparisons between
     the two paths failed on a clean clone. Loading both from the cache makes them agree;
