@@ -205,11 +205,13 @@ def outside_blocks(text: str) -> str:
 
 _NUM = r"\d+(?:\.\d+)?"
 # (what, pattern): ratios to a yardstick ("1.0033 x", "1.03x", "1.0070-1.0143 x"), position RMS
-# in cm ("RMS 0.116 cm", "RMS 0.23-0.25 cm") and settle times ("settle 16-21 wingbeats")
+# in cm ("RMS 0.116 cm", "RMS 0.23-0.25 cm"), settle times ("settle 16-21 wingbeats") and
+# success rates ("recovers 25.3 %", "succeeds in 99.7-100 % of the trials")
 FIGURES = (
     ("ratio", re.compile(rf"(?<![\w.])(\d\.\d{{2,}}(?:\s?-\s?\d\.\d{{2,}})?)\s?x\b")),
     ("RMS", re.compile(rf"RMS[^.;()\d]{{0,40}}?({_NUM}(?:\s?-\s?{_NUM})?)\s?cm")),
     ("settle", re.compile(rf"settle[^.;()\d]{{0,30}}?({_NUM}(?:\s?-\s?{_NUM})?)\s?wingbeats")),
+    ("success", re.compile(rf"(?:success|recover)[^.;()\d]{{0,40}}?({_NUM}(?:\s?-\s?{_NUM})?)\s?%")),
 )
 
 
@@ -295,7 +297,8 @@ def unheld_figures(text: str, values: dict[str, list[float]]) -> list[str]:
 def problems(root: Path = ROOT, results: Path = RESULTS) -> list[str]:
     """Every stale block and unheld figure of :data:`DOCS` under ``root``."""
     out = []
-    values = {None: recorded_numbers(results), "settle": recorded_numbers(results, "settle")}
+    values = {None: recorded_numbers(results), "settle": recorded_numbers(results, "settle"),
+              "success": recorded_numbers(results, "success")}
     for rel in DOCS:
         f = root / rel
         if not f.exists():

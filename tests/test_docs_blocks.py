@@ -70,6 +70,7 @@ def test_a_stale_block_fails(blocks, tree):
     ("The shipped default reached 1.0123 x the optimizer's J.", "ratio '1.0123 x'"),
     ("ARS held position with an RMS of 0.318 cm.", "RMS"),
     ("The LQR settles in 37-39 wingbeats.", "settle"),
+    ("Flown open loop, the gait recovers 31.7 % of the trials.", "success"),
 ])
 def test_a_stale_figure_in_prose_fails(blocks, tree, planted, what):
     agents = tree / "docs" / "agents.md"
@@ -81,8 +82,9 @@ def test_a_stale_figure_in_prose_fails(blocks, tree, planted, what):
 def test_a_recorded_figure_in_prose_passes(blocks, tree):
     rob = blocks._json("closed_loop/robustness_default_320.json")["results"]["lqr"]
     agents = tree / "docs" / "agents.md"
-    agents.write_text(agents.read_text() + f"\nThe LQR holds an RMS of {100 * rob['position_error_rms']:.3g} cm "
-                      f"and settles in {rob['settle_wingbeats_median']:.0f} wingbeats.\n")
+    agents.write_text(agents.read_text() + f"\nThe LQR holds an RMS of {100 * rob['position_error_rms']:.3g} cm, "
+                      f"settles in {rob['settle_wingbeats_median']:.0f} wingbeats and has a success rate of "
+                      f"{100 * rob['success_rate']:.3g} %.\n")
     assert blocks.problems(root=tree) == []
 
 
