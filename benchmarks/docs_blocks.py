@@ -92,6 +92,21 @@ def block_quick_train() -> str:
             f"The 30-minute protocol reaches {_spread(med, '{:.3f}')} x (medians, Results below).")
 
 
+def block_main_job() -> str:
+    """The main command's parts timed from a fresh clone (benchmarks/main_job.sh)."""
+    f = RESULTS / "main_job.json"
+    if not f.exists():
+        return "(not measured yet: `bash benchmarks/main_job.sh WORKDIR`)"
+    d = json.loads(f.read_text())
+    w = d["wall_s"]
+    install = sum(w[k] for k in ("venv", "pip-upgrade", "torch", "install"))
+    return (f"From a fresh clone in a fresh venv with an empty compile cache on this project's 2-core machine "
+            f"({d['date'][:10]}, load average {d['loadavg']:.0f}, `bash benchmarks/main_job.sh`), wall time: install "
+            f"{install:.0f} s (torch {w['torch']:.0f} s, flapgym and the `rl`, `plot` extras with the ahead-of-time "
+            f"compile {w['install']:.0f} s), `simulate` {w['simulate']:.0f} s, `reproduce --quick` {w['reproduce']:.0f} s "
+            f"(it compiles the Floquet and passive models), training {w['train']:.0f} s; venv {d['venv_size']}B.")
+
+
 def block_reproduced_rows() -> list[str]:
     d = _json("reproduced.json")
     c = d["cases"]
@@ -176,6 +191,7 @@ def block_robustness_rl() -> str:
 
 BLOCKS: dict[str, Callable[[], str]] = {
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
+    "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,
 }
 

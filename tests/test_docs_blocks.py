@@ -45,7 +45,7 @@ def test_every_block_and_figure_is_current(blocks):
 def test_the_docs_have_their_blocks(blocks):
     have = {rel: {n for n, _ in blocks.blocks_in((ROOT / rel).read_text())} for rel in blocks.DOCS
             if (ROOT / rel).exists()}
-    assert {"results", "quick-train"} <= have["README.md"]
+    assert {"results", "quick-train", "main-job"} <= have["README.md"]
     assert {"rl-protocol", "rl-runs"} <= have["docs/agents.md"]
     assert "robustness-rl" in have["docs/closed_loop.md"]
     assert "optimizer-table" in have["docs/optimizer.md"]
