@@ -24,8 +24,16 @@ keeps its best model in ``best_by_reward/best_model.zip``.
 
 Checkpoints every ``--checkpoint-freq`` steps, every ``--checkpoint-minutes`` of wall time
 and at the end, written atomically (flapgym.rl.AtomicCheckpoint); ``--resume`` continues
-from the newest readable one (a truncated one is skipped with a message). Bad arguments exit
-with status 2 and one line.
+from the newest readable one (a truncated one is skipped with a message).
+
+Runs that cannot be lost: one run at a time holds ``--out`` (the lock of ``flapgym
+optimize``, ``OUT/.flapgym.lock``; a second run is refused with the holder's pid); a folder
+that holds a run is never started afresh or relabelled (without ``--resume`` it is refused;
+``--resume`` refuses, naming the difference, an env, algorithm, seed, env keywords or
+hyperparameters other than the run's ``config.yml``; only ``--timesteps`` may change); the
+progress log (``logs/progress.csv``), ``evaluations.npz`` and ``steady_evals.jsonl`` are
+appended to across resumes, never truncated (also after a ``kill -9``). Bad arguments exit
+with status 2 and one line, before anything is written.
 """
 
 from __future__ import annotations
@@ -41,6 +49,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from flapgym.errors import FlapgymValueError
+
 ROOT = Path(__file__).resolve().parent.parent
 # flapgym.rl.algos.ALGOS, listed here so that --help and argument errors do not import torch
 ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
@@ -53,7 +63,17 @@ _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "e
              "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs"}
 
 
-class TrainError(Exception):
+#: --seed range (numpy's and torch's seeds are 32-bit)
+MAX_SEED = 2**32 - 1
+#: --n-envs range
+MAX_N_ENVS = 1024
+#: --timesteps range
+MAX_TIMESTEPS = 10**9
+#: keys of config.yml that identify a run: a resume must match them all
+RUN_IDENTITY = ("env_id", "algo", "seed", "n_envs", "vec_env", "env_kwargs", "hyperparams")
+
+
+class TrainError(FlapgymValueError):
     """A bad argument or input: train.py prints ``train.py: error: <message>`` and exits 2."""
 
 
@@ -64,18 +84,17 @@ def config_dir() -> Path:
 
 def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[str, Any]:
     """The env id's entry of ``configs/agents/<algo>.yml`` (or ``conf``), YAML anchors resolved."""
+    from flapgym._files import load_mapping_file
+
     path = conf or config_dir() / f"{algo}.yml"
-    try:
-        d = yaml.safe_load(path.read_text())
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
-        raise TrainError(f"hyperparameter file {path} cannot be read ({type(e).__name__})") from None
+    d = load_mapping_file(path, "hyperparameter")
     if not isinstance(d, dict):
         raise TrainError(f"hyperparameter file {path} must be a mapping of env ids to settings")
     if env_id in d:
         return dict(d[env_id])
     if "default" in d:
         return dict(d["default"])
-    raise TrainError(f"{path} has no entry for {env_id!r} (keys: {sorted(d)})")
+    raise TrainError(f"{path} has no entry for {env_id!r} (keys: {sorted(map(str, d))})")
 
 
 def merged_env_kwargs(hp: dict[str, Any], cli: dict[str, Any]) -> dict[str, Any]:
@@ -170,12 +189,16 @@ def config_callbacks(hp: dict[str, Any]) -> list:
 
 
 def parse_args(argv=None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from flapgym.cli import script_parser
+
+    p = script_parser("train.py", __doc__.split("\n\n")[0])
     p.add_argument("--env", default="flapgym/MonarchHover-v0", help="environment id")
     p.add_argument("--algo", choices=ALGOS, default=DEFAULT_ALGO, help=f"algorithm (default {DEFAULT_ALGO})")
-    p.add_argument("--timesteps", type=int, default=None, help="training wingbeats (default: the config's n_timesteps)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: the config's n_envs or 1)")
+    p.add_argument("--timesteps", type=int, default=None,
+                   help=f"training wingbeats, 1 to {MAX_TIMESTEPS} (default: the config's n_timesteps)")
+    p.add_argument("--seed", type=int, default=0, help=f"seed, 0 to {MAX_SEED} (default 0)")
+    p.add_argument("--n-envs", type=int, default=None,
+                   help=f"parallel envs, 1 to {MAX_N_ENVS} (default: the config's n_envs or 1)")
     p.add_argument("--out", type=Path, required=True, help="output folder (everything is written inside it)")
     p.add_argument("--conf", type=Path, default=None, help="hyperparameter file (rl-zoo3 format)")
     p.add_argument("--env-kwargs", type=str, default="{}", help="JSON dict passed to gymnasium.make")
@@ -200,9 +223,14 @@ def parse_args(argv=None) -> argparse.Namespace:
 
 
 def check_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Validate the arguments before any work; returns the env kwargs."""
+    """Validate the arguments before any work (nothing is written); returns the env kwargs."""
+    from flapgym.cli._checks import check_int, check_out_dir
+
     if args.timesteps is not None and args.timesteps <= 0:
         raise TrainError(f"--timesteps must be > 0, got {args.timesteps}")
+    check_int("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
+    check_int("--seed", args.seed, 0, MAX_SEED)
+    check_int("--n-envs", args.n_envs, 1, MAX_N_ENVS)
     if args.steady_wingbeats < 11:
         raise TrainError(f"--steady-wingbeats must be >= 11 (10 steady ones after a transient), "
                          f"got {args.steady_wingbeats}")
@@ -224,20 +252,63 @@ def check_args(args: argparse.Namespace) -> dict[str, Any]:
 
     import flapgym.envs  # noqa: F401  (registers the ids)
 
+    ids = sorted(k for k in gym.registry if k.startswith("flapgym/"))
     try:
         gym.spec(args.env)
     except gym.error.Error as e:
-        ids = sorted(k for k in gym.registry if k.startswith("flapgym/"))
         raise TrainError(f"--env {args.env!r}: {e} (flapgym ids: {', '.join(ids)})") from None
-    out: Path = args.out
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".write-test-{os.getpid()}"
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as e:
-        raise TrainError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
+    if not args.env.startswith("flapgym/"):
+        raise TrainError(f"--env {args.env!r} is not a flapgym environment; flapgym ids: {', '.join(ids)}")
+    check_out_dir("--out", args.out)
     return env_kwargs
+
+
+def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
+    """Build the env once with the run's keywords: a bad keyword or value is an argument error
+    (the message names the keyword), before anything is written."""
+    import gymnasium as gym
+
+    try:
+        gym.make(env_id, **env_kwargs).close()
+    except (FlapgymValueError, TypeError) as e:
+        raise TrainError(f"--env-kwargs (over the config's env_kwargs): {e}") from None
+
+
+def check_run_folder(out: Path, resolved: dict[str, Any], resume: bool) -> None:
+    """A folder that holds a run (``config.yml``) is continued only by ``--resume`` of the same
+    run: refuse a fresh run there, a resume of another run (naming the first difference) and a
+    resume of a folder that holds none. Reads only; raises TrainError."""
+    from flapgym._files import load_mapping_file
+    from flapgym.cli._checks import FolderLock
+
+    FolderLock(out, "--out", "agents/train.py").check_free()  # a run going on: say that first
+    cfg = out / "config.yml"
+    if not cfg.exists():
+        if resume:
+            raise TrainError(f"--resume: --out {str(out)!r} holds no training run (no config.yml); "
+                             f"leave out --resume to start one")
+        if (out / "checkpoints").exists() or (out / "final_model.zip").exists():
+            raise TrainError(f"--out {str(out)!r} holds checkpoints or models but no config.yml; choose another --out")
+        return
+    old = load_mapping_file(cfg, "training run config")
+    if not isinstance(old, dict):
+        raise TrainError(f"{cfg}: not a training run config (a mapping with env_id, algo, ...)")
+    label = f"{old.get('env_id')}, {old.get('algo')}, seed {old.get('seed')}"
+    if not resume:
+        raise TrainError(f"--out {str(out)!r} already holds a training run ({label}): --resume continues it, "
+                         f"or choose another --out")
+    for k in RUN_IDENTITY:
+        a, b = old.get(k), resolved[k]
+        if k == "hyperparams" and isinstance(a, dict):  # --timesteps may change on resume
+            a, b = ({x: y for x, y in d.items() if x != "n_timesteps"} for d in (a, b))
+        if a != b:
+            if isinstance(a, dict) and isinstance(b, dict):
+                diff = next(x for x in sorted(set(a) | set(b), key=str) if a.get(x) != b.get(x))
+                what = f"{k}.{diff} is {a.get(diff)!r} in the run, {b.get(diff)!r} now"
+            else:
+                what = f"{k} is {a!r} in the run, {b!r} now"
+            raise TrainError(f"--resume: {str(out)!r} is another run ({label}): {what}; "
+                             f"a resume continues the same run (choose another --out for this one)")
 
 
 def keep_temp_files_inside(out: Path) -> None:
@@ -249,17 +320,10 @@ def keep_temp_files_inside(out: Path) -> None:
 
 
 def train(args: argparse.Namespace) -> dict[str, Any]:
+    """Check everything (nothing written), then train holding the lock on ``--out``."""
     env_kwargs = check_args(args)
     out: Path = args.out
-    keep_temp_files_inside(out)
     import torch
-    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
-    from stable_baselines3.common.logger import configure
-    from stable_baselines3.common.vec_env import VecNormalize
-
-    from flapgym.rl import AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, WallClockBudget
-    from flapgym.rl.algos import WITHOUT_REPLAY_BUFFER
-    from flapgym.rl.callbacks import load_latest_checkpoint
 
     torch.set_num_threads(max(1, args.threads))
     hp = load_hyperparams(args.algo, args.env, args.conf)
@@ -272,6 +336,23 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
                 "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
                 "torch_version": str(torch.__version__)}
     callbacks = config_callbacks(hp)  # before any output: a bad entry is an argument error
+    check_env_kwargs(args.env, env_kwargs)
+    check_run_folder(out, resolved, args.resume)
+    from flapgym.cli._checks import FolderLock
+
+    with FolderLock(out, "--out", "agents/train.py"):  # a second run on the same --out is refused
+        return _train(args, out, hp, resolved, env_kwargs, n_envs, total, batched, callbacks)
+
+
+def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, batched: bool, callbacks):
+    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from flapgym.rl import AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, WallClockBudget
+    from flapgym.rl.algos import WITHOUT_REPLAY_BUFFER
+    from flapgym.rl.callbacks import appending_logger, load_latest_checkpoint, restore_eval_log
+
+    keep_temp_files_inside(out)
     (out / "config.yml").write_text(yaml.safe_dump(resolved, sort_keys=False))
 
     env = make_vec_env(args.env, n_envs, args.seed, env_kwargs, batched=batched)
@@ -296,7 +377,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
             print("no checkpoint found: starting afresh", flush=True)
         env = VecNormalize(env, **nk) if norm else env
         model = build_model(args.algo, env, hp, args.seed, str(out / "tb") if args.tensorboard else None)
-    model.set_logger(configure(str(out / "logs"), ["csv", "tensorboard"] if args.tensorboard else ["csv"]))
+    model.set_logger(appending_logger(out / "logs", tensorboard=args.tensorboard))  # appends across resumes
 
     budget = WallClockBudget(None if args.budget_min is None else 60.0 * args.budget_min)
     steady = SteadyEvalCallback(args.env, env_kwargs, out, max(1, args.eval_freq // n_envs), args.steady_wingbeats,
@@ -304,12 +385,14 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     checkpoint = AtomicCheckpoint(out / "checkpoints", every_steps=max(1, args.checkpoint_freq // n_envs),
                                   every_seconds=60.0 * args.checkpoint_minutes, replay_buffer=args.algo not in WITHOUT_REPLAY_BUFFER,
                                   vecnormalize=bool(norm))
+    by_reward = EvalCallback(eval_env, best_model_save_path=str(out / "best_by_reward"), log_path=str(out),
+                             eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
+                             deterministic=True, verbose=0)
+    restore_eval_log(by_reward, out / "evaluations.npz", log=lambda m: print(m, flush=True))  # kept on resume
     callbacks = CallbackList(callbacks + [
         LearningStartsNotice(),
         budget,
-        EvalCallback(eval_env, best_model_save_path=str(out / "best_by_reward"), log_path=str(out),
-                     eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
-                     deterministic=True, verbose=0),
+        by_reward,
         steady,      # evaluates the final policy at the end of training
         checkpoint,  # and the final checkpoint
     ])
@@ -353,12 +436,14 @@ def describe(summary: dict[str, Any]) -> str:
 
 
 def main(argv=None) -> int:
+    from flapgym.cli import run_guarded
+
     args = parse_args(argv)
-    try:
-        summary = train(args)
-    except TrainError as e:
-        print(f"train.py: error: {e}", file=sys.stderr)
-        return 2
+    return run_guarded("train.py", _main, args)
+
+
+def _main(args: argparse.Namespace) -> int:
+    summary = train(args)
     print(json.dumps({k: v for k, v in summary.items() if not k.startswith("eval_")}, indent=2))
     print(describe(summary))
     return 0

@@ -17,7 +17,7 @@ from typing import Any, Sequence
 
 from flapgym.errors import FlapgymValueError, SimulationError
 
-__all__ = ["main", "print_json"]
+__all__ = ["main", "print_json", "run_guarded", "script_parser"]
 
 
 def print_json(obj: Any) -> None:
@@ -53,20 +53,42 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: Longest error line printed (a message is cut to fit, keeping its start).
+MAX_ERROR_LINE = 299
+
+
+def run_guarded(prog: str, func: Any, *args: Any) -> int:
+    """``func(*args)`` as an exit code: bad input (FlapgymValueError, SimulationError) prints
+    ``<prog>: error: <message>`` as one line on stderr and gives 2, Ctrl-C gives 130.
+
+    The one error handling of the ``flapgym`` subcommands and the agent scripts
+    (``agents/train.py``, ``evaluate.py``, ``compare.py``, ``summarize.py``).
+    """
+    try:
+        return int(func(*args) or 0)
+    except (FlapgymValueError, SimulationError) as e:
+        line = f"{prog}: error: {e}".replace("\n", " ")
+        if len(line) > MAX_ERROR_LINE:
+            line = line[: MAX_ERROR_LINE - 3] + "..."
+        print(line, file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+def script_parser(prog: str, description: str) -> argparse.ArgumentParser:
+    """An argument parser whose errors are one line and exit 2, as the subcommands' (for the agent scripts)."""
+    return _Parser(prog=prog, description=description)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    try:
-        return int(args.func(args) or 0)
-    except (FlapgymValueError, SimulationError) as e:
-        print(f"flapgym {args.command}: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"flapgym {args.command}: interrupted", file=sys.stderr)
-        return 130
+    return run_guarded(f"flapgym {args.command}", args.func, args)
 
 
 if __name__ == "__main__":  # pragma: no cover

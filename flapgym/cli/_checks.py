@@ -115,12 +115,9 @@ class FolderLock:
         self.folder, self.flag, self.command = Path(folder), flag, command
         self._fd: int | None = None
 
-    def __enter__(self) -> "FolderLock":
+    def _take(self, fd: int) -> None:
         import fcntl
 
-        self.folder.mkdir(parents=True, exist_ok=True)
-        path = self.folder / self.NAME
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -130,6 +127,22 @@ class FolderLock:
                 f"{self.flag} {str(self.folder)!r} is in use by another {self.command} run (pid {holder}); "
                 f"wait for it to finish or choose another {self.flag}"
             ) from None
+
+    def check_free(self) -> None:
+        """Refuse now, as ``with`` would, if another run holds the folder; writes nothing
+        (for checks that must see the folder unchanged before the lock is taken)."""
+        try:
+            fd = os.open(self.folder / self.NAME, os.O_RDONLY)
+        except OSError:
+            return  # no lock file: no run has held the folder
+        self._take(fd)
+        os.close(fd)
+
+    def __enter__(self) -> "FolderLock":
+        self.folder.mkdir(parents=True, exist_ok=True)
+        path = self.folder / self.NAME
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        self._take(fd)
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
         self._fd = fd

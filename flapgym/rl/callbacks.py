@@ -13,10 +13,11 @@ from typing import Any
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.logger import CSVOutputFormat
 from stable_baselines3.common.utils import LinearSchedule
 
 __all__ = ["SACAnneal", "SteadyEvalCallback", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
-           "LearningStartsNotice"]
+           "LearningStartsNotice", "appending_logger", "AppendingCSVOutputFormat", "restore_eval_log"]
 
 
 class SACAnneal(BaseCallback):
@@ -311,3 +312,58 @@ class SteadyEvalCallback(BaseCallback):
 
     def _on_training_end(self) -> None:
         self.final_record = self.evaluate(final=True)
+
+
+def appending_logger(folder: Path, tensorboard: bool = False):
+    """SB3's logger writing ``folder/progress.csv`` (and TensorBoard files with ``tensorboard``),
+    appending to the file a previous run of the same folder left: a resumed run keeps every
+    row logged before it, also after a ``kill -9`` (SB3's own CSV output truncates the file)."""
+    from stable_baselines3.common.logger import Logger, make_output_format
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    formats = [AppendingCSVOutputFormat(str(folder / "progress.csv"))]
+    if tensorboard:
+        formats.append(make_output_format("tensorboard", str(folder)))
+    return Logger(str(folder), formats)
+
+
+class AppendingCSVOutputFormat(CSVOutputFormat):
+    """SB3's CSV output opened on an existing file: its header's columns are kept and rows are
+    added at the end (a half-written last row, left by a kill, is ended first); SB3's own
+    truncates the file. New columns widen the header and the earlier rows, as SB3's do."""
+
+    def __init__(self, filename: str):  # noqa: D107  (not the truncating base __init__)
+        p = Path(filename)
+        old = p.read_text() if p.exists() else ""
+        self.file = open(p, "r+" if p.exists() else "w+")
+        self.keys = [k for k in old.split("\n", 1)[0].split(",") if k] if old else []
+        self.file.seek(0, os.SEEK_END)
+        if old and not old.endswith("\n"):
+            self.file.write("\n")
+        self.separator = ","
+        self.quotechar = '"'
+
+
+def restore_eval_log(callback, path: Path, log=print) -> int:
+    """Give SB3's ``EvalCallback`` the evaluations a previous run saved in ``path``
+    (``evaluations.npz``), so that the file it rewrites at every evaluation keeps them and
+    its best mean reward carries over. Returns the number of evaluations restored; an
+    unreadable file is kept aside as ``evaluations.unreadable.npz`` (never overwritten)."""
+    path = Path(path)
+    if not path.exists():
+        return 0
+    try:
+        with np.load(path) as z:
+            ts, res, lens = z["timesteps"].tolist(), z["results"].tolist(), z["ep_lengths"].tolist()
+            succ = z["successes"].tolist() if "successes" in z.files else []
+    except Exception as e:  # noqa: BLE001  (a truncated npz raises several kinds)
+        aside = path.with_name("evaluations.unreadable.npz")
+        os.replace(path, aside)
+        log(f"{path.name} is unreadable ({type(e).__name__}); kept as {aside.name}")
+        return 0
+    callback.evaluations_timesteps, callback.evaluations_results = ts, res
+    callback.evaluations_length, callback.evaluations_successes = lens, succ
+    if res:
+        callback.best_mean_reward = float(max(np.mean(r) for r in res))
+    return len(ts)
