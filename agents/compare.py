@@ -11,7 +11,8 @@ gait (how far it is from a local optimum). The run's final model's steady figure
 beside the best model's. Writes ``compare.md``, ``compare.json``, ``learned_gait.yaml`` (the
 learned gait with the v0 of its own periodic orbit: ``flapgym simulate --gait`` on it is
 periodic) and PNG figures into ``--out`` (only there). Without ``--optimizer`` the task's published gait (paper Table 1)
-is the yardstick, and the report says so.
+is the yardstick, and the report says so. Every input (the run, its model, the
+``--optimizer`` gait) and ``--out`` are checked before any work: bad ones exit 2 with one line.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from evaluate import evaluate, load_run, make_env
+from evaluate import check_common, evaluate, load_run, make_env
 
 from flapgym.rl.evaluation import rollout, steady_figures
 
@@ -183,6 +184,7 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     import flapgym
     from flapgym.model.gait import load_gait
 
+    opt_gait = load_gait(optimizer) if optimizer is not None else None  # a bad file: before any work
     out.mkdir(parents=True, exist_ok=True)
     ev = evaluate(rl, wingbeats, out=out / "evaluation")
     model, cfg = load_run(rl)
@@ -195,8 +197,8 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     if (Path(rl) / "final_model.zip").exists():
         final_model, _ = load_run(rl, which="final")
         final_steady = steady_figures(rollout(final_model, make_env(cfg, wingbeats), seed=0))
-    if optimizer is not None:
-        opt = load_gait(optimizer)
+    if opt_gait is not None:
+        opt = opt_gait
         opt_label = f"optimizer ({optimizer.name})"
     else:
         opt = eng.ref_gait
@@ -209,7 +211,8 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     files = plots(out, insect, [("learned", learned, L["v0_orbit"]), (opt_label, opt, O["v0_orbit"])],
                   ev["per_wingbeat"], rec)
     summary_file = Path(rl) / "train_summary.json"
-    res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"], "abdomen": bool(eng.abdomen),
+    res = {"env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg.get("seed"), "abdomen": bool(eng.abdomen),
+           "model_file": ev["model_file"], "model_note": ev["model_note"],
            "env_kwargs": cfg.get("env_kwargs") or {}, "run": str(rl),
            "train_summary": json.loads(summary_file.read_text()) if summary_file.exists() else None,
            "learned": L, "yardstick": O, "steady": ev["steady"], "steady_final_model": final_steady,
@@ -261,15 +264,35 @@ def compare(rl: Path, out: Path, optimizer: Path | None = None, wingbeats: int =
     return res
 
 
+MAX_POLISH = 10000
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from evaluate import MAX_WINGBEATS, MIN_WINGBEATS
+
+    from flapgym.cli import run_guarded, script_parser
+
+    p = script_parser("compare.py", __doc__.split("\n\n")[0])
     p.add_argument("--rl", type=Path, required=True, help="training run folder")
     p.add_argument("--optimizer", type=Path, default=None, help="gait YAML from flapgym optimize (default: published gait)")
-    p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--wingbeats", type=int, default=60)
+    p.add_argument("--out", type=Path, required=True, help="output folder (everything is written inside it)")
+    p.add_argument("--wingbeats", type=int, default=60,
+                   help=f"wingbeats of the rollout, {MIN_WINGBEATS} to {MAX_WINGBEATS} (default 60)")
     p.add_argument("--polish-maxiter", type=int, default=150,
-                   help="SLSQP iterations of the optimizer's local search from the learned gait (0: skip)")
+                   help=f"SLSQP iterations of the optimizer's local search from the learned gait, 0 (skip) to "
+                        f"{MAX_POLISH} (default 150)")
     a = p.parse_args(argv)
+    return run_guarded("compare.py", _main, a)
+
+
+def _main(a) -> int:
+    from flapgym.cli._checks import check_int
+    from flapgym.model.gait import load_gait
+
+    check_int("--polish-maxiter", a.polish_maxiter, 0, MAX_POLISH)
+    check_common(a.rl, a.out, a.wingbeats, run_flag="--rl")
+    if a.optimizer is not None:
+        load_gait(a.optimizer)
     res = compare(a.rl, a.out, a.optimizer, a.wingbeats, a.polish_maxiter)
     print(f"wrote {a.out / 'compare.md'}; J learned/yardstick = {res['J_ratio_learned_to_yardstick']:.4f}")
     return 0

@@ -4,7 +4,9 @@ multipliers (open loop) and the closed-loop multipliers with the policy in the l
     python agents/evaluate.py --run runs/sac-hover --wingbeats 60 --out runs/sac-hover/eval
 
 Writes ``evaluation.json`` (and ``learned_gait.yaml``, a gait file usable by
-``flapgym simulate``) into ``--out`` (default: RUN/eval).
+``flapgym simulate``) into ``--out`` (default: RUN/eval). The run's ``best_model.zip`` is
+evaluated; a run without one (cut short) falls back to ``final_model.zip``, says so and
+records it (``model_file``, ``model_note`` in the JSON). Bad arguments exit 2 with one line.
 """
 
 from __future__ import annotations
@@ -18,18 +20,68 @@ from typing import Any
 import numpy as np
 import yaml
 
+from flapgym.errors import FlapgymValueError
 from flapgym.rl.evaluation import make_eval_env, rollout, steady_figures  # noqa: F401  (re-exported)
 
+#: --wingbeats range (the closed-loop Jacobian needs two wingbeats)
+MIN_WINGBEATS, MAX_WINGBEATS = 2, 10000
+#: --seed range
+MAX_SEED = 2**32 - 1
 
-def load_run(run: Path, which: str = "best"):
+
+def run_config(run: Path, flag: str = "--run") -> dict[str, Any]:
+    """The resolved config of a training run folder (``config.yml``), checked: a one-line
+    FlapgymValueError for a missing folder, a folder that is not a run, a corrupt config."""
+    from flapgym._files import load_mapping_file
+
+    run = Path(run)
+    if not run.exists():
+        raise FlapgymValueError(f"{flag} {str(run)!r}: no such folder")
+    if not run.is_dir():
+        raise FlapgymValueError(f"{flag} {str(run)!r} is a file; give a training run folder (agents/train.py --out)")
+    if not (run / "config.yml").is_file():
+        raise FlapgymValueError(f"{flag} {str(run)!r} is not a training run folder (no config.yml)")
+    cfg = load_mapping_file(run / "config.yml", "training run config")
+    from train import ALGOS
+
+    if not isinstance(cfg, dict) or not isinstance(cfg.get("env_id"), str) or cfg.get("algo") not in ALGOS:
+        raise FlapgymValueError(f"{run / 'config.yml'}: not a training run config (needs env_id and algo, one of "
+                                f"{', '.join(ALGOS)})")
+    return cfg
+
+
+def model_path(run: Path, which: str = "best") -> tuple[Path, str | None]:
+    """The model file a ``which`` ("best" or "final") evaluation reads, and a note when it is
+    not the one asked for (no best model: the final one)."""
+    run = Path(run)
+    best, final = run / "best_model.zip", run / "final_model.zip"
+    if which == "best" and best.exists():
+        return best, None
+    if not final.exists():
+        raise FlapgymValueError(f"{str(run)!r} holds no model (neither best_model.zip nor final_model.zip): "
+                                f"the training did not finish; resume it (agents/train.py --resume)")
+    note = None if which == "final" else "best_model.zip is missing: final_model.zip evaluated instead"
+    return final, note
+
+
+def load_run(run: Path, which: str = "best", notes: list[str] | None = None):
     """(model, resolved config) of a training run folder; ``which`` is "best" (the final
-    model if the run has no best model) or "final"."""
+    model if the run has no best model, said on stderr and appended to ``notes``) or "final"."""
     from flapgym.rl.algos import algo_class
 
-    cfg = yaml.safe_load((run / "config.yml").read_text())
+    cfg = run_config(run)
     cls = algo_class(cfg["algo"])
-    path = run / ("best_model.zip" if which == "best" and (run / "best_model.zip").exists() else "final_model.zip")
-    return cls.load(path, device="cpu"), cfg
+    path, note = model_path(run, which)
+    if note:
+        print(f"note: {note}", file=sys.stderr)
+        if notes is not None:
+            notes.append(note)
+    try:
+        model = cls.load(path, device="cpu")
+    except Exception as e:  # noqa: BLE001  (a truncated zip or pickle raises many kinds)
+        raise FlapgymValueError(f"model {str(path)!r} cannot be read ({type(e).__name__}): truncated, or not "
+                                f"a {cfg['algo']} model zip") from None  # what check_model_file did not see
+    return model, cfg
 
 
 def make_env(cfg: dict[str, Any], wingbeats: int, noise: float = 0.0):
@@ -120,10 +172,12 @@ def open_loop_floquet(insect: str, gait) -> dict[str, Any]:
 
 def evaluate(run: Path, wingbeats: int = 60, seed: int = 0, out: Path | None = None, floquet: bool = True,
              closed_loop: bool = True) -> dict[str, Any]:
-    model, cfg = load_run(run)
+    notes: list[str] = []
+    model, cfg = load_run(run, notes=notes)
     env = make_env(cfg, wingbeats)
     rows = rollout(model, env, seed)
-    res: dict[str, Any] = {"run": str(run), "env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg["seed"],
+    res: dict[str, Any] = {"run": str(run), "env_id": cfg["env_id"], "algo": cfg["algo"], "seed": cfg.get("seed"),
+                           "model_file": model_path(run)[0].name, "model_note": notes[0] if notes else None,
                            "steady": steady_figures(rows), "per_wingbeat": rows}
     insect = env.unwrapped.engine.insect.name
     g, orbit = learned_gait(rows, insect, name=f"learned-{cfg['algo']}-{Path(run).name}",
@@ -143,16 +197,46 @@ def evaluate(run: Path, wingbeats: int = 60, seed: int = 0, out: Path | None = N
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from flapgym.cli import run_guarded, script_parser
+
+    p = script_parser("evaluate.py", __doc__.split("\n\n")[0])
     p.add_argument("--run", type=Path, required=True, help="training output folder (agents/train.py --out)")
-    p.add_argument("--wingbeats", type=int, default=60)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", type=Path, default=None)
+    p.add_argument("--wingbeats", type=int, default=60,
+                   help=f"wingbeats of the rollout, {MIN_WINGBEATS} to {MAX_WINGBEATS} (default 60)")
+    p.add_argument("--seed", type=int, default=0, help=f"seed of the rollout, 0 to {MAX_SEED} (default 0)")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default RUN/eval)")
     p.add_argument("--no-floquet", action="store_true")
     p.add_argument("--no-closed-loop", action="store_true")
     a = p.parse_args(argv)
-    if not (a.run / "config.yml").exists():
-        raise SystemExit(f"evaluate.py: error: {a.run} is not a training run folder (no config.yml)")
+    return run_guarded("evaluate.py", _main, a)
+
+
+def check_common(run: Path, out: Path | None, wingbeats: int, seed: int | None = None, run_flag: str = "--run") -> None:
+    """The checks evaluate.py and compare.py make before any work."""
+    from flapgym.cli._checks import check_int, check_out_dir
+
+    check_int("--wingbeats", wingbeats, MIN_WINGBEATS, MAX_WINGBEATS)
+    check_int("--seed", seed, 0, MAX_SEED)
+    cfg = run_config(run, run_flag)
+    check_model_file(model_path(run)[0], cfg["algo"])
+    check_out_dir("--out", out)
+
+
+def check_model_file(path: Path, algo: str) -> None:
+    """A model zip that is truncated (a kill during a save) or not a zip: refused now, cheaply."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as z:
+            bad = z.testzip()
+    except (zipfile.BadZipFile, OSError) as e:
+        bad = type(e).__name__
+    if bad is not None:
+        raise FlapgymValueError(f"model {str(path)!r} cannot be read ({bad}): truncated, or not a {algo} model zip")
+
+
+def _main(a) -> int:
+    check_common(a.run, a.out, a.wingbeats, a.seed)
     res = evaluate(a.run, a.wingbeats, a.seed, a.out, not a.no_floquet, not a.no_closed_loop)
     s = res["steady"]
     print(json.dumps({"steady": s, "open_loop": res.get("open_loop_floquet", {}).get("velocity_multipliers"),

@@ -6,7 +6,8 @@ pair).
     python agents/summarize.py --cmp runs/cmp-hover-s0 runs/cmp-hover-s1 runs/cmp-hover-s2 runs/cmp-noab-s0 \\
         --out runs/summary
 
-Writes ``summary.md`` and ``summary.json`` into ``--out`` (only there).
+Writes ``summary.md`` and ``summary.json`` into ``--out`` (only there). Every ``--cmp``
+folder is read, and ``--out`` checked, before anything is written: bad ones exit 2 with one line.
 """
 
 from __future__ import annotations
@@ -18,23 +19,32 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
+
+from flapgym.errors import FlapgymValueError
+
+#: keys of compare.json that the tables read
+_NEEDED = ("env_id", "learned", "steady", "yardstick", "J_ratio_learned_to_yardstick", "polish_from_learned")
 
 
 def load(cmp: Path) -> dict[str, Any]:
     """One compare.json, with seed / abdomen / steps filled in from the run folder for
     outputs written before compare.py recorded them."""
-    f = cmp / "compare.json"
-    if not f.exists():
-        raise SystemExit(f"summarize.py: error: {cmp} is not a compare.py output folder (no compare.json)")
-    d = json.loads(f.read_text())
-    run = Path(d.get("run") or json.loads((cmp / "evaluation" / "evaluation.json").read_text())["run"])
+    from flapgym._files import load_mapping_file
+
+    f = Path(cmp) / "compare.json"
+    if not f.is_file():
+        raise FlapgymValueError(f"--cmp {str(cmp)!r} is not a compare.py output folder (no compare.json)")
+    d = load_mapping_file(f, "compare")
+    missing = [k for k in _NEEDED if not isinstance(d, dict) or k not in d]
+    if missing:
+        raise FlapgymValueError(f"{f}: not a compare.py output (missing {', '.join(missing)})")
+    run = Path(d.get("run") or load_mapping_file(Path(cmp) / "evaluation" / "evaluation.json", "evaluation")["run"])
     if "abdomen" not in d:
-        cfg = yaml.safe_load((run / "config.yml").read_text()) if (run / "config.yml").exists() else {}
+        cfg = load_mapping_file(run / "config.yml", "training run config") if (run / "config.yml").exists() else {}
         d["seed"] = cfg.get("seed")
         d["abdomen"] = bool((cfg.get("env_kwargs") or {}).get("abdomen", True))
         ts = run / "train_summary.json"
-        d["train_summary"] = json.loads(ts.read_text()) if ts.exists() else None
+        d["train_summary"] = load_mapping_file(ts, "training summary") if ts.exists() else None
     d["folder"] = str(cmp)
     return d
 
@@ -59,8 +69,8 @@ def _f(x, spec="{:.4g}"):
 
 def summarize(cmps: list[Path], out: Path) -> dict[str, Any]:
     groups: dict[tuple[str, bool], list[dict[str, Any]]] = {}
-    for c in cmps:
-        d = load(c)
+    loaded = [load(c) for c in cmps]  # every input read before anything is written
+    for d in loaded:
         groups.setdefault((d["env_id"], d["abdomen"]), []).append(row(d))
     out.mkdir(parents=True, exist_ok=True)
     md = ["# Learned gaits vs the optimizer", ""]
@@ -112,10 +122,19 @@ def summarize(cmps: list[Path], out: Path) -> dict[str, Any]:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from flapgym.cli import run_guarded, script_parser
+
+    p = script_parser("summarize.py", __doc__.split("\n\n")[0])
     p.add_argument("--cmp", type=Path, nargs="+", required=True, help="compare.py output folders")
-    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--out", type=Path, required=True, help="output folder")
     a = p.parse_args(argv)
+    return run_guarded("summarize.py", _main, a)
+
+
+def _main(a) -> int:
+    from flapgym.cli._checks import check_out_dir
+
+    check_out_dir("--out", a.out)
     summarize(a.cmp, a.out)
     print(f"wrote {a.out / 'summary.md'}")
     return 0

@@ -15,6 +15,7 @@ what is wrong, in bounded time and memory:
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import reprlib
@@ -23,7 +24,7 @@ from typing import Any
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["MAX_CONFIG_BYTES", "MAX_CSV_BYTES", "read_text", "load_mapping_file", "short"]
+__all__ = ["MAX_CONFIG_BYTES", "MAX_CSV_BYTES", "read_text", "load_mapping_file", "short", "looks_like_path"]
 
 #: Largest gait, insect, task or optimizer-config file read (bytes); the shipped ones are under 2 kB.
 MAX_CONFIG_BYTES = 1_000_000
@@ -43,6 +44,12 @@ def short(value: Any) -> str:
     """A repr of ``value`` cut to a few dozen characters (for error messages)."""
     s = _repr.repr(value)
     return s if len(s) <= 80 else s[:77] + "..."
+
+
+def looks_like_path(s: str) -> bool:
+    """A name with a folder or a file suffix is a path the user meant, not a shipped name
+    (so a missing one is "no such file", not "unknown name")."""
+    return "/" in s or "\\" in s or s.lower().endswith((".yaml", ".yml", ".json", ".csv"))
 
 
 def _name(path: Path) -> str:
@@ -100,11 +107,39 @@ def _scan(text: str, loader) -> None:
             depth -= 1
 
 
-def parse_yaml(text: str, source: str) -> Any:
-    """Plain YAML (no aliases, no tags beyond the standard ones) or a one-line FlapgymValueError."""
+@functools.lru_cache(maxsize=None)
+def _unique_key_loader():
+    """The safe loader (libyaml's when present) refusing a key repeated in one mapping: plain
+    YAML keeps the last value silently, so ``f: 10`` then ``f: 20`` would fly 20 unannounced."""
     import yaml
 
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when present: 1 MB in well under a second
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when present: 1 MB in well under a second
+
+    class UniqueKeyLoader(base):  # type: ignore[misc, valid-type]
+        def construct_mapping(self, node, deep=False):
+            seen: set = set()
+            if isinstance(node, yaml.MappingNode):
+                for key_node, _ in node.value:
+                    key = self.construct_object(key_node, deep=True)
+                    try:
+                        dup = key in seen
+                        seen.add(key)
+                    except TypeError:  # an unhashable key: the base class reports it
+                        continue
+                    if dup:
+                        raise _Refused(f"line {key_node.start_mark.line + 1}: key {short(key)} appears twice in "
+                                       f"one mapping (YAML would keep the last value silently)")
+            return super().construct_mapping(node, deep=deep)
+
+    return UniqueKeyLoader
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """Plain YAML (no aliases, no tags beyond the standard ones, no key repeated in a mapping)
+    or a one-line FlapgymValueError."""
+    import yaml
+
+    loader = _unique_key_loader()
     try:
         _scan(text, loader)
         return yaml.load(text, Loader=loader)  # noqa: S506 - a safe loader

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym._files import load_mapping_file, short
+from flapgym._files import load_mapping_file, looks_like_path, short
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
 
@@ -305,6 +305,8 @@ def load_gait(name_or_path: str | Path | Gait) -> Gait:
     if s in gait_names():
         p = _DATA / f"{s}.yaml"
     elif not p.exists():
+        if looks_like_path(s):
+            raise FlapgymValueError(f"cannot read gait file {s!r}: no such file")
         raise FlapgymValueError(f"unknown gait {s!r}: valid names are {gait_names()}, or give a path to a gait YAML/JSON file")
     d = load_mapping_file(p, "gait")
     g = Gait.from_dict(d, source=str(p))

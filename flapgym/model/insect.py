@@ -15,7 +15,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from flapgym._files import short
+from flapgym._files import looks_like_path, short
 from flapgym.errors import FlapgymValueError
 from flapgym.physics.aero import aero_kind
 
@@ -526,6 +526,8 @@ def _load_file(s: str) -> Insect:
     from flapgym._files import load_mapping_file
 
     p = Path(s)
+    if looks_like_path(s) and not p.exists():
+        raise FlapgymValueError(f"cannot read insect file {s[-100:]!r}: no such file")
     if not (p.suffix in (".yaml", ".yml", ".json") and p.exists()):
         raise FlapgymValueError(
             f"unknown insect {s[-100:]!r}: valid names are {insect_names()}, or give a path to an insect YAML file"

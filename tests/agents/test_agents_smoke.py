@@ -161,8 +161,11 @@ def test_summarize_tables_the_runs_and_answers_the_abdomen_question(run, tmp_pat
     assert ab["J_saving"] == [pytest.approx(1 - a["learned"]["J"] / b["learned"]["J"], rel=1e-12)]
     assert ab["optimizer_J_saving"] == pytest.approx(1 - 0.0298 / 0.0313, abs=0.003)  # the published pair
     assert ab["shows_benefit"]["J"] == (a["learned"]["J"] < b["learned"]["J"])
-    with pytest.raises(SystemExit, match="no compare.json"):
+    from flapgym.errors import FlapgymValueError
+
+    with pytest.raises(FlapgymValueError, match="no compare.json"):
         S.summarize([tmp_path], tmp_path / "sum2")
+    assert not (tmp_path / "sum2").exists()  # inputs read before anything is written
 
 
 def test_training_is_reproducible_for_a_seed(tmp_path):
