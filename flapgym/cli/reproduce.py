@@ -34,8 +34,10 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.cli._checks import check_out_dir
 
     check_out_dir("--out", args.out)
-    if args.rl is not None and not (args.rl / "compare.json").is_file():
-        raise FlapgymValueError(f"--rl {str(args.rl)!r} must be an agents/compare.py output folder (holding compare.json)")
+    if args.rl is not None:
+        from flapgym.report.reproduce import check_rl_folder
+
+        check_rl_folder(args.rl, "--rl")
     if args.closed_loop is not None and not args.closed_loop.is_file():
         raise FlapgymValueError(f"--closed-loop {str(args.closed_loop)!r} must be a file written by "
                                 "`flapgym robustness --json`")

@@ -8,9 +8,17 @@ position errors and the J overhead over the nominal gait.
 from __future__ import annotations
 
 import argparse
+import os
 from typing import Any
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "MAX_TRIALS", "MAX_NUM_ENVS", "MAX_SEED"]
+
+#: --trials range (episodes per controller and seed; the shipped protocol flies 320)
+MAX_TRIALS = 100_000
+#: --num-envs range (rows of the batched vector env)
+MAX_NUM_ENVS = 4096
+#: --seed range (numpy's seeds)
+MAX_SEED = 2**32 - 1
 
 _HELP = "robustness protocol: success rate, settle time and position error of controllers under kicks and gusts"
 
@@ -32,10 +40,10 @@ def register(subparsers: Any) -> None:
     p.add_argument("--env", default=DEFAULT_ENV, help=f"env id (default {DEFAULT_ENV})")
     p.add_argument("--controller", nargs="+", default=["open-loop"], metavar="C",
                    help="open-loop, lqr or PATH_TO_MODEL.zip (several: one result each)")
-    p.add_argument("--trials", type=int, default=64, help="episodes per controller (default 64)")
+    p.add_argument("--trials", type=int, default=64, help=f"episodes per controller, 1 to {MAX_TRIALS} (default 64)")
     p.add_argument("--seed", type=int, nargs="+", default=[0], metavar="S",
-                   help="seed of the trials' disturbances (default 0); several: --trials each, pooled")
-    p.add_argument("--num-envs", type=int, default=64, help="episodes flown together (default 64)")
+                   help=f"seed of the trials' disturbances, 0 to {MAX_SEED} (default 0); several: --trials each, pooled")
+    p.add_argument("--num-envs", type=int, default=64, help=f"episodes flown together, 1 to {MAX_NUM_ENVS} (default 64)")
     p.add_argument("--kick-speed", type=float, nargs=2, default=None, metavar=("MIN", "MAX"),
                    help="kick speeds, m/s (default: the env's, 0.02 0.2 on the gust task)")
     p.add_argument("--gust-std", type=float, default=None, help="AR(1) gust intensity, m/s (default: the env's)")
@@ -50,10 +58,21 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.errors import FlapgymValueError
     from flapgym.evaluation.robustness import evaluate, plot_results
 
-    if args.trials < 1:
-        raise FlapgymValueError(f"--trials must be >= 1, got {args.trials}")
-    if args.num_envs < 1:
-        raise FlapgymValueError(f"--num-envs must be >= 1, got {args.num_envs}")
+    from flapgym.cli._checks import check_float, check_int, check_out_dir
+
+    check_int("--trials", args.trials, 1, MAX_TRIALS)
+    check_int("--num-envs", args.num_envs, 1, MAX_NUM_ENVS)
+    for s in args.seed:
+        check_int("--seed", s, 0, MAX_SEED)
+    check_out_dir("--plot", args.plot)  # before the trials fly
+    for c in args.controller:  # a missing model file: before the other controllers fly
+        if c not in ("open-loop", "lqr") and not os.path.isfile(c):
+            raise FlapgymValueError(f"--controller {c!r}: " + ("no such file" if c.endswith(".zip") else
+                                                               "not open-loop, lqr or a model .zip file"))
+    if args.gust_std is not None:
+        check_float("--gust-std", args.gust_std, 0.0, 10.0)
+    for v in args.kick_speed or ():
+        check_float("--kick-speed", v, 0.0, 10.0)
     kw: dict[str, Any] = {}
     if args.kick_speed is not None:
         kw["kick_speed"] = tuple(args.kick_speed)

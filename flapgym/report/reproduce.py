@@ -21,6 +21,7 @@ from typing import Any, Callable
 import numpy as np
 
 from flapgym import paper
+from flapgym._files import short
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["reproduce", "SECTIONS", "PAPER"]
@@ -310,13 +311,33 @@ def sec_passive(ctx) -> dict[str, Any]:
     return passive_report(ctx["out"])
 
 
+def check_rl_folder(rl: str | Path, flag: str = "rl") -> dict[str, Any]:
+    """The ``compare.json`` of an agents/compare.py output folder, checked (a mapping with the
+    keys the report reads; its figures and compare.md present), or a one-line FlapgymValueError."""
+    from flapgym._files import load_mapping_file
+
+    rl = Path(rl)
+    if not (rl / "compare.json").is_file():
+        raise FlapgymValueError(f"{flag} {str(rl)!r} must be an agents/compare.py output folder (holding compare.json)")
+    cj = load_mapping_file(rl / "compare.json", "compare")
+    need = ("env_id", "algo", "J_ratio_learned_to_yardstick")
+    if not isinstance(cj, dict) or any(k not in cj for k in need) or not isinstance(cj.get("figures", []), list):
+        raise FlapgymValueError(f"{rl / 'compare.json'}: not an agents/compare.py output (needs {', '.join(need)} "
+                                f"and a list of figures)")
+    missing = [f for f in cj.get("figures", []) if not (isinstance(f, str) and (rl / f).is_file())]
+    if missing or not (rl / "compare.md").is_file():
+        raise FlapgymValueError(f"{flag} {str(rl)!r}: {short(missing[0]) if missing else 'compare.md'} is missing "
+                                f"from the compare.py output")
+    return cj
+
+
 def sec_rl(ctx) -> dict[str, Any]:
     rl = ctx.get("rl")
     if rl is None:
         return {"md": "## Reinforcement learning vs the optimizer\n\nNot included: pass `--rl DIR` (an "
                       "`agents/compare.py` output folder).\n", "data": {"included": False}, "figures": []}
     rl = Path(rl)
-    cj = json.loads((rl / "compare.json").read_text())
+    cj = check_rl_folder(rl)
     figs = []
     import shutil
 
@@ -421,15 +442,8 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
     ``rl``: an agents/compare.py output folder; ``closed_loop``: a ``flapgym robustness --json``
     file (the closed-loop section)."""
     out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "sections").mkdir(exist_ok=True)
-    except OSError as e:
-        raise FlapgymValueError(f"out {str(out)!r}: cannot create the output folder ({e.strerror})") from None
-    if not os.access(out, os.W_OK):
-        raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
-    if rl is not None and not (Path(rl) / "compare.json").exists():
-        raise FlapgymValueError(f"rl {str(rl)!r}: not an agents/compare.py output folder (no compare.json)")
+    if rl is not None:  # before the output folder is made: a bad input leaves nothing behind
+        check_rl_folder(rl)
     closed_loop_data = None
     if closed_loop is not None:
         try:
@@ -441,6 +455,13 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
                                     "with a 'results' mapping of controller summaries, or one summary with "
                                     "'controller')")
         closed_loop_data = (Path(closed_loop), d)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "sections").mkdir(exist_ok=True)
+    except OSError as e:
+        raise FlapgymValueError(f"out {str(out)!r}: cannot create the output folder ({e.strerror})") from None
+    if not os.access(out, os.W_OK):
+        raise FlapgymValueError(f"out {str(out)!r}: folder is not writable")
     import flapgym
 
     t0 = time.time()

@@ -215,7 +215,7 @@ case("optimize-resume-no-out", ["optimize", "--insect", "monarch", "--task", "ho
      ["--resume needs --out DIR"])
 case("lqr-gait-binary", ["lqr", "--gait", "{binary}"], ["not UTF-8"])
 case("lqr-insect-syntax", ["lqr", "--insect", "{syntax}"], ["syntax error", "line"])
-case("robustness-trials-0", ["robustness", "--trials", "0"], ["--trials", ">= 1"])
+case("robustness-trials-0", ["robustness", "--trials", "0"], ["--trials", "[1, 100000]"])
 case("agents-config-bogus", ["agents-config", "--bogus"], ["unrecognized arguments: --bogus"])
 case("warmup-only-bogus", ["warmup", "--only", "bogus"], ["--only", "invalid choice", "prescribed"])
 case("reproduce-only", ["reproduce", "--only", "bogus", "--out", "rep"], ["bogus", "table1"])
