@@ -35,7 +35,7 @@ def orbit_figures(insect: str, gait, label: str) -> dict[str, Any]:
     import flapgym
     from flapgym.stability import floquet
 
-    fl = floquet(insect, gait, find_orbit=True, n_samples=0).to_dict()
+    fl = floquet(insect, gait, find_orbit=True, n_samples=0, allow_out_of_bounds=True).to_dict()
     v0 = fl.get("v0") or list(gait.v0)
     r = flapgym.simulate(insect, gait, v0=v0, periods=3, check_bounds=False)
     r1 = flapgym.simulate(insect, gait, v0=v0, check_bounds=False)

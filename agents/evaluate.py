@@ -103,7 +103,7 @@ def learned_gait(rows: list[dict[str, Any]], insect: str, name: str = "learned",
     params = np.asarray(r["gait_params"])[:19]
     notes = "steady gait of a trained policy (agents/evaluate.py)"
     g = Gait.from_params(params, v0=r["v_start"], name=name, x_f=xf, notes=notes)
-    orbit = find_orbit(insect, g)
+    orbit = find_orbit(insect, g, allow_out_of_bounds=True)  # a learned gait: its violations are recorded
     info = {"converged": bool(orbit.converged), "residual": float(orbit.residual), "message": orbit.message,
             "v_closed_loop": list(r["v_start"]), "v0": orbit.v0.tolist(),
             "v0_shift": float(np.linalg.norm(orbit.v0 - np.asarray(r["v_start"])))}
@@ -164,7 +164,7 @@ def closed_loop_jacobian(model, env, rows: list[dict[str, Any]], eps_v: float = 
 def open_loop_floquet(insect: str, gait) -> dict[str, Any]:
     from flapgym.stability import floquet
 
-    res = floquet(insect, gait, find_orbit=True, n_samples=0)
+    res = floquet(insect, gait, find_orbit=True, n_samples=0, allow_out_of_bounds=True)
     d = res.to_dict()
     return {k: d.get(k) for k in ("status", "message", "velocity_multipliers", "exponents", "slowest_exponent",
                                   "stable", "v0", "orbit_residual")}

@@ -227,19 +227,20 @@ def _max_match(a: np.ndarray, b: np.ndarray) -> float:
 
 def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[str] = DEFAULT_INPUTS,
                weights: LQRWeights = LQRWeights(), task: str = "monarch-hover",
-               param_step: float = PARAM_STEP, options: Any = None) -> LQRDesign:
+               param_step: float = PARAM_STEP, options: Any = None, allow_out_of_bounds: bool = False) -> LQRDesign:
     """Linearise the wingbeat map at ``gait``'s periodic orbit and solve the LQR.
 
     ``gait``: a Gait, shipped name or file; None: ``task``'s shipped optimizer gait.
     The orbit velocity v* is found by Newton shooting (:func:`flapgym.find_orbit`), A is
     the variational monodromy (:func:`flapgym.floquet`), B central differences of the
-    end state over ``inputs`` with step ``param_step``.
+    end state over ``inputs`` with step ``param_step``. The insect-gait pair is validated as
+    everywhere (:func:`flapgym.sim.simulate.resolve`: Table 1 bounds for that insect) unless
+    ``allow_out_of_bounds``.
     """
     import scipy.linalg
 
     from flapgym.envs.action import NominalGaitMap
     from flapgym.envs.gust import optimizer_gait
-    from flapgym.model.insect import load_insect
     from flapgym.sim import ModelOptions, Simulator
     from flapgym.stability import find_orbit, floquet
 
@@ -251,17 +252,19 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
             raise FlapgymValueError(f"unknown LQR input {n!r}; allowed: {[p for p in PARAM_NAMES if p != 'psi_N']}")
     if len(set(inputs)) != len(inputs):
         raise FlapgymValueError(f"LQR inputs repeat: {list(inputs)}")
-    ins = load_insect(insect)
+    from flapgym.sim.simulate import resolve
+
     source = gait
-    g = optimizer_gait(task) if gait is None else load_gait(gait)
+    ins, g = resolve(insect, optimizer_gait(task) if gait is None else load_gait(gait),
+                     allow_out_of_bounds=allow_out_of_bounds)
     if source is None:
         source = g.name or task
     opts = options or ModelOptions()
-    orb = find_orbit(ins, g, options=opts)
+    orb = find_orbit(ins, g, options=opts, allow_out_of_bounds=allow_out_of_bounds)
     if not orb.converged:
         raise FlapgymValueError(f"gait {source!r}: no periodic orbit to linearise at: {orb.message}")
     g = g.replace(v0=tuple(orb.v0))
-    fq = floquet(ins, g, options=opts, n_samples=0)
+    fq = floquet(ins, g, options=opts, n_samples=0, allow_out_of_bounds=allow_out_of_bounds)
     if fq.status != 0:
         raise FlapgymValueError(f"gait {source!r}: Floquet analysis failed: {fq.message}")
     A = np.asarray(fq.monodromy, dtype=float)

@@ -145,7 +145,11 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         cfg_path = outdir / "config.json"
         sp = outdir / "starts.jsonl"
         if resume and cfg_path.exists():
-            old = json.loads(cfg_path.read_text())
+            from flapgym._files import load_mapping_file
+
+            old = load_mapping_file(cfg_path, "optimize run config")
+            if not isinstance(old, dict):
+                raise FlapgymValueError(f"resume: {cfg_path} is not an optimize run config (a JSON object)")
             same_case = old.get("problem", {}).get("case") == case
             same_set = all(old.get("settings", {}).get(k) == v for k, v in settings.identity().items())
             same_case = same_case and old.get("problem", {}).get("options") == problem_info["options"]
@@ -157,6 +161,9 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
                 )
             # a start the budget cut short is redone (its new line supersedes the old one)
             done = {k: r for k, r in read_starts(sp).items() if r.get("status") != "timeout"}
+        elif resume and any(p.name != ".flapgym.lock" for p in outdir.iterdir()):
+            raise FlapgymValueError(f"resume: {str(outdir)!r} is not an optimize run (no config.json) and is not "
+                                    f"empty; give the --out of the run to resume, or leave out --resume")
         elif not resume and sp.exists() and sp.stat().st_size > 0:
             raise FlapgymValueError(f"{sp} already holds finished starts: resume=True continues that run, or choose another out directory")
         atomic_write(cfg_path, json.dumps(config, indent=2))

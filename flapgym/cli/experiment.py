@@ -39,6 +39,8 @@ def register(subparsers: Any) -> None:
                    help="marker CSV (default: the shipped monarch trial 196)")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write figures (Fig 4, Fig 5), the JSON summary and the fitted kinematics into DIR")
+    p.add_argument("--allow-outliers", action="store_true",
+                   help="keep cells more than 10 MADs from their marker's track (refused by default as glitches)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 
@@ -109,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
         from flapgym.report.plots import require_matplotlib
 
         require_matplotlib()  # fail before the work, not after
-    summary, objs = run_experiment(args.data)
+    summary, objs = run_experiment(args.data, allow_outliers=args.allow_outliers)
     if summary["multipliers_method"] != "flapgym.stability":
         print(f"flapgym experiment: note: {summary['multipliers_note']}", file=sys.stderr)
     if out is not None:

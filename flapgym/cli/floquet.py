@@ -43,6 +43,8 @@ def register(subparsers: Any) -> None:
                    help="Fig 14: slowest exponent and multipliers per wingbeat for the four insects")
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write the figures (modes and periodic parts, Figs 10/11; Fig 14) into DIR (needs matplotlib)")
+    p.add_argument("--allow-out-of-bounds", action="store_true",
+                   help="analyse a gait outside the Table 1 bounds (an experiment: the result's warnings list them)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 
@@ -92,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
         warnings.simplefilter("ignore", RuntimeWarning)  # reported in the result's message/warnings
         res = floquet(args.insect, gait, find_orbit=args.find_orbit, method=args.method,
                       abdomen=not args.no_abdomen, v0=args.v0, start_periods=args.start_periods,
-                      n_samples=201 if args.plot else 0, **kw)
+                      n_samples=201 if args.plot else 0, allow_out_of_bounds=args.allow_out_of_bounds, **kw)
     plots: list[str] = []
     if args.plot and res.multipliers is not None:
         from flapgym.stability.plots import plot_modes
@@ -104,6 +106,9 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0 if res.success else 1
     print(f"{gait}{' (abdomen fixed)' if args.no_abdomen else ''}: {res.message}")
+    for w in res.warnings:
+        if w.startswith("out of bounds"):
+            print(f"  {w}")
     print(f"method {res.method}, T = {res.T:.6f} s, v0 = [{', '.join(f'{x:.6f}' for x in res.v0)}] m/s, "
           f"|v(T) - v(0)| = {res.orbit_residual:.3g} m/s")
     if res.orbit is not None:

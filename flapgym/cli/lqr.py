@@ -41,6 +41,8 @@ def register(subparsers: Any) -> None:
                    help="Bryson scale of the velocity error, m/s (default 0.01)")
     p.add_argument("--input-scale", type=float, default=None, metavar="RAD",
                    help="Bryson scale of a gait correction, rad (default 0.05)")
+    p.add_argument("--allow-out-of-bounds", action="store_true",
+                   help="design around a gait outside the Table 1 bounds (an experiment: the output says so)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 
@@ -53,15 +55,33 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.baselines.lqr import DEFAULT_INPUTS, LQRWeights, design_lqr
     from flapgym.cli import print_json
 
+    from flapgym.cli._checks import check_float
+
     given = {k: getattr(args, k) for k in ("position_scale", "velocity_scale", "input_scale")
              if getattr(args, k) is not None}
-    d = design_lqr(args.insect, args.gait, inputs=args.inputs or DEFAULT_INPUTS, weights=LQRWeights(**given),
-                   task=args.task)
+    for k, v in given.items():  # named as typed, before any work
+        check_float(f"--{k.replace('_', '-')}", v, 0.0, 1e3, lo_open=True)
+    from flapgym.errors import FlapgymValueError
+
+    try:
+        d = design_lqr(args.insect, args.gait, inputs=args.inputs or DEFAULT_INPUTS, weights=LQRWeights(**given),
+                       task=args.task, allow_out_of_bounds=args.allow_out_of_bounds)
+    except FlapgymValueError as e:
+        msg = str(e)
+        if "LQR input" in msg:
+            msg = "--inputs: " + msg
+        raise FlapgymValueError(msg) from None
     out = d.to_dict(d.measured_multipliers())
+    if args.allow_out_of_bounds:
+        from flapgym.model.insect import load_insect
+
+        out["out_of_bounds"] = d.gait.violations(load_insect(args.insect).f_n)
     if args.json:
         print_json(out)
         return 0
     print(f"LQR on the wingbeat map of {out['gait']} ({out['insect']}), inputs {', '.join(out['inputs'])}")
+    for v in out.get("out_of_bounds") or ():
+        print(f"  out of bounds (--allow-out-of-bounds): {v}")
     print(f"orbit v* = {', '.join(f'{v:.6f}' for v in out['v_star'])} m/s (residual {out['orbit_residual']:.2g})")
     print("K (rows: inputs; columns: x, y, z [rad/m], xdot, ydot, zdot [rad/(m/s)]):")
     for n, row in zip(out["inputs"], out["K"]):

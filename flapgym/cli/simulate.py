@@ -34,6 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, default=None, help="write the sampled time series to FILE.npz or FILE.csv")
     p.add_argument("--plot", type=Path, default=None,
                    help="write a PNG of trajectory, torques, energy and power to FILE.png (a folder: FOLDER/<gait>.png)")
+    p.add_argument("--allow-out-of-bounds", action="store_true",
+                   help="fly a gait outside the Table 1 bounds (an experiment: the output lists the violations)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -80,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{Path(str(args.gait)).stem}.png")
     opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid)
     r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
-                         options=opts, n_samples=args.samples)
+                         options=opts, n_samples=args.samples, check_bounds=not args.allow_out_of_bounds)
     if args.out is not None:
         _write_series(args.out, r)
     if args.plot is not None:
@@ -95,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"flapgym {d['flapgym_version']}: {s['insect']} / {s['gait'] or args.gait}, {r.periods} wingbeat(s), "
           f"abdomen {'undulating' if s['abdomen'] else 'fixed'}, body_rate_frame={s['body_rate_frame']}, "
           f"wing_centroid={s['wing_centroid']}")
+    for v in s.get("out_of_bounds") or ():
+        print(f"  out of bounds (--allow-out-of-bounds): {v}")
     print(f"  J (eq 19, first wingbeat)      {r.J:.6g}")
     print(f"    w1 |int E dt|                {1e4 * abs(r.energy_integral):.6g}")
     print(f"    w2 |int ||tau|| dt|          {1e3 * abs(r.torque_integral):.6g}")

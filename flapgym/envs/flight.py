@@ -24,6 +24,17 @@ __all__ = ["FlightEnv", "GaitEnv", "check_action", "RENDER_FPS"]
 RENDER_FPS = 4
 
 
+def check_reset_options(options: Any, allowed: tuple[str, ...]) -> None:
+    """Refuse ``reset(options=...)`` keys the env does not read (a typo would be ignored silently)."""
+    if options is None:
+        return
+    if not isinstance(options, dict):
+        raise FlapgymValueError(f"reset options must be a dict or None, got {type(options).__name__}")
+    unknown = sorted(map(str, set(options) - set(allowed)))
+    if unknown:
+        raise FlapgymValueError(f"unknown reset option(s) {unknown}; allowed: {list(allowed) or 'none'}")
+
+
 def check_action(action: Any, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
     """Validate an action (batch): real numbers, exactly ``shape``, finite. Returns (float64
     clipped to [-1, 1], per-row flag whether clipping changed it). Raises
@@ -235,6 +246,7 @@ class FlightEnv(gym.Env):
         return self.engine.map.to_action(load_gait(gait))
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        check_reset_options(options, ())
         super().reset(seed=seed)
         obs = self.engine.reset_rows([0], [self.np_random])
         self._needs_reset = False

@@ -142,6 +142,11 @@ class GustTask(FlightTask):
         if self.insect.name != "monarch":
             raise FlapgymValueError(f"the gust task is defined for the monarch tasks, got task {self.name!r} "
                                     f"({self.insect.name})")
+        w1 = self.kick.kick_window[1]
+        if w1 >= self.max_episode_steps:  # boundary k ends wingbeat k; the last one ends the episode
+            raise FlapgymValueError(f"kick_window {self.kick.kick_window} reaches past the episode: its last boundary "
+                                    f"must be at most {self.max_episode_steps - 1} (episodes of "
+                                    f"{self.max_episode_steps} wingbeats)")
         # episodes start on the nominal gait's orbit, its action (0) the previous one
         self.ref_gait = self.map.nominal
         self.ref_boundary = boundary(self.ref_gait.kin())

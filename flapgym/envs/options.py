@@ -23,6 +23,8 @@ __all__ = ["EnvOptions", "RewardConfig", "Envelope", "DEFAULT_SIM_RTOL", "DEFAUL
 #: Integrator tolerance the environments use by default (the paper's reference runs at 2e-7):
 #: J within 0.1% of the 1001-sample, rtol 2e-7 reference (tests/envs/test_accuracy.py).
 DEFAULT_SIM_RTOL = 1e-6
+#: Loosest integrator tolerance the environments accept (``sim_rtol``).
+MAX_SIM_RTOL = 1e-3
 #: Samples per wingbeat for the objective's trapezoid (the reference uses 1001).
 DEFAULT_N_SAMPLES = 101
 
@@ -152,6 +154,11 @@ class EnvOptions:
             if isinstance(self.action_params, str):
                 raise FlapgymValueError(f"action_params must be a list of parameter names, got {self.action_params!r}")
             object.__setattr__(self, "action_params", tuple(self.action_params))
+            if not self.action_params:
+                from flapgym.envs.action import ACTION_PARAMS
+
+                raise FlapgymValueError(f"action_params must name at least one gait parameter (an empty action "
+                                        f"space), or be None for the task's default; allowed: {', '.join(ACTION_PARAMS)}")
         if not (_is_real(self.nominal_scale) and 0 < self.nominal_scale <= 1):
             raise FlapgymValueError(f"nominal_scale must be in (0, 1] (fraction of each parameter's interval), "
                                     f"got {self.nominal_scale!r}")
@@ -177,7 +184,10 @@ class EnvOptions:
             v = getattr(self, k)
             if v is not None and not (_is_real(v) and math.isfinite(v) and v > 0):
                 raise FlapgymValueError(f"{k} must be > 0 (or None for the default), got {v!r}")
-        # the model options validate body_rate_frame, wing_centroid and sim_rtol
+        rt = self.sim_rtol
+        if not (_is_real(rt) and math.isfinite(rt) and 0 < rt <= MAX_SIM_RTOL):
+            raise FlapgymValueError(f"sim_rtol must be a number in (0, {MAX_SIM_RTOL:g}], got {rt!r}")
+        # the model options validate body_rate_frame and wing_centroid
         self.model_options()
 
     def model_options(self):

@@ -34,7 +34,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from flapgym.envs.engine import FlightEngine
-from flapgym.envs.flight import RENDER_FPS, check_action
+from flapgym.envs.flight import RENDER_FPS, check_action, check_reset_options
 from flapgym.envs.options import EnvOptions
 from flapgym.envs.task import FlightTask, GaitTask, Task
 from flapgym.errors import FlapgymValueError
@@ -65,6 +65,8 @@ class FlightVectorEnv(VectorEnv):
                  max_episode_steps: int | None = None,
                  autoreset_mode: AutoresetMode | str | None = None,
                  render_mode: str | None = None, options: EnvOptions | None = None, **kwargs: Any):
+        if not (isinstance(num_envs, (int, np.integer)) and not isinstance(num_envs, bool) and num_envs >= 1):
+            raise FlapgymValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         self.num_envs = int(num_envs)
         self.engine = FlightEngine(task, self.num_envs, options=options, kind=self.task_class, **kwargs)
         self.autoreset_mode = AutoresetMode(self._default_autoreset if autoreset_mode is None else autoreset_mode)
@@ -85,6 +87,7 @@ class FlightVectorEnv(VectorEnv):
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
         self._ended = np.zeros(self.num_envs, dtype=bool)  # terminated or truncated at the last step
+        self._started = False  # step() before the first reset() is refused, as the single env does
         self._renderer = None
 
     @property
@@ -117,6 +120,7 @@ class FlightVectorEnv(VectorEnv):
             if len(seeds) != n:
                 raise FlapgymValueError(f"seed must be an int or a list of {n} seeds, got {len(seeds)}")
         mask = np.ones(n, bool)
+        check_reset_options(options, ("reset_mask",))
         if options and "reset_mask" in options:
             mask = options["reset_mask"]
             if not isinstance(mask, np.ndarray):
@@ -132,10 +136,13 @@ class FlightVectorEnv(VectorEnv):
             if seeds[i] is not None:
                 self._rngs[i] = seeding.np_random(seeds[i])[0]
         self._reset_rows(rows)
+        self._started = True
         obs, _ = self.engine.observe()
         return obs, self._reset_info(rows)
 
     def step(self, actions: Any):
+        if not self._started:
+            raise RuntimeError("call reset() before step(): the episodes have not started")
         n = self.num_envs
         a, clipped = check_action(actions, (n, self.engine.action_dim))
         mode = self.autoreset_mode

@@ -20,7 +20,12 @@ File format (full description with marker placement in ``docs/experiment.md``):
   Any other non-numeric cell is an error naming its line and column; so is a row with
   fewer or more cells than the header (a file cut mid-line ends in one).
 - Plausibility (:func:`check_plausible`): marker spread and thorax speed must be an
-  insect's, which catches mislabelled length and time units.
+  insect's, which catches mislabelled length and time units; and a cell more than
+  :data:`OUTLIER_MADS` median absolute deviations from its marker's track (the column's
+  median; the deviation at least :data:`MIN_MAD_M`) is a glitch, refused with its line and
+  column unless ``allow_outliers`` (then kept and listed in ``MocapRecord.outliers``).
+- A UTF-8 byte-order mark is skipped; a file separated by ``;`` or tabs instead of commas
+  is read with the separator its header uses.
 
 Positions come out in metres, in the capture frame (:mod:`flapgym.experiment.reconstruct`
 turns them into NED).
@@ -64,6 +69,10 @@ _MIN_FRAMES = 8
 SPREAD_RANGE_M = (1e-3, 0.3)
 #: Fastest plausible median thorax speed (m/s).
 MAX_SPEED_MPS = 20.0
+#: A cell this many median absolute deviations from its column's median is a glitch.
+OUTLIER_MADS = 10.0
+#: Smallest deviation (m) used as a column's MAD (a marker at rest has a MAD near zero).
+MIN_MAD_M = 1e-3
 
 _COL = re.compile(r"^(?P<marker>[A-Za-z][A-Za-z0-9]*)_(?P<axis>[xyz])_(?P<unit>mm|cm|m)$")
 _MISSING = {"", "nan", "NaN", "NAN", "na", "NA", "n/a", "N/A"}
@@ -94,6 +103,7 @@ class MocapRecord:
     dropped: tuple[int, int] = (0, 0)
     units: dict[str, str] = field(default_factory=dict)
     gap_frames: int = 0
+    outliers: tuple[str, ...] = ()
 
     @property
     def n_frames(self) -> int:
@@ -121,6 +131,7 @@ class MocapRecord:
             "markers": sorted(self.markers),
             "filled_frames": {k: v for k, v in self.filled.items() if v},
             "dropped_frames": list(self.dropped),
+            "outliers": list(self.outliers),
             "gap_frames": self.gap_frames,
         }
 
@@ -145,9 +156,12 @@ def _read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     from flapgym._files import MAX_CSV_BYTES, read_text
 
     text = read_text(path, "motion-capture", MAX_CSV_BYTES)
+    text = text[1:] if text.startswith("\ufeff") else text  # a byte-order mark (spreadsheet exports)
+    head = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    sep = "," if "," in head else next((c for c in (";", "\t") if c in head), ",")
     header: list[str] | None = None
     rows: list[tuple[int, list[str]]] = []
-    reader = csv.reader(io.StringIO(text, newline=""))
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=sep)
     try:
         for row in reader:
             i = reader.line_num
@@ -247,6 +261,7 @@ def load_mocap(
     *,
     max_gap: int = DEFAULT_MAX_GAP,
     required: tuple[str, ...] = REQUIRED_MARKERS,
+    allow_outliers: bool = False,
 ) -> MocapRecord:
     """Load a marker CSV (default: the shipped monarch trial 196). See the module docstring.
 
@@ -304,6 +319,11 @@ def load_mocap(
             for a_i, a in enumerate("xyz"):
                 i, u = axes[a]
                 data[mk][r, a_i] = _parse_float(cell(i), line, header[i], source) * UNITS[u]
+    outliers = find_outliers(data, found, header, rows, source)
+    if outliers and not allow_outliers:
+        more = f" (and {len(outliers) - 1} more)" if len(outliers) > 1 else ""
+        raise FlapgymValueError(f"{source}: {outliers[0]}{more}: a glitch? fix the cell (or leave it empty), or "
+                                f"allow_outliers=True (--allow-outliers) keeps it")
     dt = np.diff(t)
     if np.any(dt <= 0):
         k = int(np.flatnonzero(dt <= 0)[0])
@@ -346,4 +366,27 @@ def load_mocap(
         dropped=(first, n - 1 - last),
         units=units,
         gap_frames=int(gap.sum()),
+        outliers=tuple(outliers),
     )
+
+
+def find_outliers(data: dict[str, np.ndarray], found: dict[str, dict[str, tuple[int, str]]], header: list[str],
+                  rows: list[tuple[int, list[str]]], source: str = "") -> list[str]:
+    """Cells more than :data:`OUTLIER_MADS` MADs (at least :data:`MIN_MAD_M` m) from their
+    column's median, as "line L, column C: value V is N MADs from the marker's track"."""
+    out = []
+    for mk, axes in found.items():
+        for a_i, a in enumerate("xyz"):
+            x = data[mk][:, a_i]
+            ok = np.isfinite(x)
+            if ok.sum() < 4:
+                continue
+            med = float(np.median(x[ok]))
+            mad = max(float(np.median(np.abs(x[ok] - med))), MIN_MAD_M)
+            with np.errstate(invalid="ignore", over="ignore"):
+                far = np.flatnonzero(ok & (np.abs(x - med) > OUTLIER_MADS * mad))
+            for r in far:
+                i = axes[a][0]
+                out.append(f"line {rows[r][0]}, column {header[i]!r}: {rows[r][1][i].strip()} is "
+                           f"{abs(x[r] - med) / mad:.3g} MADs from the marker's track (median {med:.4g} m)")
+    return out

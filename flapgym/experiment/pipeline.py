@@ -21,8 +21,9 @@ def _pairs(ms: Any) -> list[list[float]]:
     return [[float(z.real), float(z.imag)] for z in ms]
 
 
-def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The whole pipeline; returns (JSON-ready summary, objects for plotting)."""
+def run_experiment(data: str | Path | None = None, allow_outliers: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The whole pipeline; returns (JSON-ready summary, objects for plotting). ``allow_outliers``:
+    keep motion-capture glitches (listed in the summary's ``outliers``) instead of refusing the file."""
     import numpy as np
 
     from flapgym.experiment import floquet as fq
@@ -31,7 +32,7 @@ def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict
     from flapgym.experiment.mocap import load_mocap
     from flapgym.experiment.reconstruct import reconstruct
 
-    rec_data = load_mocap(data)
+    rec_data = load_mocap(data, allow_outliers=allow_outliers)
     rec = reconstruct(rec_data)
     published = ExperimentalKinematics.published()
     fitted = rec.kinematics(PUBLISHED_V0, paper_theta_B_adjustment=True)
@@ -74,6 +75,7 @@ def run_experiment(data: str | Path | None = None) -> tuple[dict[str, Any], dict
         }
     summary: dict[str, Any] = {
         "data": rec.info["source"],
+        "outliers": list(rec_data.outliers),  # motion-capture glitches kept by allow_outliers
         "frames": rec.info["frames"],
         "duration_s": rec.info["duration_s"],
         "beta_deg": math.degrees(rec.beta),

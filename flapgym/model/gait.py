@@ -32,6 +32,7 @@ __all__ = [
     "gait_names",
     "gait_insect",
     "kin_rows",
+    "check_gait",
 ]
 
 #: The 19 kinematic parameters in the order of paper Table 1 (f first, psi_N included).
@@ -113,6 +114,8 @@ class Gait:
                 raise FlapgymValueError(f"gait.{k} must be a number, got {short(v)}" + _yaml11_hint(v))
             if not math.isfinite(float(v)):
                 raise FlapgymValueError(f"gait.{k} must be finite, got {v!r}")
+            if k == "psi_N" and float(v) != int(v):
+                raise FlapgymValueError(f"gait.psi_N must be an integer, 1 or 2, got {v!r} (it is not rounded)")
             object.__setattr__(self, k, int(v) if k == "psi_N" else float(v))
         if self.psi_N not in (1, 2):
             raise FlapgymValueError(f"gait.psi_N must be 1 or 2, got {self.psi_N}")
@@ -313,6 +316,24 @@ def load_gait(name_or_path: str | Path | Gait) -> Gait:
     if not g.name:
         g = g.replace(name=p.stem)
     return g
+
+
+def check_gait(gait: Gait, insect: Any) -> Gait:
+    """Refuse a gait outside the Table 1 bounds for ``insect`` (an :class:`~flapgym.model.insect.Insect`),
+    naming the first violated bound; when the frequency is out, also the shipped insects whose
+    frequency range holds it (a gait paired with the wrong insect). Returns the gait."""
+    v = gait.violations(insect.f_n)
+    if not v:
+        return gait
+    msg = v[0] + ("" if len(v) == 1 else f" (and {len(v) - 1} more)")
+    lo, hi = bounds(insect.f_n)["f"]
+    if not lo <= gait.f <= hi:
+        from flapgym.model.insect import insect_names, load_insect
+
+        fits = [n for n in insect_names() if abs(gait.f / load_insect(n).f_n - 1.0) <= 0.15 + _BOUND_TOL]
+        msg += f" for the {getattr(insect, 'name', 'insect')}" + (f"; f fits the {' or the '.join(fits)}: "
+                                                                   f"a gait of another insect?" if fits else "")
+    raise FlapgymValueError(msg + "; --allow-out-of-bounds (allow_out_of_bounds=True) flies it as an experiment")
 
 
 def kin_rows(params: np.ndarray) -> np.ndarray:

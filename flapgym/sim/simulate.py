@@ -282,9 +282,17 @@ class WingbeatResult:
         return d
 
 
-def resolve(insect: Insect | str | None, gait: Any) -> tuple[Insect, Any]:
-    """Insect and kinematics from names, paths or objects; the gait's own insect by default."""
-    from flapgym.model.gait import gait_insect
+def resolve(insect: Insect | str | None, gait: Any, *, allow_out_of_bounds: bool = False) -> tuple[Insect, Any]:
+    """Insect and kinematics from names, paths or objects; the gait's own insect by default.
+
+    The one validation of an insect-gait pair, used by every entry point that takes them
+    (simulate, floquet, lqr, passive, the API): a shipped gait must be flown by its own
+    insect, and a :class:`~flapgym.model.gait.Gait` must keep the Table 1 bounds for that
+    insect (:func:`flapgym.model.gait.check_gait`; a gait made for another insect breaks
+    the frequency bound, and the message says whose it looks like) unless
+    ``allow_out_of_bounds`` (an experiment: the results then list the violations).
+    """
+    from flapgym.model.gait import Gait, check_gait, gait_insect
 
     gait_ins = gait_insect(gait) if isinstance(gait, str) else None
     k = load_gait(gait) if isinstance(gait, str) or not hasattr(gait, "kin") else gait
@@ -296,6 +304,8 @@ def resolve(insect: Insect | str | None, gait: Any) -> tuple[Insect, Any]:
             f"gait {gait!r} belongs to the {gait_ins}; it contradicts insect={insect!r} "
             f"(omit the insect, or give a gait file)"
         )
+    if isinstance(k, Gait) and not allow_out_of_bounds:
+        check_gait(k, ins_obj)
     return ins_obj, k
 
 
@@ -683,12 +693,10 @@ def simulate(
     velocity. ``n_samples`` points per wingbeat (1001 is the paper's reference grid).
     ``outputs=False`` skips the sampled torques and energy (trajectory only, faster).
     """
-    ins_obj, k = resolve(insect, gait)
+    ins_obj, k = resolve(insect, gait, allow_out_of_bounds=not check_bounds)
     if not (isinstance(n_samples, (int, np.integer)) and 3 <= n_samples <= MAX_SAMPLES):
         raise FlapgymValueError(f"n_samples must be an integer in [3, {MAX_SAMPLES}], got {n_samples!r}")
     _check_periods(periods, int(n_samples))
-    if check_bounds and isinstance(k, Gait):
-        k.check(ins_obj.f_n)
     if not abdomen:
         k = k.without_abdomen()
     kin = k.kin()
@@ -707,6 +715,8 @@ def simulate(
     settings = options.to_dict()
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
+    if isinstance(k, Gait) and not check_bounds and k.violations(ins_obj.f_n):
+        settings["out_of_bounds"] = k.violations(ins_obj.f_n)  # an experiment outside Table 1: said in the result
     thA = thAd = None
     t_grid, y_grid = res.t[0], res.y[0]
     if outputs and status == 0:

@@ -103,8 +103,8 @@ def _vec3(name: str, v: Any) -> np.ndarray:
     return a
 
 
-def _prepare(insect: Any, gait: Any, abdomen: bool):
-    ins_obj, k = resolve(insect, gait)
+def _prepare(insect: Any, gait: Any, abdomen: bool, allow_out_of_bounds: bool = False):
+    ins_obj, k = resolve(insect, gait, allow_out_of_bounds=allow_out_of_bounds)
     if not hasattr(k, "kin"):
         raise FlapgymValueError(f"gait must be a Gait, kinematics with .kin(), a shipped name or a file, got {gait!r}")
     if not abdomen:
@@ -149,7 +149,8 @@ def _newton(sim: Simulator, kin: np.ndarray, v_start: np.ndarray, t0: float,
 
 def find_orbit(insect: Any = None, gait: Any = "monarch-hover", *, v0: Sequence[float] | None = None,
                abdomen: bool = True, x_f: Sequence[float] | None = None, tol: float = 1e-10,
-               max_iter: int = 20, rtol: float = ORBIT_RTOL, options: ModelOptions | None = None) -> OrbitResult:
+               max_iter: int = 20, rtol: float = ORBIT_RTOL, options: ModelOptions | None = None,
+               allow_out_of_bounds: bool = False) -> OrbitResult:
     """Initial velocity v0 of the gait's periodic orbit, v(T) = v(0), by Newton shooting.
 
     Starts from ``v0`` (default: the gait's), uses the variational monodromy (with
@@ -157,9 +158,10 @@ def find_orbit(insect: Any = None, gait: Any = "monarch-hover", *, v0: Sequence[
     if no halved step helps, one wingbeat of flight (v <- v(T)) is taken instead.
     ``x_f`` (default: the gait's target, if it has one) is not imposed (only v0 is
     free) but reported against the orbit's x(T) - x(0). Never raises for a diverging
-    search: the result's ``status``/``message`` say what happened.
+    search: the result's ``status``/``message`` say what happened. A gait outside the
+    Table 1 bounds is refused unless ``allow_out_of_bounds`` (flapgym.sim.simulate.resolve).
     """
-    ins_obj, k, kin = _prepare(insect, gait, abdomen)
+    ins_obj, k, kin = _prepare(insect, gait, abdomen, allow_out_of_bounds)
     sim = Simulator(ins_obj, options, rtol=rtol)
     vs = _vec3("v0", k.v0 if v0 is None else v0)
     v, run, it, hist, status, msg = _newton(sim, kin, vs, 0.0, tol, max_iter)
@@ -334,7 +336,7 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
             start_periods: int = 0, n_samples: int = 201, rtol: float | None = None,
             orbit_tol: float = 1e-10, max_iter: int = 20, periodic_tol: float = PERIODIC_TOL,
             x_f: Sequence[float] | None = None, options: ModelOptions | None = None,
-            fd_step: float = FD_STEP) -> FloquetResult:
+            fd_step: float = FD_STEP, allow_out_of_bounds: bool = False) -> FloquetResult:
     """Floquet multipliers of one wingbeat of ``gait`` flown by ``insect``.
 
     ``gait``: a :class:`~flapgym.model.gait.Gait`, any kinematics with ``.kin()``, ``.f``,
@@ -360,7 +362,7 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     rt = EVAL_RTOL if rtol is None else float(rtol)
     if not (0 < rt < 1e-3):
         raise FlapgymValueError(f"rtol must be in (0, 1e-3), got {rtol!r}")
-    ins_obj, k, kin = _prepare(insect, gait, abdomen)
+    ins_obj, k, kin = _prepare(insect, gait, abdomen, allow_out_of_bounds)
     base = options or ModelOptions()
     sim = Simulator(ins_obj, base, rtol=rt)
     tight = Simulator(ins_obj, base, rtol=ORBIT_RTOL)
@@ -421,6 +423,8 @@ def _result(run: MonodromyRun, T, t0, v0, method, orbit, notes, settings, period
     drift = run.y_T[:3] - run.y0[:3]
     status = 0
     wl: list[str] = []
+    if allow_out_of_bounds and hasattr(k, "violations"):  # an experiment outside Table 1: the result says so
+        wl += [f"out of bounds (allow_out_of_bounds): {v}" for v in k.violations(ins_obj.f_n)]
     if orbit is not None and orbit.status != 0:
         status = -2
     elif wingbeat_resid > periodic_tol:
