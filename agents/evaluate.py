@@ -41,7 +41,7 @@ def run_config(run: Path, flag: str = "--run") -> dict[str, Any]:
         raise FlapgymValueError(f"{flag} {str(run)!r} is a file; give a training run folder (agents/train.py --out)")
     if not (run / "config.yml").is_file():
         raise FlapgymValueError(f"{flag} {str(run)!r} is not a training run folder (no config.yml)")
-    cfg = load_mapping_file(run / "config.yml", "training run config")
+    cfg = load_mapping_file(run / "config.yml", "training run config", allow_aliases=True)
     from train import ALGOS
 
     if not isinstance(cfg, dict) or not isinstance(cfg.get("env_id"), str) or cfg.get("algo") not in ALGOS:

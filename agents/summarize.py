@@ -40,7 +40,7 @@ def load(cmp: Path) -> dict[str, Any]:
         raise FlapgymValueError(f"{f}: not a compare.py output (missing {', '.join(missing)})")
     run = Path(d.get("run") or load_mapping_file(Path(cmp) / "evaluation" / "evaluation.json", "evaluation")["run"])
     if "abdomen" not in d:
-        cfg = load_mapping_file(run / "config.yml", "training run config") if (run / "config.yml").exists() else {}
+        cfg = load_mapping_file(run / "config.yml", "training run config", allow_aliases=True) if (run / "config.yml").exists() else {}
         d["seed"] = cfg.get("seed")
         d["abdomen"] = bool((cfg.get("env_kwargs") or {}).get("abdomen", True))
         ts = run / "train_summary.json"

@@ -87,7 +87,7 @@ def load_hyperparams(algo: str, env_id: str, conf: Path | None = None) -> dict[s
     from flapgym._files import load_mapping_file
 
     path = conf or config_dir() / f"{algo}.yml"
-    d = load_mapping_file(path, "hyperparameter")
+    d = load_mapping_file(path, "hyperparameter", allow_aliases=True)  # rl-zoo3 files share settings by anchors
     if not isinstance(d, dict):
         raise TrainError(f"hyperparameter file {path} must be a mapping of env ids to settings")
     if env_id in d:
@@ -290,7 +290,7 @@ def check_run_folder(out: Path, resolved: dict[str, Any], resume: bool) -> None:
         if (out / "checkpoints").exists() or (out / "final_model.zip").exists():
             raise TrainError(f"--out {str(out)!r} holds checkpoints or models but no config.yml; choose another --out")
         return
-    old = load_mapping_file(cfg, "training run config")
+    old = load_mapping_file(cfg, "training run config", allow_aliases=True)  # safe_dump may share by anchors
     if not isinstance(old, dict):
         raise TrainError(f"{cfg}: not a training run config (a mapping with env_id, algo, ...)")
     label = f"{old.get('env_id')}, {old.get('algo')}, seed {old.get('seed')}"

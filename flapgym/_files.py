@@ -120,6 +120,8 @@ def _unique_key_loader():
             seen: set = set()
             if isinstance(node, yaml.MappingNode):
                 for key_node, _ in node.value:
+                    if key_node.tag == "tag:yaml.org,2002:merge":  # "<<: *defaults", then keys override it
+                        continue
                     key = self.construct_object(key_node, deep=True)
                     try:
                         dup = key in seen
@@ -134,14 +136,16 @@ def _unique_key_loader():
     return UniqueKeyLoader
 
 
-def parse_yaml(text: str, source: str) -> Any:
+def parse_yaml(text: str, source: str, allow_aliases: bool = False) -> Any:
     """Plain YAML (no aliases, no tags beyond the standard ones, no key repeated in a mapping)
-    or a one-line FlapgymValueError."""
+    or a one-line FlapgymValueError. ``allow_aliases``: anchors and aliases too (rl-zoo3's
+    hyperparameter files share settings with them; the size limit still bounds the text)."""
     import yaml
 
     loader = _unique_key_loader()
     try:
-        _scan(text, loader)
+        if not allow_aliases:
+            _scan(text, loader)
         return yaml.load(text, Loader=loader)  # noqa: S506 - a safe loader
     except _Refused as e:
         raise FlapgymValueError(f"{source}: {e}") from None
@@ -162,7 +166,8 @@ def parse_yaml(text: str, source: str) -> Any:
         raise FlapgymValueError(f"{source}: YAML nested too deeply") from None
 
 
-def load_mapping_file(path: str | Path, what: str, max_bytes: int = MAX_CONFIG_BYTES) -> Any:
+def load_mapping_file(path: str | Path, what: str, max_bytes: int = MAX_CONFIG_BYTES,
+                      allow_aliases: bool = False) -> Any:
     """Parse a YAML (or, by suffix ``.json``, JSON) ``what`` file; the parsed object."""
     p = Path(path)
     text = read_text(p, what, max_bytes)
@@ -174,4 +179,4 @@ def load_mapping_file(path: str | Path, what: str, max_bytes: int = MAX_CONFIG_B
             raise FlapgymValueError(f"{source}: JSON syntax error at line {e.lineno}, column {e.colno}: {e.msg}") from None
         except RecursionError:
             raise FlapgymValueError(f"{source}: JSON nested too deeply") from None
-    return parse_yaml(text, source)
+    return parse_yaml(text, source, allow_aliases)

@@ -231,9 +231,15 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     p.wait(timeout=30)
     done = max(int(x.name.split("_")[1]) for x in (out / "checkpoints").glob("model_*_steps.zip"))
     assert done >= 150
+    rows = [r for r in (out / "logs" / "progress.csv").read_text().splitlines() if r.strip()]
     assert train(out, steps=done + 50, extra=("--resume",)) == 0
     s = json.loads((out / "train_summary.json").read_text())
     assert s["resumed_from"] == f"model_{done}_steps.zip" and s["timesteps"] == done + 50
+    # every progress row written before the kill is kept (the last may have been cut by it)
+    after = (out / "logs" / "progress.csv").read_text().splitlines()
+    n = len(rows[0].split(","))
+    assert [",".join(r.split(",")[:n]) for r in after[1 : len(rows) - 1]] == rows[1:-1]
+    assert len(after) > len(rows)
 
 
 @pytest.mark.parametrize("args,msg", [
