@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -380,11 +381,53 @@ def _aero_from(d: Mapping[str, Any]) -> AeroModel:
     return AeroModel(kind, **{k: float(v) for k, v in d.items()})
 
 
-def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Insect:
-    """Build an Insect from the shipped YAML schema (see ``flapgym/data/insects``)."""
+#: Plausibility bounds of an insect read from a file (:func:`check_plausible_insect`), like the
+#: motion-capture loader's: wide enough for a fruit fly (0.7 mg, 2 mm wings) and a large moth or
+#: beetle, narrow enough to catch a unit mistake (grams as kg, mm as m) or a stray digit.
+PLAUSIBLE: dict[str, tuple[float, float, str]] = {
+    "mass": (1e-7, 0.1, "total mass m_B + m_A + 2 m_R (kg)"),
+    "l": (5e-4, 0.3, "wing length l (m)"),
+    "aspect_ratio": (1.0, 20.0, "wing aspect ratio l^2 / S"),
+    "wing_mass_fraction": (1e-4, 0.3, "wing mass fraction m_R / m"),
+    "body_density": (50.0, 3000.0, "body density m_B / (pi/4 w_B^2 h_B) (kg/m^3)"),
+    "abdomen_density": (50.0, 3000.0, "abdomen density m_A / (pi/4 w_A^2 h_A) (kg/m^3)"),
+    "f_n": (1.0, 1000.0, "natural flapping frequency f_n (Hz)"),
+}
+
+
+def plausibility_figures(ins: Insect) -> dict[str, float]:
+    """The figures :data:`PLAUSIBLE` bounds, for ``ins``."""
+    return {"mass": ins.m, "l": ins.l, "aspect_ratio": ins.l ** 2 / ins.S, "wing_mass_fraction": ins.m_R / ins.m,
+            "body_density": ins.m_B / (math.pi / 4 * ins.w_B ** 2 * ins.h_B),
+            "abdomen_density": ins.m_A / (math.pi / 4 * ins.w_A ** 2 * ins.h_A), "f_n": ins.f_n}
+
+
+def check_plausible_insect(ins: Insect, source: str = "insect") -> Insect:
+    """Refuse an insect whose mass, wing, densities or frequency cannot be an insect's
+    (:data:`PLAUSIBLE`), naming the figure, its value and the range. Returns ``ins``."""
+    for k, v in plausibility_figures(ins).items():
+        lo, hi, what = PLAUSIBLE[k]
+        if not (math.isfinite(v) and lo <= v <= hi):
+            raise FlapgymValueError(f"{source}: {what} = {v:.4g} is not an insect's (plausible: {lo:g} to {hi:g}); "
+                                    f"a unit mistake?")
+    return ins
+
+
+def insect_from_dict(d: Mapping[str, Any], source: str = "<dict>", plausible: bool = True) -> Insect:
+    """Build an Insect from the shipped YAML schema (see ``flapgym/data/insects``), checked
+    for plausibility (:func:`check_plausible_insect`) unless ``plausible=False``."""
+    ins = _insect_from_dict(d, source)
+    return check_plausible_insect(ins, source) if plausible else ins
+
+
+def _insect_from_dict(d: Mapping[str, Any], source: str) -> Insect:
     if not isinstance(d, Mapping):
         raise FlapgymValueError(f"{source}: an insect file must be a mapping")
     kind = d.get("kind", "chord_table")
+    if "length_unit" in d:  # named as written (a bad one would be reported as the derived insect.l)
+        lu = _num(d, "length_unit", source)
+        if not (math.isfinite(lu) and lu > 0):
+            raise FlapgymValueError(f"{source}: length_unit must be > 0 (metres per table unit: 0.01 for cm), got {lu!r}")
     try:
         if kind == "chord_table":
             unknown = set(d) - _INSECT_KEYS_TABLE
