@@ -36,7 +36,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--v0", type=float, nargs=3, metavar=("VX", "VY", "VZ"), default=None,
                    help="initial velocity (m/s) instead of the gait's")
     p.add_argument("--start-periods", type=int, default=0, metavar="K",
-                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0 (K = 0 to 1000)")
+                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0 (K = 0 to 1000; an "
+                        "unstable gait drifts off its orbit, so the flight to K T may fail first, as the monarch "
+                        "hover gait's does from about K = 600: the result says so and the exit status is 1)")
     p.add_argument("--rtol", type=float, default=None,
                    help="relative tolerance of the variational run, in (0, 1e-3] (default 1e-11)")
     p.add_argument("--compare-insects", action="store_true",

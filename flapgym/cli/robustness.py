@@ -45,8 +45,8 @@ def register(subparsers: Any) -> None:
                    help=f"seed of the trials' disturbances, 0 to {MAX_SEED} (default 0); several: --trials each, pooled")
     p.add_argument("--num-envs", type=int, default=64, help=f"episodes flown together, 1 to {MAX_NUM_ENVS} (default 64)")
     p.add_argument("--kick-speed", type=float, nargs=2, default=None, metavar=("MIN", "MAX"),
-                   help="kick speeds, m/s (default: the env's, 0.02 0.2 on the gust task)")
-    p.add_argument("--gust-std", type=float, default=None, help="AR(1) gust intensity, m/s (default: the env's)")
+                   help="kick speeds, m/s, 0 to 10 (default: the env's, 0.02 0.2 on the gust task)")
+    p.add_argument("--gust-std", type=float, default=None, help="AR(1) gust intensity, m/s, 0 to 10 (default: the env's)")
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write robustness.png (success rate against kick size, recovery) into DIR")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")

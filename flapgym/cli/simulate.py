@@ -29,7 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--wing-centroid", choices=["paper", "physical"], default="paper",
                    help="the paper's halved spanwise wing centroid (default) or the physical one (docs/model.md, wing centroid)")
     p.add_argument("--samples", type=int, default=1001,
-                   help=f"samples per wingbeat, 2 to {MAX_SAMPLES} (default 1001, the reference grid); "
+                   help=f"samples per wingbeat, 3 to {MAX_SAMPLES} (default 1001, the reference grid); "
                         f"periods x samples at most {MAX_SAMPLE_POINTS}")
     p.add_argument("--out", type=Path, default=None, help="write the sampled time series to FILE.npz or FILE.csv")
     p.add_argument("--plot", type=Path, default=None,
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     from flapgym.sim.simulate import ModelOptions
 
     check_int("--periods", args.periods, 1, MAX_PERIODS)
-    check_int("--samples", args.samples, 2, MAX_SAMPLES)
+    check_int("--samples", args.samples, 3, MAX_SAMPLES)  # flapgym.simulate's own range
     if args.periods * args.samples > MAX_SAMPLE_POINTS:
         raise FlapgymValueError(f"--periods x --samples must be at most {MAX_SAMPLE_POINTS} samples, "
                                 f"got {args.periods} x {args.samples}")

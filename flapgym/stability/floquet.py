@@ -360,8 +360,8 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     if not isinstance(n_samples, (int, np.integer)) or n_samples < 0 or n_samples == 1:
         raise FlapgymValueError(f"n_samples must be 0 or an integer >= 2, got {n_samples!r}")
     rt = EVAL_RTOL if rtol is None else float(rtol)
-    if not (0 < rt < 1e-3):
-        raise FlapgymValueError(f"rtol must be in (0, 1e-3), got {rtol!r}")
+    if not (0 < rt <= 1e-3):
+        raise FlapgymValueError(f"rtol must be in (0, 1e-3], got {rtol!r}")
     ins_obj, k, kin = _prepare(insect, gait, abdomen, allow_out_of_bounds)
     base = options or ModelOptions()
     sim = Simulator(ins_obj, base, rtol=rt)
@@ -385,7 +385,12 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
     if start_periods:
         st, y_k, _, _ = flow(tight, kin, 0.0, t0, np.r_[0.0, 0.0, 0.0, vs])
         if st != 0:
-            return FloquetResult(status=-1, message=f"the flight to t = {start_periods}T failed", method=method,
+            from flapgym.sim.simulate import STATUS_MESSAGES
+
+            why = STATUS_MESSAGES.get(int(st), f"status {st}").rstrip(".")
+            return FloquetResult(status=-1, message=f"the flight to t = {start_periods}T failed ({why}): an open-loop "
+                                 f"gait that is not stable drifts off its orbit, and a long flight leaves the model's "
+                                 f"range; use a smaller start_periods, or find_orbit", method=method,
                                  T=T, t0=t0, v0=vs, settings=settings)
         vs = y_k[3:].copy()
     orbit = None

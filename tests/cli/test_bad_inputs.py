@@ -187,8 +187,8 @@ for name, words in {"mm_as_m": ["from the thorax", "_m really in m"], "s_as_ms":
 G = ["simulate", "--gait", "monarch-hover"]
 case("simulate-periods-huge", G + ["--periods", "1000000000"], ["--periods", "[1, 10000]"])
 case("simulate-periods-0", G + ["--periods", "0"], ["--periods", "[1, 10000]"])
-case("simulate-samples-huge", G + ["--samples", "1000000000"], ["--samples", "[2, 100001]"])
-case("simulate-samples-1", G + ["--samples", "1"], ["--samples", "[2, 100001]"])
+case("simulate-samples-huge", G + ["--samples", "1000000000"], ["--samples", "[3, 100001]"])
+case("simulate-samples-1", G + ["--samples", "1"], ["--samples", "[3, 100001]"])
 case("simulate-product", G + ["--periods", "10000", "--samples", "1001"], ["--periods x --samples", "2000000"])
 case("simulate-periods-text", G + ["--periods", "many"], ["--periods", "invalid int"])
 case("simulate-frame-choice", G + ["--body-rate-frame", "sideways"], ["--body-rate-frame", "'paper'"])
