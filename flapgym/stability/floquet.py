@@ -410,7 +410,10 @@ def floquet(insect: Any = None, gait: Any = "monarch-hover", find_orbit: bool = 
         msg = f"the wingbeat could not be simulated from v0 = {v_an.tolist()}: {run.message}"
         return FloquetResult(status=-1, message=msg, method=method, T=T, t0=t0, v0=v_an, orbit=orbit,
                              settings=settings, nfev=run.nfev)
-    return _result(run, T, t0, v_an, method, orbit, notes, settings, periodic_tol, find_orbit)
+    res = _result(run, T, t0, v_an, method, orbit, notes, settings, periodic_tol, find_orbit)
+    if allow_out_of_bounds and hasattr(k, "violations"):  # an experiment outside Table 1: the result says so
+        res.warnings[:0] = [f"out of bounds (allow_out_of_bounds): {v}" for v in k.violations(ins_obj.f_n)]
+    return res
 
 
 def _result(run: MonodromyRun, T, t0, v0, method, orbit, notes, settings, periodic_tol, find_orbit) -> FloquetResult:
@@ -428,8 +431,6 @@ def _result(run: MonodromyRun, T, t0, v0, method, orbit, notes, settings, period
     drift = run.y_T[:3] - run.y0[:3]
     status = 0
     wl: list[str] = []
-    if allow_out_of_bounds and hasattr(k, "violations"):  # an experiment outside Table 1: the result says so
-        wl += [f"out of bounds (allow_out_of_bounds): {v}" for v in k.violations(ins_obj.f_n)]
     if orbit is not None and orbit.status != 0:
         status = -2
     elif wingbeat_resid > periodic_tol:

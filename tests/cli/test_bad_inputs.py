@@ -17,6 +17,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -120,6 +121,38 @@ def _make_files(d: Path) -> dict[str, Path]:
     text = default_data_path().read_text()
     put("cut.csv", text[: text.rstrip("\n").rfind(",") - 3])
     put("binarycsv.csv", b"frame,time_s\n\xff\xfe\x00\x01\n")
+    # issue 31: gaits outside the bounds, a non-integer psi_N, a repeated key, implausible insects
+    for name, change in {"thetaC1e6": {"theta_C": 1.0e6}, "f10k": {"f": 1.0e4}, "psiN25": {"psi_N": 2.5},
+                         "fall": {"v0": [0.0, 0.0, 3.0]}}.items():
+        g = _gait_dict()
+        g.update(change)
+        put(f"{name}.yaml", yaml.safe_dump(g))
+    put("dupkey.yaml", yaml.safe_dump(_gait_dict()) + "f: 20.0\n")
+    put("monarch_opt.yaml", yaml.safe_dump(_gait_dict()))
+    for name, change in {"heavy": lambda d: d["masses"].__setitem__("m_B", 1.0e6),
+                         "tinywing": lambda d: d.__setitem__("length_unit", 1.0e-8),
+                         "neg_unit": lambda d: d.__setitem__("length_unit", -0.01)}.items():
+        ins = _insect_dict()
+        change(ins)
+        put(f"{name}.yaml", yaml.safe_dump(ins))
+    lines = _mocap_lines()
+    i = next(k for k, ln in enumerate(lines) if ln.startswith("frame,"))
+    head = lines[i].split(",")
+    row = lines[i + 7].split(",")
+    row[head.index("T1_x_mm")] = "1e7"
+    glitch = lines.copy()
+    glitch[i + 7] = ",".join(row)
+    put("glitch.csv", "\n".join(glitch) + "\n")
+    row[head.index("T1_x_mm")] = "1e300"
+    glitch[i + 7] = ",".join(row)
+    put("glitch300.csv", "\n".join(glitch) + "\n")
+    (d / "notarun").mkdir()
+    (d / "notarun" / "notes.txt").write_text("my notes\n")
+    f["notarun"] = d / "notarun"
+    cmp = d / "cmp_corrupt"
+    cmp.mkdir()
+    (cmp / "compare.json").write_text("{not json")
+    f["cmp_corrupt"] = cmp
     return f
 
 
@@ -220,6 +253,41 @@ case("agents-config-bogus", ["agents-config", "--bogus"], ["unrecognized argumen
 case("warmup-only-bogus", ["warmup", "--only", "bogus"], ["--only", "invalid choice", "prescribed"])
 case("reproduce-only", ["reproduce", "--only", "bogus", "--out", "rep"], ["bogus", "table1"])
 case("reproduce-rl", ["reproduce", "--rl", "{folder}", "--out", "rep"], ["--rl", "compare.json"])
+# issue 31: one validation for every entry point (the same file, the same answer)
+for cmd in (["simulate"], ["floquet"], ["lqr"]):
+    c = cmd[0]
+    icmd = cmd + (["--gait", "{monarch_opt}"] if c == "simulate" else [])  # simulate needs a gait
+    case(f"{c}-gait-thetaC1e6", cmd + ["--gait", "{thetaC1e6}"], ["gait.theta_C = 1e+06 is outside its bounds [0, 3]",
+                                                                   "--allow-out-of-bounds"])
+    case(f"{c}-gait-f10k", cmd + ["--gait", "{f10k}"], ["gait.f = 10000 is outside its bounds", "for the monarch"])
+    case(f"{c}-gait-fall", cmd + ["--gait", "{fall}"], ["gait.v0[2] = 3 m/s is outside its bounds [-2.0, 2.0]"])
+    case(f"{c}-gait-psiN25", cmd + ["--gait", "{psiN25}"], ["gait.psi_N must be an integer, 1 or 2, got 2.5"])
+    case(f"{c}-gait-dupkey", cmd + ["--gait", "{dupkey}"], ["line", "key 'f' appears twice"])
+    case(f"{c}-gait-missing", cmd + ["--gait", "nope/gait.yaml"], ["'nope/gait.yaml'", "no such file"])
+    case(f"{c}-insect-missing", icmd + ["--insect", "nope/moth.yaml"], ["'nope/moth.yaml'", "no such file"])
+    case(f"{c}-insect-heavy", icmd + ["--insect", "{heavy}"], ["total mass", "1e+06", "not an insect's"])
+    case(f"{c}-insect-tinywing", icmd + ["--insect", "{tinywing}"], ["wing length l (m) = 6.1e-08", "not an insect's"])
+    case(f"{c}-insect-neg-unit", icmd + ["--insect", "{neg_unit}"], ["length_unit must be > 0", "-0.01"])
+for c in ("simulate", "floquet", "lqr"):  # a monarch gait on a hawkmoth: the pairing simulate refuses
+    case(f"{c}-pairing", [c, "--insect", "hawkmoth", "--gait", "{monarch_opt}"],
+         ["gait.f", "for the hawkmoth", "f fits the monarch"])
+case("lqr-default-gait-pairing", ["lqr", "--insect", "hawkmoth"], ["for the hawkmoth", "f fits the monarch"])
+case("lqr-position-scale", ["lqr", "--position-scale", "-1"], ["--position-scale", "(0, 1000]"])
+case("lqr-inputs", ["lqr", "--inputs", "bogus"], ["--inputs", "unknown LQR input 'bogus'"])
+case("floquet-rtol-above", ["floquet", "--rtol", "0.002"], ["--rtol", "(0, 0.001]"])
+# checks before the work
+case("robustness-plot-file", ["robustness", "--plot", "{plainfile}"], ["--plot", "not a directory"])
+case("robustness-seed-neg", ["robustness", "--seed", "-1"], ["--seed", "[0, 4294967295]"])
+case("robustness-trials-huge", ["robustness", "--trials", "1000000000"], ["--trials", "[1, 100000]"])
+case("robustness-num-envs-huge", ["robustness", "--num-envs", "100000"], ["--num-envs", "[1, 4096]"])
+case("robustness-controller-missing", ["robustness", "--controller", "open-loop", "nope.zip"], ["nope.zip", "no such file"])
+case("robustness-gust-neg", ["robustness", "--gust-std", "-1"], ["--gust-std", "[0, 10]"])
+case("reproduce-rl-corrupt", ["reproduce", "--rl", "{cmp_corrupt}", "--out", "rep"], ["compare.json", "JSON syntax error"])
+case("optimize-resume-not-a-run", ["optimize", "--insect", "monarch", "--task", "hover", "--resume", "--out",
+                                   "{notarun}"], ["is not an optimize run", "no config.json"])
+case("experiment-glitch", ["experiment", "--data", "{glitch}"], ["line", "column 'T1_x_mm'", "MADs", "--allow-outliers"])
+case("experiment-glitch300", ["experiment", "--data", "{glitch300}"], ["1e300", "MADs"])
+case("experiment-data-missing", ["experiment", "--data", "nope.csv"], ["nope.csv", "no such file"])
 # output paths: checked before the work
 for oid, (tmpl, words) in OUT_BAD.items():
     case(f"simulate-out-{oid}", G + ["--out", tmpl.format(leaf="x.npz", plainfile="{plainfile}")], ["--out", *words])
@@ -391,3 +459,82 @@ def test_passive_law_negative_needs_asking():
     assert SpringDamperLaw(1e-4, -1e-7, 0.0, allow_negative=True).c == -1e-7
     law = SpringDamperLaw.paper("climb")
     assert (law.k, law.c, law.tau_0) == FITTED["climb"] and law.c < 0
+
+
+# -- issue 31: the env contract and the API take the same validation ---------------------------------------
+
+def _vec(**kw):
+    import gymnasium as gym
+
+    import flapgym.envs  # noqa: F401
+
+    return gym.make_vec("flapgym/MonarchHover-v0", num_envs=kw.pop("num_envs", 2), **kw)
+
+
+ENV_CASES = {  # case: (call, exception, words)
+    "num_envs-float": (lambda: _vec(num_envs=2.5), FlapgymValueError, ["num_envs must be an integer >= 1, got 2.5"]),
+    "sim_rtol-0": (lambda: _vec(sim_rtol=0.0), FlapgymValueError, ["sim_rtol must be a number in (0, 0.001]"]),
+    "action_params-empty": (lambda: _vec(action_params=[]), FlapgymValueError,
+                            ["action_params must name at least one gait parameter", "allowed: f, beta"]),
+    "kick_window-past-episode": (
+        lambda: __import__("gymnasium").make("flapgym/MonarchHoverGust-v0", kick_window=(5, 500)),
+        FlapgymValueError, ["kick_window (5, 500) reaches past the episode", "at most 119"]),
+    "vector-step-before-reset": (lambda: _vec().step(__import__("numpy").zeros((2, 17))), RuntimeError,
+                                 ["call reset() before step()"]),
+    "vector-reset-unknown-option": (lambda: _vec().reset(options={"reset_maks": None}), FlapgymValueError,
+                                    ["unknown reset option(s) ['reset_maks']", "allowed: ['reset_mask']"]),
+    "single-reset-unknown-option": (
+        lambda: __import__("gymnasium").make("flapgym/MonarchHover-v0").reset(options={"v0": [0, 0, 0]}),
+        FlapgymValueError, ["unknown reset option(s) ['v0']", "allowed: none"]),
+    "api-floquet-bounds": (lambda: flapgym.floquet("monarch", flapgym.load_gait("monarch-hover").replace(theta_C=1e6)),
+                           FlapgymValueError, ["gait.theta_C = 1e+06 is outside its bounds"]),
+    "api-lqr-pairing": (lambda: __import__("flapgym.baselines.lqr", fromlist=["x"]).design_lqr("hawkmoth"),
+                        FlapgymValueError, ["for the hawkmoth", "f fits the monarch"]),
+    "api-psiN": (lambda: flapgym.load_gait("monarch-hover").replace(psi_N=2.5), FlapgymValueError,
+                 ["gait.psi_N must be an integer"]),
+}
+
+
+@pytest.mark.parametrize("cid", sorted(ENV_CASES))
+def test_env_and_api_bad_input(cid):
+    call, exc, words = ENV_CASES[cid]
+    with pytest.raises(exc) as ei:
+        call()
+    msg = str(ei.value)
+    assert "\n" not in msg and len(msg) < MAX_LINE, msg
+    for w in words:
+        assert w in msg, (w, msg)
+
+
+def test_allow_out_of_bounds_is_stated_in_the_results(inputs, capsys):
+    """--allow-out-of-bounds flies an out-of-bounds gait as an experiment, and the output says so."""
+    assert main(["simulate", "--gait", str(inputs["fall"]), "--allow-out-of-bounds", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["settings"]["out_of_bounds"] == ["gait.v0[2] = 3 m/s is outside its bounds [-2.0, 2.0]"]
+    r = flapgym.floquet("monarch", str(inputs["fall"]), allow_out_of_bounds=True)
+    assert any(w.startswith("out of bounds (allow_out_of_bounds): gait.v0[2]") for w in r.warnings)
+    assert "out_of_bounds" not in flapgym.simulate("monarch", "monarch-hover").settings
+
+
+@pytest.mark.parametrize("sep", [",", ";", "\t", "bom"])
+def test_mocap_bom_and_separators_are_read(sep, tmp_path):
+    """A CSV with a UTF-8 byte-order mark, or ';' or tab separators, reads as the comma file does."""
+    text = default_data_path().read_text()
+    text = "\ufeff" + text if sep == "bom" else text.replace(",", sep)
+    p = tmp_path / "trial.csv"
+    p.write_text(text, encoding="utf-8")
+    a, b = load_mocap(p), load_mocap()
+    assert np.array_equal(a.t, b.t) and all(np.array_equal(a.markers[k], b.markers[k]) for k in b.markers)
+
+
+def test_mocap_glitch_allowed_is_listed(inputs):
+    rec = load_mocap(inputs["glitch"], allow_outliers=True)
+    assert len(rec.outliers) == 1 and "column 'T1_x_mm': 1e7" in rec.outliers[0]
+    assert load_mocap().outliers == ()  # the shipped trial has none
+
+
+def test_shipped_insects_are_plausible():
+    from flapgym.model.insect import check_plausible_insect, insect_names
+
+    for n in insect_names():
+        check_plausible_insect(load_insect(n), n)
