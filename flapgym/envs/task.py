@@ -29,7 +29,7 @@ from flapgym.envs.disturbances import Disturbance, Wind
 from flapgym.envs.options import EnvOptions
 from flapgym.envs.tasks import TaskSpec, load_task
 from flapgym.errors import FlapgymValueError
-from flapgym.model.gait import load_gait
+from flapgym.model.gait import check_gait, load_gait
 from flapgym.model.insect import load_insect
 from flapgym.physics import layout as L
 from flapgym.physics.kinematics import angles_of
@@ -55,6 +55,15 @@ def _norm(a: np.ndarray) -> np.ndarray:
     return np.sqrt(np.sum(a * a, axis=1))
 
 
+
+def _checked(gait, insect, what: str):
+    """``gait`` if it keeps the Table 1 bounds for ``insect`` (:func:`flapgym.model.gait.check_gait`,
+    the validation of every entry point), else a FlapgymValueError naming ``what``."""
+    try:
+        return check_gait(gait, insect)
+    except FlapgymValueError as e:
+        raise FlapgymValueError(f"{what}: {str(e).split('; --allow-out-of-bounds')[0]}") from None
+
 class Task:
     """Base task: data, scales, action map and disturbances; the hooks the engine calls.
 
@@ -75,6 +84,7 @@ class Task:
         self.f_n, self.l = self.insect.f_n, self.insect.l
         self.v_ref = self.l * self.f_n  # m/s, the observation's velocity unit
         self.ref_gait = load_gait(self.spec.gait if self.abdomen else self.spec.gait_fixed_abdomen)
+        _checked(self.ref_gait, self.insect, f"task {self.spec.name!r}: reference gait")  # the one validation
         if not self.abdomen:
             self.ref_gait = self.ref_gait.without_abdomen()
         self.J_scale = float(self.spec.J_ref if self.abdomen else self.spec.J_ref_fixed_abdomen)
@@ -131,7 +141,7 @@ class Task:
         names = opt.action_params if opt.action_params is not None else self.default_action_params()
         if opt.nominal_gait is None:
             return GaitMap(self.f_n, names, self.ref_gait, abdomen=self.abdomen)
-        nominal = load_gait(opt.nominal_gait)
+        nominal = _checked(load_gait(opt.nominal_gait), self.insect, "nominal_gait")
         if not self.abdomen:
             nominal = nominal.without_abdomen()
         return NominalGaitMap(self.f_n, names, nominal, scale=opt.nominal_scale, abdomen=self.abdomen)

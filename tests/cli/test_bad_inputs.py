@@ -490,6 +490,9 @@ ENV_CASES = {  # case: (call, exception, words)
                            FlapgymValueError, ["gait.theta_C = 1e+06 is outside its bounds"]),
     "api-lqr-pairing": (lambda: __import__("flapgym.baselines.lqr", fromlist=["x"]).design_lqr("hawkmoth"),
                         FlapgymValueError, ["for the hawkmoth", "f fits the monarch"]),
+    "env-nominal-gait-pairing": (
+        lambda: __import__("gymnasium").make("flapgym/MonarchHover-v0", nominal_gait="hawkmoth-hover"),
+        FlapgymValueError, ["nominal_gait: gait.f", "for the monarch", "f fits the hawkmoth"]),
     "api-psiN": (lambda: flapgym.load_gait("monarch-hover").replace(psi_N=2.5), FlapgymValueError,
                  ["gait.psi_N must be an integer"]),
 }
