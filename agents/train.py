@@ -323,6 +323,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     """Check everything (nothing written), then train holding the lock on ``--out``."""
     env_kwargs = check_args(args)
     out: Path = args.out
+    keep_temp_files_inside(out)  # environment variables only: nothing is written yet
     import torch
 
     torch.set_num_threads(max(1, args.threads))
@@ -352,7 +353,6 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
     from flapgym.rl.algos import WITHOUT_REPLAY_BUFFER
     from flapgym.rl.callbacks import appending_logger, load_latest_checkpoint, restore_eval_log
 
-    keep_temp_files_inside(out)
     (out / "config.yml").write_text(yaml.safe_dump(resolved, sort_keys=False))
 
     env = make_vec_env(args.env, n_envs, args.seed, env_kwargs, batched=batched)
