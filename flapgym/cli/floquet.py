@@ -36,13 +36,17 @@ def register(subparsers: Any) -> None:
     p.add_argument("--v0", type=float, nargs=3, metavar=("VX", "VY", "VZ"), default=None,
                    help="initial velocity (m/s) instead of the gait's")
     p.add_argument("--start-periods", type=int, default=0, metavar="K",
-                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0 (K = 0 to 1000)")
+                   help="analyse the wingbeat [K T, (K+1) T] of the flight started from v0 (K = 0 to 1000; an "
+                        "unstable gait drifts off its orbit, so the flight to K T may fail first, as the monarch "
+                        "hover gait's does from about K = 600: the result says so and the exit status is 1)")
     p.add_argument("--rtol", type=float, default=None,
                    help="relative tolerance of the variational run, in (0, 1e-3] (default 1e-11)")
     p.add_argument("--compare-insects", action="store_true",
                    help="Fig 14: slowest exponent and multipliers per wingbeat for the four insects")
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write the figures (modes and periodic parts, Figs 10/11; Fig 14) into DIR (needs matplotlib)")
+    p.add_argument("--allow-out-of-bounds", action="store_true",
+                   help="analyse a gait outside the Table 1 bounds (an experiment: the result's warnings list them)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 
@@ -92,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
         warnings.simplefilter("ignore", RuntimeWarning)  # reported in the result's message/warnings
         res = floquet(args.insect, gait, find_orbit=args.find_orbit, method=args.method,
                       abdomen=not args.no_abdomen, v0=args.v0, start_periods=args.start_periods,
-                      n_samples=201 if args.plot else 0, **kw)
+                      n_samples=201 if args.plot else 0, allow_out_of_bounds=args.allow_out_of_bounds, **kw)
     plots: list[str] = []
     if args.plot and res.multipliers is not None:
         from flapgym.stability.plots import plot_modes
@@ -104,6 +108,9 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0 if res.success else 1
     print(f"{gait}{' (abdomen fixed)' if args.no_abdomen else ''}: {res.message}")
+    for w in res.warnings:
+        if w.startswith("out of bounds"):
+            print(f"  {w}")
     print(f"method {res.method}, T = {res.T:.6f} s, v0 = [{', '.join(f'{x:.6f}' for x in res.v0)}] m/s, "
           f"|v(T) - v(0)| = {res.orbit_residual:.3g} m/s")
     if res.orbit is not None:

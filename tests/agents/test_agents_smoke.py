@@ -161,8 +161,11 @@ def test_summarize_tables_the_runs_and_answers_the_abdomen_question(run, tmp_pat
     assert ab["J_saving"] == [pytest.approx(1 - a["learned"]["J"] / b["learned"]["J"], rel=1e-12)]
     assert ab["optimizer_J_saving"] == pytest.approx(1 - 0.0298 / 0.0313, abs=0.003)  # the published pair
     assert ab["shows_benefit"]["J"] == (a["learned"]["J"] < b["learned"]["J"])
-    with pytest.raises(SystemExit, match="no compare.json"):
+    from flapgym.errors import FlapgymValueError
+
+    with pytest.raises(FlapgymValueError, match="no compare.json"):
         S.summarize([tmp_path], tmp_path / "sum2")
+    assert not (tmp_path / "sum2").exists()  # inputs read before anything is written
 
 
 def test_training_is_reproducible_for_a_seed(tmp_path):
@@ -228,9 +231,15 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     p.wait(timeout=30)
     done = max(int(x.name.split("_")[1]) for x in (out / "checkpoints").glob("model_*_steps.zip"))
     assert done >= 150
+    rows = [r for r in (out / "logs" / "progress.csv").read_text().splitlines() if r.strip()]
     assert train(out, steps=done + 50, extra=("--resume",)) == 0
     s = json.loads((out / "train_summary.json").read_text())
     assert s["resumed_from"] == f"model_{done}_steps.zip" and s["timesteps"] == done + 50
+    # every progress row written before the kill is kept (the last may have been cut by it)
+    after = (out / "logs" / "progress.csv").read_text().splitlines()
+    n = len(rows[0].split(","))
+    assert [",".join(r.split(",")[:n]) for r in after[1 : len(rows) - 1]] == rows[1:-1]
+    assert len(after) > len(rows)
 
 
 @pytest.mark.parametrize("args,msg", [
