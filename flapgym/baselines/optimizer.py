@@ -113,7 +113,9 @@ class OptimizeResult:
 def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
              settings: OptimizerSettings | None = None, *, out: str | Path | None = None,
              resume: bool = False, progress: bool = False, options: Any = None,
-             on_start: Callable[[dict[str, Any]], None] | None = None) -> OptimizeResult:
+             on_start: Callable[[dict[str, Any]], None] | None = None,
+             speed: float | None = None, climb_angle: float = 0.0,
+             extra_starts: Any = None) -> OptimizeResult:
     """Multistart search for the periodic gait of least J (paper section 3).
 
     ``out``: directory for ``config.json``, ``starts.jsonl`` (one line per finished start,
@@ -122,24 +124,36 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     must match). ``progress``: a tqdm bar over the starts. ``options``: model options
     (:class:`flapgym.sim.simulate.ModelOptions`; default the paper's model).
     ``on_start``: called in this process with each finished start's record.
+    ``task="cruise"`` with ``speed`` (m/s) and ``climb_angle`` (degrees): the speed task,
+    x(T) - x(0) = U_vec T (:mod:`flapgym.baselines.problem`). ``extra_starts``: gaits
+    (or their normalised points u) solved first, before the design's starts, as starts
+    ``0 .. len - 1`` (a sweep's warm start from a neighbouring optimum); they are part of
+    the run's identity on resume.
     """
-    from flapgym.baselines.problem import TASKS
+    from flapgym.baselines.problem import SPEED_TASK, TASKS
 
     t_start = time.time()
     settings = settings or OptimizerSettings()
     if not isinstance(insect, str) or insect not in insect_names():
         raise FlapgymValueError(f"unknown insect {insect!r}: valid insects are {insect_names()}")
-    if task not in TASKS:
-        raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS)}")
+    if task not in TASKS and task != SPEED_TASK:
+        raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS) + [SPEED_TASK]}")
     if resume and out is None:
         raise FlapgymValueError("resume=True needs out (the directory of the run to resume)")
-    spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options)
+    if task == SPEED_TASK:
+        spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options, float(speed) if speed is not None
+                           else None, float(climb_angle))
+    else:
+        spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options)
     prob = spec.build()
-    case = case_name(insect, task, abdomen)
+    case = case_name(insect, task, abdomen, spec.speed, spec.climb_angle)
     problem_info = prob.describe()
     problem_info["case"] = case
+    extra_u = _extra_points(prob, extra_starts)
     outdir = prepare_out(out) if out is not None else None
     config = {"problem": problem_info, "settings": settings.to_dict()}
+    if extra_u:
+        config["extra_starts"] = [u.tolist() for u in extra_u]
     done: dict[int, dict[str, Any]] = {}
     if outdir is not None:
         cfg_path = outdir / "config.json"
@@ -149,6 +163,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
             same_case = old.get("problem", {}).get("case") == case
             same_set = all(old.get("settings", {}).get(k) == v for k, v in settings.identity().items())
             same_case = same_case and old.get("problem", {}).get("options") == problem_info["options"]
+            same_case = same_case and old.get("extra_starts") == config.get("extra_starts")
             if not (same_case and same_set):
                 raise FlapgymValueError(
                     f"resume: {cfg_path} is a different run ({old.get('problem', {}).get('case')}, "
@@ -165,6 +180,8 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     # global phase
     starts_u, screening, n_screen = design_starts(prob, settings)
     starts_u = starts_u[: settings.starts]
+    if extra_u:
+        starts_u = np.vstack([np.array(extra_u), starts_u])
     todo = [k for k in range(len(starts_u)) if k not in done]
     records: dict[int, dict[str, Any]] = {k: v for k, v in done.items() if k < len(starts_u)}
 
@@ -251,6 +268,24 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     if outdir is not None:
         atomic_write(outdir / "result.json", json.dumps(jsonable(res.to_dict()), indent=2))
     return res
+
+
+def _extra_points(prob, extra: Any) -> list[np.ndarray]:
+    """Normalised points u of ``extra_starts`` (gaits, mappings or u vectors), clipped to the box."""
+    if extra is None:
+        return []
+    pts = []
+    for e in extra:
+        if isinstance(e, Gait):
+            u = prob.u_of(e)
+        elif isinstance(e, dict):
+            u = prob.u_of(Gait.from_dict(e, source="extra start"))
+        else:
+            u = np.asarray(e, dtype=float)
+        if u.shape != (prob.n,) or not np.all(np.isfinite(u)):
+            raise FlapgymValueError(f"extra_starts: each start must be a gait or {prob.n} finite numbers in [0, 1]")
+        pts.append(np.clip(u, 0.0, 1.0))
+    return pts
 
 
 def _gait_from_record(rec: dict[str, Any], case: str, settings: OptimizerSettings) -> Gait:

@@ -19,6 +19,13 @@ Structure used here:
   (p, v0) and the implicit-function theorem:
   ``dv*/dp = -(dv_T/dv0 - I)^-1 dv_T/dp``, ``dF/dp = F_p + F_v dv*/dp``.
 
+A speed task (the flight envelope, ``task="cruise"`` with ``speed`` and ``climb_angle``)
+asks for the flight velocity U_vec instead of a fixed displacement: the target
+displacement of a wingbeat is ``x_f + U_vec / f`` with the gait's own frequency f
+(:meth:`Problem.target`), so the position condition is ``x(T) - x(0) = U_vec T``; its
+derivative with respect to f enters the position residual's gradient through the
+differenced rows' own targets.
+
 Parameters are optimised in normalised coordinates ``u`` in [0, 1]: ``p = lo + u (hi - lo)``.
 All simulation goes through :mod:`flapgym.sim`; this module integrates nothing itself.
 The Newton loop of :meth:`Problem.shoot` is :func:`flapgym.sim.shooting.shoot` (shared with
@@ -37,12 +44,12 @@ import numpy as np
 from flapgym.errors import FlapgymValueError, SimulationError
 from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds, kin_rows
 from flapgym.model.insect import load_insect
-from flapgym.model.task import load_task_spec
+from flapgym.model.task import flight_velocity, load_task_spec
 from flapgym.physics import layout as L
 from flapgym.sim.shooting import shoot
 from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, RunResult, Simulator
 
-__all__ = ["TASKS", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
+__all__ = ["TASKS", "SPEED_TASK", "Problem", "ShootingError", "Evaluation", "OPEN_MARGIN"]
 
 #: Target displacement per wingbeat x_f (m) of each optimizer task: the monarch task specs'
 #: (flapgym/data/tasks; hover 0, climb paper Table 1), for any insect.
@@ -50,6 +57,9 @@ TASKS: dict[str, tuple[float, float, float]] = {
     "hover": load_task_spec("monarch-hover").x_f,
     "climb": load_task_spec("monarch-climb").x_f,
 }
+
+#: The optimizer's speed task: fly at a speed U along a climb angle (x_f = U_vec / f per wingbeat).
+SPEED_TASK = "cruise"
 
 #: phi_K in (0, 1) and theta_C > 0 are open (paper Table 1): the optimiser's box is shrunk by this.
 OPEN_MARGIN = 1e-3
@@ -100,9 +110,20 @@ class Problem:
     """
 
     def __init__(self, insect: str = "monarch", task: str = "hover", abdomen: bool = True, *,
-                 x_f: Any = None, n_samples: int = 201, options: ModelOptions | None = None):
-        if task not in TASKS and x_f is None:
-            raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS)}")
+                 x_f: Any = None, n_samples: int = 201, options: ModelOptions | None = None,
+                 speed: float | None = None, climb_angle: float = 0.0):
+        if task == SPEED_TASK:
+            if speed is None:
+                raise FlapgymValueError(f"task {SPEED_TASK!r} needs speed (m/s)")
+            x_f = (0.0, 0.0, 0.0) if x_f is None else x_f
+        elif speed is not None:
+            raise FlapgymValueError(f"speed is for task {SPEED_TASK!r}, not {task!r}")
+        if task not in TASKS and task != SPEED_TASK and x_f is None:
+            raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS) + [SPEED_TASK]}")
+        #: the flight velocity U_vec (m/s, NED) of a speed task, else None
+        self.velocity = None if speed is None else np.asarray(flight_velocity(speed, climb_angle), dtype=float)
+        self.speed = None if speed is None else float(speed)
+        self.climb_angle = float(climb_angle)
         if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 3):
             raise FlapgymValueError(f"n_samples must be an integer >= 3, got {n_samples!r}")
         self.insect = load_insect(insect)
@@ -160,10 +181,21 @@ class Problem:
     def kin(self, u: np.ndarray) -> np.ndarray:
         return kin_rows(self.params(u))
 
+    def target(self, kin: np.ndarray) -> np.ndarray:
+        """Target displacement per wingbeat (m, NED) of each kinematics row: ``x_f``, plus
+        ``U_vec / f`` (f the row's own frequency) for a speed task. (rows, 3) for a
+        (rows, K) array, (3,) for one row."""
+        kin = np.asarray(kin, dtype=float)
+        if self.velocity is None:
+            return np.broadcast_to(self.x_f, kin.shape[:-1] + (3,))
+        f = kin[..., L.K_F]
+        return self.x_f + self.velocity * (1.0 / f)[..., None]
+
     def gait(self, u: np.ndarray, v0: Any, **kw: Any) -> Gait:
         v = np.asarray(v0, dtype=float).copy()
         v[1] = 0.0
-        x_f = None if not np.any(self.x_f) else tuple(self.x_f.tolist())
+        xt = self.target(self.kin(np.clip(u, 0.0, 1.0)))
+        x_f = None if not np.any(xt) else tuple(xt.tolist())
         return Gait.from_params(self.params(np.clip(u, 0.0, 1.0)), v0=tuple(v.tolist()), x_f=x_f, **kw)
 
     def linear_constraints(self) -> tuple[np.ndarray, np.ndarray]:
@@ -272,7 +304,7 @@ class Problem:
         v, r, _ = self.shoot(kin)
         out = self._flight(kin, v, True)
         x_T = out.x_T[0]
-        X = x_T[list(_IV)] - self.x_f[list(_IV)]
+        X = x_T[list(_IV)] - self.target(kin)[list(_IV)]
         ev = Evaluation(u=u.copy(), v0=v.copy(), shoot_residual=r, X=X.copy(),
                         E_int=float(out.energy_integral[0]), T_int=float(out.torque_integral[0]), J=float(out.J[0]),
                         n_sim=self.n_sim - n0)
@@ -303,7 +335,8 @@ class Problem:
             v0s[1 + n + j, c] += h * self.v_scale
         br = self._batch(kins, v0s)
         self.n_sim += n + 3
-        F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
+        xt = self.target(kins)
+        F = np.column_stack([br.x_T[:, 0] - xt[:, 0], br.x_T[:, 2] - xt[:, 2],
                              br.v_T[:, 0], br.v_T[:, 2], br.energy_integral, br.torque_integral])
         if not np.all(np.isfinite(F)):
             raise ShootingError("simulation failed while differencing: non-finite result")
@@ -351,9 +384,11 @@ class Problem:
         F = self._fcache.get(key)
         if F is None:
             u, v = y[: self.n], self.v_of_w(y[self.n :])
-            out = self._flight(self.kin(u), v, True)
+            kin = self.kin(u)
+            out = self._flight(kin, v, True)
             yT = out.y_T[0]
-            F = np.array([yT[0] - self.x_f[0], yT[2] - self.x_f[2], yT[3] - v[0], yT[5] - v[2],
+            xt = self.target(kin)
+            F = np.array([yT[0] - xt[0], yT[2] - xt[2], yT[3] - v[0], yT[5] - v[2],
                           out.energy_integral[0], out.torque_integral[0]])
             if not np.all(np.isfinite(F)):
                 raise ShootingError("simulation failed: non-finite result")
@@ -382,7 +417,8 @@ class Problem:
             v0s[1 + n + j, c] += steps[n + j] * (hi - lo)
         br = self._batch(kins, v0s)
         self.n_sim += m + 1
-        F = np.column_stack([br.x_T[:, 0] - self.x_f[0], br.x_T[:, 2] - self.x_f[2],
+        xt = self.target(kins)
+        F = np.column_stack([br.x_T[:, 0] - xt[:, 0], br.x_T[:, 2] - xt[:, 2],
                              br.v_T[:, 0] - v0s[:, 0], br.v_T[:, 2] - v0s[:, 2],
                              br.energy_integral, br.torque_integral])
         if not np.all(np.isfinite(F)):
@@ -408,7 +444,7 @@ class Problem:
             self._v_warm, self._Gv = save
         out = self._flight(kin, v, True, tight, n_samples, grid=True)
         y = out.y[0]
-        dx = y[-1, :3] - y[0, :3] - self.x_f
+        dx = y[-1, :3] - y[0, :3] - self.target(kin)
         dv = y[-1, 3:] - y[0, 3:]
         g = self.gait(u, v)
         return {
@@ -419,6 +455,8 @@ class Problem:
         }
 
     def describe(self) -> dict[str, Any]:
-        return {"insect": self.insect.name, "task": self.task, "abdomen": self.abdomen,
-                "x_f": self.x_f.tolist(), "free_parameters": list(self.names), "fixed": dict(self.fixed),
+        d = {"insect": self.insect.name, "task": self.task, "abdomen": self.abdomen}
+        if self.velocity is not None:
+            d.update(speed=self.speed, climb_angle=self.climb_angle, velocity=self.velocity.tolist())
+        return d | {"x_f": self.x_f.tolist(), "free_parameters": list(self.names), "fixed": dict(self.fixed),
                 "n_samples": self.n_samples, "options": self.options.to_dict()}

@@ -117,7 +117,11 @@ def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
         raise FlapgymValueError(f"{p}: {e}" if key in from_file else str(e)) from None
 
 
-def case_name(insect: str, task: str, abdomen: bool) -> str:
+def case_name(insect: str, task: str, abdomen: bool, speed: float | None = None, climb_angle: float = 0.0) -> str:
+    """``monarch-hover``, ``monarch-climb-fixed-abdomen``; a speed task ``monarch-cruise-1.25ms``
+    (``-climb10deg`` for a climb angle of 10 degrees)."""
+    if speed is not None:
+        task = f"{task}-{float(speed):g}ms" + (f"-climb{float(climb_angle):g}deg" if climb_angle else "")
     return f"{insect}-{task}" + ("" if abdomen else "-fixed-abdomen")
 
 
@@ -130,8 +134,11 @@ class ProblemSpec:
     abdomen: bool
     n_samples: int
     options: Any = None  # flapgym.sim.simulate.ModelOptions (None: the paper's model)
+    speed: float | None = None  # a speed task's U (m/s)
+    climb_angle: float = 0.0  # a speed task's climb angle (degrees)
 
     def build(self):
         from flapgym.baselines.problem import Problem
 
-        return Problem(self.insect, self.task, self.abdomen, n_samples=self.n_samples, options=self.options)
+        kw = {} if self.speed is None else {"speed": self.speed, "climb_angle": self.climb_angle}
+        return Problem(self.insect, self.task, self.abdomen, n_samples=self.n_samples, options=self.options, **kw)

@@ -30,7 +30,14 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--insect", required=True, metavar="NAME",
                    help="monarch, hawkmoth, bumblebee or fruitfly")
-    p.add_argument("--task", required=True, metavar="TASK", help="hover (x_f = 0) or climb (x_f = [0.1654, 0, -0.0626] m)")
+    p.add_argument("--task", required=True, metavar="TASK",
+                   help="hover (x_f = 0), climb (x_f = [0.1654, 0, -0.0626] m) or cruise (fly at --speed: "
+                        "x(T) - x(0) = U_vec T, x_f = U_vec / f)")
+    p.add_argument("--speed", type=float, default=None, metavar="U",
+                   help="--task cruise: flight speed U (m/s, >= 0) along the flight path")
+    p.add_argument("--climb-angle", type=float, default=None, metavar="DEG",
+                   help="--task cruise: climb angle of the flight path (degrees above the horizontal, "
+                        "[-90, 90]; default 0, level flight)")
     p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
     p.add_argument("--starts", type=int, default=None, metavar="N", help="local solves (default 6)")
     p.add_argument("--workers", type=int, default=None, metavar="K", help="parallel starts (default: the cores this process may run on)")
@@ -55,9 +62,27 @@ def register(subparsers: Any) -> None:
     p.set_defaults(func=run)
 
 
+def check_speed_args(args: argparse.Namespace) -> tuple[float | None, float]:
+    """(speed, climb angle) of ``--task`` / ``--speed`` / ``--climb-angle``, checked."""
+    from flapgym.baselines.problem import SPEED_TASK, TASKS
+    from flapgym.model.task import flight_velocity
+
+    if args.task not in TASKS and args.task != SPEED_TASK:
+        raise FlapgymValueError(f"unknown task {args.task!r}: valid tasks are {sorted(TASKS) + [SPEED_TASK]}")
+    if args.task != SPEED_TASK:
+        for name in ("speed", "climb_angle"):
+            if getattr(args, name) is not None:
+                raise FlapgymValueError(f"--{name.replace('_', '-')} is for --task {SPEED_TASK}, not --task {args.task}")
+        return None, 0.0
+    if args.speed is None:
+        raise FlapgymValueError(f"--task {SPEED_TASK} needs --speed U (m/s, >= 0)")
+    climb = 0.0 if args.climb_angle is None else args.climb_angle
+    flight_velocity(args.speed, climb, names=("--speed", "--climb-angle"))
+    return float(args.speed), float(climb)
+
+
 def run(args: argparse.Namespace) -> int:
     from flapgym.baselines.optimizer import OptimizerSettings, case_name, load_settings, optimize
-    from flapgym.baselines.problem import TASKS
     from flapgym.cli import print_json
     from flapgym.model.insect import insect_names
 
@@ -66,8 +91,7 @@ def run(args: argparse.Namespace) -> int:
                                 "in runs/optimize/... instead)")
     if args.insect not in insect_names():
         raise FlapgymValueError(f"unknown insect {args.insect!r}: valid insects are {insect_names()}")
-    if args.task not in TASKS:
-        raise FlapgymValueError(f"unknown task {args.task!r}: valid tasks are {sorted(TASKS)}")
+    speed, climb = check_speed_args(args)
     if args.budget_s is not None and not args.budget_s > 0:
         raise FlapgymValueError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
     for name in ("starts", "workers", "design", "maxiter"):
@@ -84,13 +108,13 @@ def run(args: argparse.Namespace) -> int:
     else:
         settings = OptimizerSettings(**{k: v for k, v in over.items() if v is not None})
     abdomen = not args.no_abdomen
-    out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen)}-seed{settings.seed}"
+    out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen, speed, climb)}-seed{settings.seed}"
     from flapgym.cli._checks import FolderLock, check_out_dir
 
     check_out_dir("--out", out)
     with FolderLock(out, "--out", "flapgym optimize"):  # a second run on the same --out is refused
         res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
-                       progress=not args.quiet and not args.json)
+                       progress=not args.quiet and not args.json, speed=speed, climb_angle=climb)
     if args.json:
         d = res.to_dict()
         print_json({k: d[k] for k in ("status", "message", "J", "dx", "dv", "gait", "constraint_violation",

@@ -42,7 +42,7 @@ def test_optimizer_targets_come_from_the_task_specs():
     (dict(name="t", insect="monarch", gait="monarch-hover", gait_fixed_abdomen="x", J_ref=0), "J_ref must be"),
     (dict(name="t", insect="monarch", gait="monarch-hover", gait_fixed_abdomen="x", max_episode_steps=0),
      "max_episode_steps must be"),
-    (dict(name="t", insect="monarch", gait="monarch-hover", gait_fixed_abdomen="x", speed=1), "unknown task key"),
+    (dict(name="t", insect="monarch", gait="monarch-hover", gait_fixed_abdomen="x", wind=1), "unknown task key"),
     (dict(name="t", insect="monarch"), "missing task key"),
 ])
 def test_bad_task_data_names_the_field(d, match):
