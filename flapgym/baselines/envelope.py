@@ -37,7 +37,7 @@ from flapgym.baselines.settings import OptimizerSettings, case_name
 from flapgym.errors import FlapgymValueError
 from flapgym.model.task import flight_velocity
 
-__all__ = ["sweep", "analyse", "Envelope", "load_envelope", "shipped_envelope", "DEFAULT_SPEEDS",
+__all__ = ["sweep", "analyse", "open_loop_check", "Envelope", "load_envelope", "shipped_envelope", "DEFAULT_SPEEDS",
            "ENVELOPE_SETTINGS", "PERIODIC_DV"]
 
 #: The sweep's speeds (m/s): 0 to 3 in steps of 0.25 (13 speeds).
@@ -218,6 +218,37 @@ class Envelope:
 
         return Gait.from_dict(parse_yaml(p.read_text(), str(p)), source=str(p))
 
+    def gait_at(self, speed: float, abdomen: bool = True, how: str = "interpolate"):
+        """The sweep's open-loop gait for a commanded ``speed`` (m/s).
+
+        ``how="nearest"``: the optimum at the nearest feasible speed of the sweep (a lookup;
+        ties go to the slower speed). ``how="interpolate"``: the 18 parameters and v0
+        linearly interpolated between the optima at the two feasible speeds around ``speed``
+        (a gain-scheduled open loop), clamped to the sweep's feasible range. The Table 1 box
+        and both nonlinear constraints are convex, so an interpolated gait meets them when its
+        two ends do; it is not itself an optimum, nor exactly periodic at ``speed``."""
+        from flapgym.model.gait import Gait
+
+        U = flight_velocity(speed, 0.0, names=("speed", "climb_angle"))[0]
+        if how not in ("nearest", "interpolate"):
+            raise FlapgymValueError(f"how must be 'nearest' or 'interpolate', got {how!r}")
+        rows = self.feasible(abdomen)
+        if not rows:
+            raise FlapgymValueError(f"the sweep has no periodic gait with abdomen={abdomen}")
+        sp = np.array([r["speed"] for r in rows])
+        if how == "nearest" or U <= sp[0] or U >= sp[-1] or U in sp:
+            r = min(rows, key=lambda r: (abs(r["speed"] - U), r["speed"]))
+            return self.gait(r)
+        i = int(np.searchsorted(sp, U))
+        a, b = self.gait(rows[i - 1]), self.gait(rows[i])
+        w = (U - sp[i - 1]) / (sp[i] - sp[i - 1])
+        p = (1 - w) * a.params() + w * b.params()
+        v0 = (1 - w) * np.asarray(a.v0) + w * np.asarray(b.v0)
+        return Gait.from_params(p, v0=tuple(v0.tolist()), x_f=(U / p[0], 0.0, 0.0),
+                                name=f"{self.insect}-cruise-{U:g}ms-interpolated" + ("" if abdomen else "-fixed-abdomen"),
+                                notes=f"flapgym envelope: interpolated between the optima at {sp[i - 1]:g} and "
+                                      f"{sp[i]:g} m/s (weight {w:.4g})")
+
     def nearest(self, speed: float) -> tuple[Any, Any, float, float] | None:
         """(gait, fixed-abdomen gait, J, J fixed) of the sweep's feasible speed nearest ``speed``."""
         a, b = self.feasible(True), self.feasible(False)
@@ -226,6 +257,28 @@ class Envelope:
         ra = min(a, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
         rb = min(b, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
         return self.gait(ra), self.gait(rb), float(ra["J"]), float(rb["J"])
+
+
+def open_loop_check(env: Envelope, speeds: Sequence[float], abdomen: bool = True) -> list[dict[str, Any]]:
+    """The two open-loop baselines at commanded ``speeds``: the nearest sweep gait (a lookup)
+    and the interpolated gait (gain-scheduled open loop), each flown on its own periodic
+    orbit (Floquet orbit finder, rel 1e-12). Per speed and baseline: the orbit's mean
+    velocity ``(x(T) - x(0)) f`` (m/s, x and z), the speed error against the command, J."""
+    from flapgym.sim.simulate import simulate
+    from flapgym.stability.floquet import find_orbit
+
+    out = []
+    for U in _speeds(speeds):
+        for how in ("nearest", "interpolate"):
+            g = env.gait_at(U, abdomen, how)
+            o = find_orbit(env.insect, g, abdomen=abdomen)
+            w = simulate(env.insect, g, abdomen=abdomen, v0=o.v0)
+            vm = np.asarray(o.x_drift) * g.f
+            out.append({"speed": U, "how": how, "abdomen": bool(abdomen), "orbit_residual": float(o.residual),
+                        "converged": bool(o.converged), "mean_velocity": vm.tolist(),
+                        "speed_error": float(vm[0] - U), "climb_rate": float(-vm[2]), "J": float(w.J),
+                        "mean_power": float(w.mean_power)})
+    return out
 
 
 def load_envelope(path: str | Path) -> Envelope:

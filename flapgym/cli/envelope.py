@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     import math
 
     from flapgym.baselines.envelope import DEFAULT_SPEEDS, ENVELOPE_SETTINGS, sweep
-    from flapgym.cli._checks import FolderLock, check_out_dir
+    from flapgym.cli._checks import FolderLock, check_int, check_out_dir
     from flapgym.model.insect import insect_names
     from flapgym.model.task import flight_velocity
 
@@ -60,12 +60,9 @@ def run(args: argparse.Namespace) -> int:
     speeds = DEFAULT_SPEEDS if args.speeds is None else args.speeds
     for s in speeds:
         flight_velocity(s, args.climb_angle, names=("--speeds", "--climb-angle"))
-    for name in ("starts", "workers", "design", "maxiter"):
-        v = getattr(args, name)
-        if v is not None and v < 1:
-            raise FlapgymValueError(f"--{name} must be a positive integer, got {v}")
-    if args.seed is not None and args.seed < 0:
-        raise FlapgymValueError(f"--seed must be a non-negative integer, got {args.seed}")
+    for flag, v, lo in (("--starts", args.starts, 1), ("--workers", args.workers, 1), ("--design", args.design, 1),
+                        ("--maxiter", args.maxiter, 1), ("--seed", args.seed, 0)):
+        check_int(flag, v, lo, 2**31 - 1)
     over = {k: v for k, v in dict(starts=args.starts, n_design=args.design, maxiter=args.maxiter,
                                   workers=args.workers, seed=args.seed).items() if v is not None}
     settings = dataclasses.replace(ENVELOPE_SETTINGS, **over)
