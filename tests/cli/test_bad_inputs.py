@@ -213,6 +213,13 @@ case("optimize-budget-neg", ["optimize", "--insect", "monarch", "--task", "hover
                              "--out", "run"], ["--budget-s", "positive"])
 case("optimize-resume-no-out", ["optimize", "--insect", "monarch", "--task", "hover", "--resume"],
      ["--resume needs --out DIR"])
+case("optimize-speed-nan", ["optimize", "--insect", "monarch", "--task", "cruise", "--speed", "nan", "--out", "run"],
+     ["--speed", ">= 0 m/s", "nan"])
+case("optimize-speed-missing", ["optimize", "--insect", "monarch", "--task", "cruise", "--out", "run"],
+     ["--task cruise needs --speed"])
+case("envelope-speed-neg", ["envelope", "--speeds", "0", "-1", "--out", "run"], ["--speeds", ">= 0 m/s", "-1"])
+case("envelope-climb-angle", ["envelope", "--climb-angle", "95", "--out", "run"], ["--climb-angle", "[-90, 90]"])
+case("envelope-starts-0", ["envelope", "--starts", "0", "--out", "run"], ["--starts", "[1, "])
 case("lqr-gait-binary", ["lqr", "--gait", "{binary}"], ["not UTF-8"])
 case("lqr-insect-syntax", ["lqr", "--insect", "{syntax}"], ["syntax error", "line"])
 case("robustness-trials-0", ["robustness", "--trials", "0"], ["--trials", ">= 1"])
@@ -234,6 +241,7 @@ for oid, (tmpl, words) in OUT_BAD.items():
          ["--out", *words])
     case(f"optimize-out-{oid}", ["optimize", "--insect", "monarch", "--task", "hover",
                                  "--out", tmpl.format(leaf="d", plainfile="{plainfile}")], ["--out", *words])
+    case(f"envelope-out-{oid}", ["envelope", "--out", tmpl.format(leaf="d", plainfile="{plainfile}")], ["--out", *words])
 case("simulate-out-suffix", G + ["--out", "series.txt"], ["--out", ".npz or .csv"])
 case("simulate-out-folder", G + ["--out", "{folder}"], ["--out", "is a directory"])
 case("simulate-plot-suffix", G + ["--plot", "fig.gif"], ["--plot", ".png"])
