@@ -11,7 +11,10 @@ mean |P_i|, as the paper's Figs 6-8), J and cost of transport ``P / (m g U)``.
 The speeds are solved in increasing order and each speed's optimum is an extra start of
 the next one (same abdomen setting), on top of the Sobol design's starts: the envelope is
 continuous in U, so the neighbour's optimum is a good start, and the design's starts keep
-the search global. A speed where no start is feasible (within the Table 1 bounds, which
+the search global. The fixed abdomen's optimum (theta_Am = 0) is a feasible point of the
+undulating problem, so where the undulating search ends infeasible or above it, the
+undulating case is searched again from it (``DIR/<case>-from-fixed/``) and the better
+result kept. A speed where no start is feasible (within the Table 1 bounds, which
 include |v0| <= 2 m/s per component) is recorded with the smallest periodicity residual
 reached, and warm-starts nothing.
 
@@ -98,7 +101,6 @@ def sweep(speeds: Sequence[float] = DEFAULT_SPEEDS, out: str | Path = "runs/enve
     "cpu_s": ..., "wall_s": ...}``, one row per (speed, abdomen) with the optimizer's
     status, the best J and residuals and :func:`analyse`'s measures. Cases already
     finished in ``out`` are read back, not redone; a half-finished case resumes."""
-    from flapgym.baselines.optimizer import optimize
     from flapgym.model.gait import Gait, load_gait
 
     speeds = _speeds(speeds)
@@ -120,47 +122,73 @@ def sweep(speeds: Sequence[float] = DEFAULT_SPEEDS, out: str | Path = "runs/enve
     k = 0
     prev_of: dict[bool, Gait | None] = {bool(ab): None for ab in abdomen}
     for U in speeds:  # speed-major: an interrupted sweep has both abdomen settings of its speeds
+        here: dict[bool, dict[str, Any]] = {}
         for ab in abdomen:
-            prev = prev_of[bool(ab)]
             k += 1
             case = case_name(insect, "cruise", ab, U, climb_angle)
-            d = outdir / case
-            done = d / "analysis.json"
-            if done.exists():
-                row = json.loads(done.read_text())
-                say(f"[{k}/{n_cases}] {case}: done before (J = {row.get('J')})")
+            prev = prev_of[bool(ab)] if warm_start else None
+            row = _solve_case(case, outdir / case, insect, ab, U, climb_angle, settings, None if prev is None else [prev],
+                              progress, lambda m, _k=k: say(f"[{_k}/{n_cases}] {m}"))
+            here[bool(ab)] = row
+        und, fix = here.get(True), here.get(False)
+        if (und is not None and fix is not None and fix.get("feasible")
+                and (not und.get("feasible") or und["J"] > fix["J"])):
+            # the fixed abdomen's optimum is a feasible point of the undulating problem (theta_Am = 0):
+            # restart from it where the undulating search ended infeasible or above it
+            fixed_gait = load_gait(outdir / fix["case"] / "best_gait.yaml")
+            extra = [fixed_gait] + ([prev_of[True]] if warm_start and prev_of[True] is not None else [])
+            case = und["case"]
+            rep = _solve_case(case, outdir / f"{case}-from-fixed", insect, True, U, climb_angle, settings, extra,
+                              progress, lambda m: say(f"[{k}/{n_cases}] restart from the fixed-abdomen optimum: {m}"))
+            before = {"feasible": bool(und.get("feasible")), "J": und.get("J"),
+                      "closest_residual": und.get("closest_residual")}
+            if rep.get("feasible") and (not und.get("feasible") or rep["J"] < und["J"]):
+                here[True] = dict(rep, run=f"{case}-from-fixed", first_search=before)
             else:
-                say(f"[{k}/{n_cases}] {case}: optimising ...")
-                resume = (d / "config.json").exists()
-                extra = None
-                if resume:
-                    cfg = json.loads((d / "config.json").read_text())
-                    extra = cfg.get("extra_starts")
-                elif warm_start and prev is not None:
-                    extra = [prev]
-                c1, w1 = time.process_time(), time.time()
-                res = optimize(insect, "cruise", ab, settings, out=d, resume=resume, progress=progress,
-                               speed=U, climb_angle=climb_angle, extra_starts=extra)
-                row = {"case": case, "speed": U, "climb_angle": float(climb_angle), "abdomen": bool(ab),
-                       "status": res.status, "message": res.message, "J_optimizer": res.J,
-                       "dx": res.dx, "dv": res.dv, "starts_done": res.starts_done,
-                       "warm_started": extra is not None,
-                       "optimizer_wall_s": time.time() - w1, "optimizer_parent_cpu_s": time.process_time() - c1}
-                if res.gait is None:
-                    row.update(feasible=False, **_closest(res.history))
-                else:
-                    row["feasible"] = True
-                    row.update(analyse(insect, res.gait, ab, U, climb_angle))
-                    write_gait_yaml(outdir / "gaits" / f"{case}.yaml", _named(res.gait, case, U, climb_angle), insect)
-                atomic_write(done, json.dumps(jsonable(row), indent=2))
-                say(f"[{k}/{n_cases}] {case}: " + (f"J = {row['J']:.6g}, P = {row['mean_power'] * 1e3:.4g} mW, "
-                                                   f"|dv| = {row['orbit_residual']:.1e} m/s on its orbit"
-                                                   if row["feasible"] else f"no periodic gait ({row['message']})"))
+                here[True] = dict(und, restart_from_fixed={"feasible": bool(rep.get("feasible")), "J": rep.get("J")})
+        for ab in abdomen:
+            row = here[bool(ab)]
             rows.append(row)
             if row.get("feasible"):
-                prev_of[bool(ab)] = load_gait(outdir / "gaits" / f"{case}.yaml")
-            _write_summary(summary_path, rows, settings, insect, climb_angle, t0, c0, old_rows)
+                g = load_gait(outdir / row.get("run", row["case"]) / "best_gait.yaml")
+                write_gait_yaml(outdir / "gaits" / f"{row['case']}.yaml", _named(g, row["case"], U, climb_angle), insect)
+                prev_of[bool(ab)] = load_gait(outdir / "gaits" / f"{row['case']}.yaml")
+        _write_summary(summary_path, rows, settings, insect, climb_angle, t0, c0, old_rows)
     return _write_summary(summary_path, rows, settings, insect, climb_angle, t0, c0, old_rows)
+
+
+def _solve_case(case: str, d: Path, insect: str, ab: bool, U: float, climb: float, settings: OptimizerSettings,
+                extra: list | None, progress: bool, say: Callable[[str], None]) -> dict[str, Any]:
+    """One optimizer run in ``d`` (resumed if begun; read back if finished) and its checks."""
+    from flapgym.baselines.optimizer import optimize
+
+    done = d / "analysis.json"
+    if done.exists():
+        row = json.loads(done.read_text())
+        say(f"{case}: done before (J = {row.get('J')})")
+        return row
+    say(f"{case}: optimising ...")
+    resume = (d / "config.json").exists()
+    if resume:  # the extra starts it began with
+        extra = json.loads((d / "config.json").read_text()).get("extra_starts")
+    c1, w1 = time.process_time(), time.time()
+    res = optimize(insect, "cruise", ab, settings, out=d, resume=resume, progress=progress,
+                   speed=U, climb_angle=climb, extra_starts=extra)
+    row = {"case": case, "speed": U, "climb_angle": float(climb), "abdomen": bool(ab),
+           "status": res.status, "message": res.message, "J_optimizer": res.J,
+           "dx": res.dx, "dv": res.dv, "starts_done": res.starts_done, "extra_starts": 0 if not extra else len(extra),
+           "warm_started": bool(extra),
+           "optimizer_wall_s": time.time() - w1, "optimizer_parent_cpu_s": time.process_time() - c1}
+    if res.gait is None:
+        row.update(feasible=False, **_closest(res.history))
+    else:
+        row["feasible"] = True
+        row.update(analyse(insect, res.gait, ab, U, climb))
+    atomic_write(done, json.dumps(jsonable(row), indent=2))
+    say(f"{case}: " + (f"J = {row['J']:.6g}, P = {row['mean_power'] * 1e3:.4g} mW, "
+                       f"|dv| = {row['orbit_residual']:.1e} m/s on its orbit"
+                       if row["feasible"] else f"no periodic gait ({row['message']})"))
+    return row
 
 
 def _named(gait, case: str, U: float, climb: float):
@@ -249,14 +277,18 @@ class Envelope:
                                 notes=f"flapgym envelope: interpolated between the optima at {sp[i - 1]:g} and "
                                       f"{sp[i]:g} m/s (weight {w:.4g})")
 
-    def nearest(self, speed: float) -> tuple[Any, Any, float, float] | None:
-        """(gait, fixed-abdomen gait, J, J fixed) of the sweep's feasible speed nearest ``speed``."""
+    def gait_file(self, row: dict[str, Any]) -> str:
+        """The path of a row's gait file."""
+        return str(self.gait_dir / f"{row['case']}.yaml")
+
+    def nearest(self, speed: float) -> tuple[str, str, float, float] | None:
+        """(gait file, fixed-abdomen gait file, J, J fixed) of the sweep's feasible speed nearest ``speed``."""
         a, b = self.feasible(True), self.feasible(False)
         if not a or not b:
             return None
         ra = min(a, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
         rb = min(b, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
-        return self.gait(ra), self.gait(rb), float(ra["J"]), float(rb["J"])
+        return self.gait_file(ra), self.gait_file(rb), float(ra["J"]), float(rb["J"])
 
 
 def open_loop_check(env: Envelope, speeds: Sequence[float], abdomen: bool = True) -> list[dict[str, Any]]:

@@ -69,6 +69,9 @@ class Task:
 
     def __init__(self, spec: TaskSpec | str | Any = None, options: EnvOptions | None = None):
         self.spec = load_task(self.default_spec if spec is None else spec)
+        if self.spec.speed is not None:  # x_f = U_vec / f would follow the action's f: not modelled here yet
+            raise FlapgymValueError(f"task {self.spec.name}: a speed task (speed = {self.spec.speed:g} m/s) is for the "
+                                    f"optimizer (flapgym optimize --task cruise); the environments fly x_f tasks")
         self.options = opt = options if options is not None else EnvOptions()
         self.abdomen = opt.abdomen
         self.insect = load_insect(self.spec.insect)

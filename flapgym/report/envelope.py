@@ -98,9 +98,9 @@ def results_block(d: dict[str, Any], figure: str | None = None, source: str = ""
         for r in s["infeasible"]:
             why = "; ".join(r.get("closest_violations") or []) or "; ".join(r.get("reasons", []))
             lines.append(f"- No periodic gait at U = {r['speed']:g} m/s with the abdomen "
-                         f"{'undulating' if r['abdomen'] else 'fixed'}: the smallest periodicity residual any start "
-                         f"reached was {_f(r.get('closest_residual'), '{:.2g}')} (m or m/s; feasible needs 1e-5)"
-                         + (f", {why}" if why else "") + ".")
+                         f"{'undulating' if r['abdomen'] else 'fixed'}: the best start's end point, re-shot for its "
+                         f"periodic velocity, misses periodicity by {_f(r.get('closest_residual'), '{:.2g}')} "
+                         f"(m or m/s; feasible needs 1e-5)" + (f" and breaks a bound: {why}" if why else "") + ".")
     lines.append(f"- Periodicity check: every one of the {s['n_feasible']} optima, re-found on its own orbit by "
                  f"the Floquet orbit finder (rel 1e-12), has abs(v(T) - v(0)) <= "
                  f"{_f(s['worst_orbit_residual'], '{:.1e}')} m/s "
@@ -121,6 +121,7 @@ def results_block(d: dict[str, Any], figure: str | None = None, source: str = ""
                               if r.get("converged") else "no periodic orbit | - | -")
             lines.append(f"| {U:g} | {cell(n)} | {cell(i)} |")
         ok = [r for r in open_loop if r.get("converged")]
+        lines.append("")
         for how, lab in (("nearest", "lookup"), ("interpolate", "interpolated")):
             e = [abs(r["speed_error"]) for r in ok if r["how"] == how]
             c = [abs(r["climb_rate"]) for r in ok if r["how"] == how]

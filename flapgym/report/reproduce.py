@@ -22,6 +22,7 @@ import numpy as np
 
 from flapgym import paper
 from flapgym.errors import FlapgymValueError
+from flapgym.report.envelope import sec_envelope
 
 __all__ = ["reproduce", "SECTIONS", "PAPER"]
 
@@ -395,7 +396,7 @@ SECTIONS: list[tuple[str, Callable]] = [
     ("table1", sec_table1), ("trajectories", sec_trajectories), ("energy_power", sec_energy_power),
     ("spring_damper", sec_spring_damper), ("floquet", sec_floquet), ("insects", sec_insects), ("live", sec_live),
     ("snapshots", sec_snapshots), ("passive", sec_passive), ("rl", sec_rl), ("closed_loop", sec_closed_loop),
-    ("differences", sec_differences),
+    ("differences", sec_differences), ("envelope", sec_envelope),
 ]
 
 
