@@ -1,5 +1,5 @@
 """Build hooks: ship ``flapgym-gymnasium.pth`` at the top of site-packages, and compile the
-prescribed model's kernels ahead of time.
+simulator's kernels ahead of time.
 
 Everything else about the package is declared in pyproject.toml. The .pth's one line imports
 ``_flapgym_hook`` (a top-level module of this distribution) at interpreter start, which makes
@@ -8,9 +8,10 @@ _flapgym_hook.py). Wheels get the file through ``build_lib``; editable installs
 (``pip install -e``, PEP 660) through the unpacked editable wheel, which setuptools' editable_wheel
 command hands to ``install_lib``.
 
-The ahead-of-time kernels (flapgym/sim/_aot.py) are compiled by ``python -m flapgym.sim._aot``
-in a child process, into the wheel's ``flapgym/sim`` (or, for an editable install, the source
-tree's): about a minute of CPU, so that the first simulation does not compile. Set
+The ahead-of-time kernels (flapgym/sim/_aot.py; which ones: the table in flapgym/sim/_aot_build.py)
+are compiled by ``python -m flapgym.sim._aot`` in a child process, into the wheel's ``flapgym/sim``
+(or, for an editable install, the source tree's), so that the first simulation, Floquet evaluation
+or passive-abdomen run does not compile. Set
 ``FLAPGYM_BUILD_AOT=0`` to skip it; if it fails (no C compiler, say) the build goes on and the
 simulator compiles on first use instead.
 """
@@ -54,7 +55,7 @@ class build_py_with_pth(build_py):
         os.makedirs(out, exist_ok=True)
         env = dict(os.environ, PYTHONPATH=HERE + os.pathsep + os.environ.get("PYTHONPATH", ""))
         env.pop("NUMBA_CACHE_DIR", None)  # the build uses a scratch cache of its own
-        print("flapgym: compiling the prescribed model's kernels ahead of time (about a minute of CPU)",
+        print("flapgym: compiling the simulator's kernels ahead of time (a few minutes of CPU)",
               file=sys.stderr, flush=True)
         try:
             subprocess.run([sys.executable, "-m", "flapgym.sim._aot", "--out", out], cwd=HERE, env=env, check=True)

@@ -2,6 +2,7 @@
 
     python benchmarks/bench_coldstart.py                 # this tree
     python benchmarks/bench_coldstart.py --tree /other   # another checkout, same machine
+    python benchmarks/bench_coldstart.py --tree /before --tree .   # side by side in one run
     python benchmarks/bench_coldstart.py --jit           # this tree without its ahead-of-time kernels
 
 Each figure is the CPU time (user + system, ``resource.getrusage`` of the child) of a fresh
@@ -12,12 +13,14 @@ loaded from a compile cache:
 - ``vector``: in the same process after ``env``, ``make_vec(..., num_envs=4)``, reset, one
   step (the batched kernel), reported as the extra CPU;
 - ``simulate``: ``flapgym simulate --gait monarch-hover`` (the CLI);
+- ``floquet``: ``flapgym floquet --gait monarch-hover`` (the variational model, Floquet);
+- ``passive``: ``flapgym passive`` (the passive-abdomen model, 30 wingbeats);
 - ``warm``: ``env`` again with the cache the first run filled;
 - ``copy``: with that warm cache, the first step of a ``copy.deepcopy`` of a stepped env and of
   a pickled-and-unpickled one (no compile: both reuse the loaded kernels).
 
-A tree installed with pip has the prescribed model's kernels compiled ahead of time
-(flapgym/sim/_aot.py; the line ``ahead-of-time kernels`` says whether they are in use);
+A tree installed with pip has the kernels compiled ahead of time (flapgym/sim/_aot.py; the
+line ``ahead-of-time kernels`` says whether they are in use);
 ``--jit`` sets ``FLAPGYM_AOT=0`` in the children, which measures the just-in-time path of the
 same tree. CPU seconds, not wall time: the machine may be shared. Prints one JSON object last.
 """
@@ -92,24 +95,40 @@ def measure(tree: Path = ROOT, jit: bool = False) -> dict:
         out["unpickled_first_step"] = r["pickle"]
         out["simulate"], _ = _child(["-m", "flapgym", "simulate", "--gait", "monarch-hover"],
                                     os.path.join(tmp, "sim"), tree, jit)
+        out["floquet"], _ = _child(["-m", "flapgym", "floquet", "--gait", "monarch-hover"],
+                                   os.path.join(tmp, "floquet"), tree, jit)
+        out["passive"], _ = _child(["-m", "flapgym", "passive"], os.path.join(tmp, "passive"), tree, jit)
     return out
+
+
+_ROWS = (
+    ("env", "import + make + reset + first step, MonarchHover-v0", 1),
+    ("vector", "+ first step of the batched vector env (4 envs)", 1),
+    ("simulate", "flapgym simulate --gait monarch-hover", 1),
+    ("floquet", "flapgym floquet --gait monarch-hover", 1),
+    ("passive", "flapgym passive", 1),
+    ("warm_env", "warm cache: import + make + reset + first step", 1),
+    ("deepcopy_first_step", "warm cache: first step of a deep-copied env", 2),
+    ("unpickled_first_step", "warm cache: first step of an unpickled env", 2),
+)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--tree", type=Path, default=ROOT, help="flapgym checkout to measure (default: this one)")
+    ap.add_argument("--tree", type=Path, action="append", default=None,
+                    help="flapgym checkout to measure (default: this one); repeat it to measure several "
+                         "trees side by side in one run, one after the other")
     ap.add_argument("--jit", action="store_true", help="FLAPGYM_AOT=0: without the ahead-of-time kernels")
     a = ap.parse_args()
-    r = measure(a.tree.resolve(), a.jit)
-    print(f"cold start, CPU seconds ({a.tree.resolve()}; fresh NUMBA_CACHE_DIR per run):")
-    print(f"  ahead-of-time kernels: {r['aot']}")
-    print(f"  import + make + reset + first step, MonarchHover-v0   {r['env']:7.1f}")
-    print(f"  + first step of the batched vector env (4 envs)       {r['vector']:7.1f}")
-    print(f"  flapgym simulate --gait monarch-hover                 {r['simulate']:7.1f}")
-    print(f"  warm cache: import + make + reset + first step        {r['warm_env']:7.1f}")
-    print(f"  warm cache: first step of a deep-copied env           {r['deepcopy_first_step']:7.2f}")
-    print(f"  warm cache: first step of an unpickled env            {r['unpickled_first_step']:7.2f}")
-    print(json.dumps(r))
+    trees = [t.resolve() for t in (a.tree or [ROOT])]
+    res = [measure(t, a.jit) for t in trees]
+    print("cold start, CPU seconds (fresh NUMBA_CACHE_DIR per run):")
+    for i, (t, r) in enumerate(zip(trees, res)):
+        print(f"  [{i}] {t}; ahead-of-time kernels: {r['aot']}")
+    print(f"  {'':54s}" + "".join(f"{f'[{i}]':>9s}" for i in range(len(trees))))
+    for key, label, digits in _ROWS:
+        print(f"  {label:54s}" + "".join(f"{r[key]:9.{digits}f}" for r in res))
+    print(json.dumps(res[0] if len(res) == 1 else dict(zip(map(str, trees), res))))
 
 
 if __name__ == "__main__":

@@ -62,13 +62,15 @@ def make_venv(path: Path, *, borrow: bool = True) -> Path:
     return py
 
 
-def build_wheel(tmp: Path, setuptools_spec: str) -> Path:
+def build_wheel(tmp: Path, setuptools_spec: str, env: dict[str, str] | None = None) -> Path:
     """Build the wheel with exactly ``setuptools_spec`` (e.g. "setuptools~=77.0") in a venv of its own
-    (which borrows numba and the rest for the ahead-of-time kernels; its own setuptools comes first)."""
+    (which borrows numba and the rest for the ahead-of-time kernels; its own setuptools comes first);
+    ``env`` is the build's environment (default: this process's)."""
     src = copy_source(tmp / "src")
     py = make_venv(tmp / "build-venv")
     run([py, "-m", "pip", "install", "-q", setuptools_spec])
-    run([py, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", tmp / "dist", src], cwd=tmp)
+    run([py, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", tmp / "dist", src], cwd=tmp,
+        env=env)
     wheels = list((tmp / "dist").glob("flapgym-*.whl"))
     assert len(wheels) == 1, wheels
     return wheels[0]

@@ -102,3 +102,70 @@ def test_the_papers_figures_live_only_in_flapgym_paper():
             if isinstance(node, ast.Constant) and isinstance(node.value, float) and node.value in figures:
                 bad.append(f"{rel}:{node.lineno} {node.value!r}")
     assert not bad, "the paper's figures outside flapgym/paper.py:\n" + "\n".join(bad)
+
+
+#: flapgym.sim's modules from the bottom up: each imports only modules listed before it (at
+#: the top of the file or inside a function), so the imports point one way and no two import
+#: each other. ``_kernels_aot`` is the compiled extension the loader imports. A new module of
+#: flapgym.sim takes its place here.
+SIM_ORDER = ("_kernels_aot", "limits", "_aot", "_compile", "models", "integrate", "core", "simulate",
+             "shooting", "analysis", "warmup", "_aot_build")
+
+
+def _imports_outside_main(path: Path):
+    """Like :func:`_imports`, without the ``if __name__ == "__main__":`` block (what runs only
+    when the file is the program, not when the module is imported)."""
+    tree = ast.parse(path.read_text(), str(path))
+
+    def is_main(node):
+        t = getattr(node, "test", None)
+        return (isinstance(node, ast.If) and isinstance(t, ast.Compare) and isinstance(t.left, ast.Name)
+                and t.left.id == "__name__" and any(isinstance(c, ast.Constant) and c.value == "__main__"
+                                                     for c in t.comparators))
+
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if is_main(node):
+            continue
+        if isinstance(node, ast.ImportFrom) and node.module:
+            yield node.lineno, node.module, [a.name for a in node.names]
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                yield node.lineno, a.name, []
+        stack.extend(ast.iter_child_nodes(node))
+
+
+def _sim_targets(mod: str, names: list[str]) -> list[str]:
+    """The flapgym.sim modules an import statement loads."""
+    if mod == "flapgym.sim":
+        return [n for n in names if n in SIM_ORDER]
+    if mod.startswith("flapgym.sim."):
+        return [mod.split(".")[2]]
+    return []
+
+
+def test_sim_modules_import_one_way():
+    rank = {m: i for i, m in enumerate(SIM_ORDER)}
+    files = {p.stem: p for p in sorted((PKG / "sim").glob("*.py")) if p.stem != "__init__"}
+    unplaced = sorted(set(files) - set(rank))
+    assert not unplaced, f"flapgym/sim modules missing from SIM_ORDER (place them): {unplaced}"
+    bad = []
+    for name, p in files.items():
+        for line, mod, names in _imports_outside_main(p):
+            for target in _sim_targets(mod, names):
+                if target not in rank:
+                    bad.append(f"sim/{name}.py:{line} imports flapgym.sim.{target}, which SIM_ORDER does not place")
+                elif rank[target] >= rank[name]:
+                    bad.append(f"sim/{name}.py:{line} imports flapgym.sim.{target} (at or above it)")
+    assert not bad, "imports inside flapgym/sim that point up or in a circle:\n" + "\n".join(bad)
+
+
+def test_the_sim_order_check_sees_a_circle(tmp_path):
+    """The check above flags an upward import (a function-level one included) and skips the
+    ``__main__`` block."""
+    p = tmp_path / "core.py"
+    p.write_text("def f():\n    from flapgym.sim import simulate\nif __name__ == '__main__':\n"
+                 "    from flapgym.sim.warmup import warmup\n")
+    found = [t for _, mod, names in _imports_outside_main(p) for t in _sim_targets(mod, names)]
+    assert found == ["simulate"]

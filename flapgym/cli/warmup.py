@@ -7,7 +7,7 @@ import time
 
 __all__ = ["register", "run"]
 
-_GROUPS = ("prescribed", "batch", "variational", "passive")
+_GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive")  # flapgym.sim.warmup.GROUPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,8 +18,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "(Floquet) and the passive abdomen. The compiled code is cached on disk in NUMBA_CACHE_DIR "
                     "if set, else in __pycache__ folders beside flapgym's sources; later processes load it "
                     "instead of compiling. Point NUMBA_CACHE_DIR at a writable folder for a read-only install. "
-                    "The prescribed model's two entries are compiled at install (ahead of time, into "
-                    "flapgym/sim/_kernels_aot*.so): this command says whether they are in use.")
+                    "The entries of the prescribed, variational and passive models are compiled at install (ahead "
+                    "of time, into flapgym/sim/_kernels_aot*.so): this command says whether they are in use, "
+                    "and compiles only what they do not cover.")
     p.add_argument("--only", nargs="+", choices=_GROUPS, default=list(_GROUPS), metavar="GROUP",
                    help=f"kernel groups to compile (default all: {', '.join(_GROUPS)})")
     p.set_defaults(func=run)
@@ -27,11 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from flapgym.sim import _aot
-    from flapgym.sim._compile import cache_dir, warmup
+    from flapgym.sim._compile import cache_dir
+    from flapgym.sim.warmup import warmup
 
     t0 = time.process_time()
     print(f"flapgym warmup: compile cache: {cache_dir()}")
-    print(f"  prescribed model compiled at install: {_aot.status()}")
+    print(f"  kernels compiled at install: {_aot.status()}")
     took = warmup(tuple(args.only), verbose=False)
     for name, s in took.items():
         print(f"  {name:12s} {s:7.1f} s CPU")

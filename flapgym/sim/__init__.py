@@ -5,6 +5,11 @@
 optimizer and the Floquet module. Everything else in this package (the compiled driver,
 the integrator, tolerances, the objective's weights and the driver's result layout) is
 private to it.
+
+Inside, imports point one way (tests/test_layers.py, ``SIM_ORDER``): ``limits``; ``_aot`` (the
+ahead-of-time module's loader, a leaf); ``_compile`` (the first-compile notice); ``models``,
+``integrate``, ``core`` (the compiled model hooks, integrator and driver); ``simulate`` (the
+API); ``shooting``, ``analysis``; ``warmup``; and ``_aot_build`` (the install's compile) on top.
 """
 
 from __future__ import annotations

@@ -1,12 +1,16 @@
-"""First-use compilation: the one-line notice, the cache location, and ``warmup``.
+"""First-use compilation: the one-line notice and the cache location.
 
 The simulator's kernels are compiled by numba on first use and cached on disk
 (``NUMBA_CACHE_DIR`` if set, else ``__pycache__`` folders beside flapgym's sources). With
 an empty cache the first simulation compiles for a while; :func:`_compile_notice`
 makes that visible: the first compilation of a flapgym kernel that takes more than five
-seconds of CPU prints one line to stderr saying so and how long it usually takes. :func:`warmup`
-compiles every kernel (``flapgym warmup``: for container images and CI caches). The
-prescribed model's entries are compiled at install instead (:mod:`flapgym.sim._aot`).
+seconds of CPU prints one line to stderr saying so and how long it usually takes.
+:func:`flapgym.sim.warmup.warmup` compiles every kernel (``flapgym warmup``: for container
+images and CI caches). The entries listed in :data:`flapgym.sim._aot_build.ENTRIES` are
+compiled at install instead (:mod:`flapgym.sim._aot`).
+
+This module sits below the simulator (it imports none of :mod:`flapgym.sim`'s modules but
+the ahead-of-time loader), so that the driver can arm the notice on import.
 """
 
 from __future__ import annotations
@@ -18,12 +22,12 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
 from numba.core import event
 
 from flapgym.physics.kernel_io import kernel_input, read_only  # noqa: F401  (re-exported)
+from flapgym.sim import _aot
 
-__all__ = ["read_only", "kernel_input", "cache_dir", "warmup", "TYPICAL_COMPILE_CPU_S"]
+__all__ = ["read_only", "kernel_input", "cache_dir", "TYPICAL_COMPILE_CPU_S"]
 
 #: CPU seconds a cold compile of the prescribed-model kernels usually takes (one core,
 #: ``benchmarks/bench_coldstart.py``), the low and high end of the machines measured; quoted
@@ -79,8 +83,6 @@ def _show_notice() -> None:
     if _state["shown"]:
         return
     _state["shown"] = True
-    from flapgym.sim import _aot
-
     aot = _aot.status()
     why = "" if aot.startswith("in use") else f"; ahead-of-time kernels: {aot}"
     print(f"flapgym: compiling the simulator's kernels (first use with an empty compile cache; "
@@ -127,42 +129,3 @@ def _compile_notice() -> None:
     if _state["listener"] is None:
         _state["listener"] = _Notice()
         event.register("numba:compile", _state["listener"])
-
-
-def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive"), *,
-           verbose: bool = True) -> dict[str, float]:
-    """Compile every kernel (loading them from the cache where they are already there),
-    through the simulator entry (:class:`flapgym.sim.simulate.Simulator`) and, for the
-    envs' batched step, the batched driver, so that exactly the compiled versions later
-    calls use are made. Returns the CPU seconds each group took in this process (near 0
-    for a warm cache)."""
-    import flapgym
-    from flapgym.physics import layout as L
-    from flapgym.sim.simulate import Simulator
-
-    g = flapgym.load_gait("monarch-hover")
-    sim = Simulator("monarch")
-    kin = g.kin()
-    T = 1.0 / g.f
-    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
-    took: dict[str, float] = {}
-    for name in models:
-        t0 = time.process_time()
-        if name == "prescribed":
-            sim.run(kin, y0, n_samples=5)
-        elif name == "batch":
-            sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)  # the batched path (envs too)
-        elif name == "variational":
-            z0 = np.concatenate([y0, np.eye(6).ravel()])
-            for model in ("variational", "variational-plain"):
-                sim.flow(kin, z0, 0.0, T, model=model)
-        elif name == "passive":
-            pk = kin.copy()
-            pk[L.K_SPRING_K] = 1e-4
-            sim.run(pk, np.r_[y0, 0.0, 0.0], n_samples=5, model="passive")
-        else:
-            raise ValueError(f"unknown kernel group {name!r}")
-        took[name] = time.process_time() - t0
-        if verbose:
-            print(f"  {name:12s} {took[name]:7.1f} s CPU", file=sys.stderr, flush=True)
-    return took

@@ -8,9 +8,9 @@ powers, forces) and reduces them to the scalars of the objective (paper eq 19):
 trapezoid rule. :func:`run_rows` runs N independent gaits in parallel threads
 through the same function (optionally keeping every row's sample grid).
 
-For the prescribed model both entries are normally the ahead-of-time compiled ones that the
-install built from this source (:mod:`flapgym.sim._aot`; the N-gait one serial, its rows
-spread over threads by :func:`_aot_rows`); the other models, and the prescribed one when that
+Both entries are normally the ahead-of-time compiled ones that the install built from this
+source for the models its table lists (:mod:`flapgym.sim._aot`; the N-gait one serial, its
+rows spread over threads by :func:`_threaded_rows`); other models, and every model when that
 module is missing or stale, are compiled just in time.
 
 Everything here is private to :mod:`flapgym.sim`; the public entry is
@@ -32,7 +32,7 @@ from flapgym.physics.layout import (
 from flapgym.sim import _aot
 from flapgym.sim._compile import _compile_notice, kernel_input as _inp, read_only
 from flapgym.sim.integrate import dp5_kernel
-from flapgym.sim.models import MODEL_PRESCRIBED, MODEL_STATE_SIZE, sample_outputs_at
+from flapgym.sim.models import MODEL_STATE_SIZE, sample_outputs_at
 
 __all__ = ["run_wingbeats", "run_rows", "objective", "S_LEN", "W1", "W2"]
 
@@ -149,37 +149,41 @@ _compile_notice()
 _POOL: dict = {"pid": None, "pool": None, "size": 0}
 
 
-def _aot_rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-              w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
-    """The ahead-of-time N-gait entry (compiled serially) over ``numba.get_num_threads()``
+def _threaded_rows(rows):
+    """An ahead-of-time N-gait entry (compiled serially) run over ``numba.get_num_threads()``
     threads: contiguous chunks of rows, as ``prange`` splits them; each row is computed by
     the same code either way, so the split does not change a bit."""
-    rows = _AOT.rows
-    N = kins.shape[0]
-    k = min(N, get_num_threads())
-    if k <= 1:
-        rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
-             w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
-        return
-    pool = _POOL["pool"]
-    if pool is None or _POOL["pid"] != os.getpid() or _POOL["size"] < k - 1:  # a forked child gets a new pool
-        pool = _POOL["pool"] = ThreadPoolExecutor(max_workers=k - 1, thread_name_prefix="flapgym-rows")
-        _POOL["pid"], _POOL["size"] = os.getpid(), k - 1
-    cuts = [N * j // k for j in range(k + 1)]
 
-    def chunk(j):
-        a, b = cuts[j], cuts[j + 1]
-        if keep:
-            tg, yg, og = t_grids[a:b], y_grids[a:b], outss[a:b]
-        else:
-            tg, yg, og = t_grids, y_grids, outss
-        rows(kins[a:b], ins, y0s[a:b], periods, n_samples, rtol, atols[a:b], h0s[a:b], max_steps,
-             w1, w2, want_outputs, keep, tg, yg, og, y_ends[a:b], y_firsts[a:b], scals[a:b])
+    def run(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+            w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals):
+        N = kins.shape[0]
+        k = min(N, get_num_threads())
+        if k <= 1:
+            rows(kins, ins, y0s, periods, n_samples, rtol, atols, h0s, max_steps,
+                 w1, w2, want_outputs, keep, t_grids, y_grids, outss, y_ends, y_firsts, scals)
+            return
+        pool = _POOL["pool"]
+        if pool is None or _POOL["pid"] != os.getpid() or _POOL["size"] < k - 1:  # a forked child gets a new pool
+            pool = _POOL["pool"] = ThreadPoolExecutor(max_workers=k - 1, thread_name_prefix="flapgym-rows")
+            _POOL["pid"], _POOL["size"] = os.getpid(), k - 1
+        cuts = [N * j // k for j in range(k + 1)]
 
-    futures = [pool.submit(chunk, j) for j in range(1, k)]
-    chunk(0)
-    for f in futures:
-        f.result()
+        def chunk(j):
+            a, b = cuts[j], cuts[j + 1]
+            if keep:
+                tg, yg, og = t_grids[a:b], y_grids[a:b], outss[a:b]
+            else:
+                tg, yg, og = t_grids, y_grids, outss
+            rows(kins[a:b], ins, y0s[a:b], periods, n_samples, rtol, atols[a:b], h0s[a:b], max_steps,
+                 w1, w2, want_outputs, keep, tg, yg, og, y_ends[a:b], y_firsts[a:b], scals[a:b])
+
+        futures = [pool.submit(chunk, j) for j in range(1, k)]
+        chunk(0)
+        for f in futures:
+            f.result()
+
+    run.aot = rows  # the compiled entry it spreads
+    return run
 
 
 def _entries(code):
@@ -202,10 +206,16 @@ def _entries(code):
     return wingbeats, rows
 
 
-_ENTRY = {code: _entries(code) for code in MODEL_STATE_SIZE}
-_AOT = _aot.load()
-if _AOT is not None:  # the prescribed model compiled at install (flapgym.sim._aot)
-    _ENTRY[MODEL_PRESCRIBED] = (_AOT.wingbeats, _aot_rows)
+def _entry(code):
+    """(one gait, N gaits) for model ``code``: the ahead-of-time ones where the install compiled
+    them (:func:`flapgym.sim._aot.entry`), else the just-in-time ones."""
+    jit_one, jit_rows = _entries(code)
+    one = _aot.entry("wingbeats", code)
+    rows = _aot.entry("rows", code)
+    return (jit_one if one is None else one, jit_rows if rows is None else _threaded_rows(rows))
+
+
+_ENTRY = {code: _entry(code) for code in MODEL_STATE_SIZE}
 
 
 def run_wingbeats(model, kin, ins, y0, T, periods, n_samples, rtol, atol, h0, max_steps,

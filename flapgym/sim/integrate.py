@@ -16,6 +16,7 @@ import numpy as np
 from numba import literally, njit
 
 from flapgym.physics.dynamics import switch_values
+from flapgym.sim import _aot
 from flapgym.sim.models import (
     classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
     jump_correction, jumps, MODEL_STATE_SIZE, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
@@ -515,5 +516,12 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     return 0, nfev, nacc, nrej
 
 
+def _dp5_compiled(code):
+    """The entry for model ``code``: the ahead-of-time one where the install compiled it
+    (:func:`flapgym.sim._aot.entry`), else the just-in-time one."""
+    aot = _aot.entry("dp5", code)
+    return _dp5_entry(code) if aot is None else aot
+
+
 #: compiled entries with the model code fixed (see :func:`dp5`)
-_DP5_ENTRY = {code: _dp5_entry(code) for code in MODEL_STATE_SIZE}
+_DP5_ENTRY = {code: _dp5_compiled(code) for code in MODEL_STATE_SIZE}

@@ -1,5 +1,6 @@
-"""The ahead-of-time kernels (flapgym/sim/_aot.py): built by the install, current, and equal to
-the just-in-time path, on one gait and on row batches split over threads.
+"""The ahead-of-time kernels (flapgym/sim/_aot.py, the table in flapgym/sim/_aot_build.py): built
+by the install, current, used by the simulator for every model the table lists, and equal to the
+just-in-time path, on one gait, on row batches split over threads, and on flows from any phase.
 
 Equal bit for bit to the just-in-time kernels loaded from numba's cache (the goldens, recorded
 from cached kernels, hold on the ahead-of-time path); a kernel compiled in the running process
@@ -18,51 +19,112 @@ from numba.core.typing.typeof import Purpose
 
 import flapgym
 from flapgym.physics import layout as L
-from flapgym.sim import _aot, core
-from flapgym.sim.models import MODEL_PRESCRIBED
+from flapgym.sim import _aot, _aot_build, core, integrate
+from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL
 from flapgym.sim.simulate import Simulator
 
 _BUILT_OFF = os.environ.get("FLAPGYM_AOT", "1") == "0" or os.environ.get("FLAPGYM_BUILD_AOT", "1") == "0"
 
 
+def _in_use(kind, code):
+    """The function the simulator calls for entry ``kind`` of model ``code``."""
+    if kind == "dp5":
+        return integrate._DP5_ENTRY[code]
+    f = core._ENTRY[code][0 if kind == "wingbeats" else 1]
+    return getattr(f, "aot", f)  # the N-gait entry is spread over threads by a wrapper
+
+
 def test_install_built_the_module_and_it_is_in_use():
-    """The README's install compiles it; then the prescribed model runs through it."""
+    """The README's install compiles it; then every entry of the table runs through it."""
     if _BUILT_OFF:
         pytest.skip("FLAPGYM_AOT=0 or FLAPGYM_BUILD_AOT=0 in the environment")
-    assert _aot.load() is not None, _aot.status()
-    assert core._ENTRY[MODEL_PRESCRIBED][0] is _aot.load().wingbeats
-    assert _aot.load().stamp() == _aot.source_stamp()
-    assert _aot.load().host() == _aot.host_stamp()
+    mod = _aot.load()
+    assert mod is not None, _aot.status()
+    assert mod.stamp() == _aot.source_stamp()
+    assert mod.host() == _aot.host_stamp()
+    for kind, code, _ in _aot_build.ENTRIES:
+        fn = _aot.entry(kind, code)
+        assert fn is not None and fn is getattr(mod, _aot.export_name(kind, code)), (kind, code)
+        assert _in_use(kind, code) is fn, (kind, code)
+
+
+def test_the_table_routes_any_model(monkeypatch):
+    """An entry the module has (here a stand-in module) is what the callers use for that
+    model; one it lacks is compiled just in time. A new model's rows need nothing more."""
+
+    class Fake:
+        @staticmethod
+        def wingbeats_3(*a):
+            pass
+
+        @staticmethod
+        def dp5_1(*a):
+            pass
+
+    monkeypatch.setattr(_aot, "load", lambda: Fake)
+    one, rows = core._entry(MODEL_PASSIVE)
+    assert one is Fake.wingbeats_3
+    assert rows.py_func.__name__ == "rows"  # just in time: the module has no rows_3
+    assert integrate._dp5_compiled(MODEL_VARIATIONAL) is Fake.dp5_1
+    assert integrate._dp5_compiled(MODEL_PRESCRIBED).py_func.__name__ == "entry"
+    monkeypatch.setattr(Fake, "rows_3", staticmethod(lambda *a: None), raising=False)
+    assert core._entry(MODEL_PASSIVE)[1].aot is Fake.rows_3
+
+
+def test_the_table_lists_each_entry_once_with_its_kinds_signature():
+    sigs = {"wingbeats": _aot_build.SIG_WINGBEATS, "rows": _aot_build.SIG_ROWS, "dp5": _aot_build.SIG_DP5}
+    names = [_aot.export_name(k, c) for k, c, _ in _aot_build.ENTRIES]
+    assert len(names) == len(set(names))
+    for kind, code, sig in _aot_build.ENTRIES:
+        assert sig is sigs[kind], (kind, code)
+    assert {(k, c) for k, c, _ in _aot_build.ENTRIES} >= {
+        ("wingbeats", MODEL_PRESCRIBED), ("rows", MODEL_PRESCRIBED), ("dp5", MODEL_VARIATIONAL),
+        ("wingbeats", MODEL_PASSIVE)}
 
 
 class _Got(Exception):
     pass
 
 
+def _passive_start(g):
+    kin = g.kin()
+    kin[L.K_SPRING_K] = 1e-4
+    return kin, np.r_[0.0, 0.0, 0.0, g.v0, 0.0, 0.0]
+
+
 def test_signatures_are_the_types_the_simulator_passes(monkeypatch):
-    """The module was compiled for exactly the argument types Simulator.run hands the entries
-    (an array of another layout would be misread, not converted)."""
+    """The module was compiled for exactly the argument types Simulator.run and Simulator.flow
+    hand the entries (an array of another layout would be misread, not converted)."""
     seen = {}
 
     def recorder(kind):
         def f(*args):
-            seen[kind] = tuple(typeof(a, Purpose.argument) for a in args)
+            seen.setdefault(kind, set()).add(tuple(typeof(a, Purpose.argument) for a in args))
             raise _Got
 
         return f
 
-    monkeypatch.setitem(core._ENTRY, MODEL_PRESCRIBED, (recorder("one"), recorder("rows")))
+    for code in (MODEL_PRESCRIBED, MODEL_PASSIVE):
+        monkeypatch.setitem(core._ENTRY, code, (recorder("wingbeats"), recorder("rows")))
+    for code in (MODEL_PRESCRIBED, MODEL_VARIATIONAL):
+        monkeypatch.setitem(integrate._DP5_ENTRY, code, recorder("dp5"))
     g = flapgym.load_gait("monarch-hover")
     kin, y0 = g.kin(), np.array([0.0, 0.0, 0.0, *g.v0])
+    pkin, py0 = _passive_start(g)
+    z0 = np.r_[y0, np.eye(6).ravel()]
     sim = Simulator("monarch")
     for call in (lambda: sim.run(kin, y0, n_samples=11), lambda: sim.run(kin, y0, n_samples=11, outputs=True),
                  lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11),
-                 lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11, outputs=True)):
+                 lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11, outputs=True),
+                 lambda: sim.run(pkin, py0, n_samples=11, model="passive"),
+                 lambda: sim.flow(kin, y0, 0.01, 0.05), lambda: sim.flow(kin, y0, 0.0, 0.05, t_eval=[0.0, 0.05]),
+                 lambda: sim.flow(kin, z0, 0.0, 0.05, model="variational")):
         with pytest.raises(_Got):
             call()
-    sig_one, sig_rows = _aot._signatures()
-    assert seen["one"] == sig_one.args
-    assert seen["rows"] == sig_rows.args
+    sigs = {"wingbeats": _aot_build.SIG_WINGBEATS, "rows": _aot_build.SIG_ROWS, "dp5": _aot_build.SIG_DP5}
+    for kind, got in seen.items():
+        assert got == {sigs[kind].args}, kind
+    assert set(seen) == set(sigs)
 
 
 _real_stamp = _aot.source_stamp
@@ -88,13 +150,14 @@ def test_a_source_edit_or_another_cpu_keeps_the_module_out(monkeypatch):
 
 
 def test_every_kernel_source_is_stamped():
-    """A module with numba kernels that the stamp missed would let stale code run."""
+    """A module with numba kernels (or the build that compiles them) that the stamp missed
+    would let stale code run."""
     stamped = {p.resolve() for p in _aot.SOURCES}
     root = os.path.dirname(flapgym.__file__)
     for sub in ("sim", "physics"):
         for name in os.listdir(os.path.join(root, sub)):
             p = os.path.join(root, sub, name)
-            if name.endswith(".py") and "@njit" in open(p, encoding="utf-8").read():
+            if name.endswith(".py") and "njit" in open(p, encoding="utf-8").read():
                 assert os.path.realpath(p) in {str(s) for s in stamped}, name
 
 
@@ -122,18 +185,24 @@ def _close(a, b, what):
     np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * float(np.max(np.abs(b))) + 1e-300, err_msg=what)
 
 
-@pytest.mark.parametrize("outputs", [False, True])
-def test_aot_equals_jit(monkeypatch, outputs):
+def _mod_or_skip():
     mod = _aot.load()
     if mod is None:
         pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
+    return mod
+
+
+@pytest.mark.parametrize("outputs", [False, True])
+def test_aot_equals_jit(monkeypatch, outputs):
+    mod = _mod_or_skip()
     jit = core._entries(MODEL_PRESCRIBED)
     sim = Simulator("monarch")
     gaits = _gaits(5)
     kins = np.array([k for k, _ in gaits])
     y0s = np.array([y for _, y in gaits])
     res = {}
-    for name, entry in (("aot", (mod.wingbeats, core._aot_rows)), ("jit", jit)):
+    aot = (mod.wingbeats_0, core._threaded_rows(mod.rows_0))
+    for name, entry in (("aot", aot), ("jit", jit)):
         monkeypatch.setitem(core._ENTRY, MODEL_PRESCRIBED, entry)
         one = [sim.run(k, y, n_samples=101, outputs=outputs, periods=2) for k, y in gaits[:2]]
         prev = numba.get_num_threads()
@@ -144,11 +213,53 @@ def test_aot_equals_jit(monkeypatch, outputs):
             numba.set_num_threads(prev)
         res[name] = (one, rows)
     for a, b in zip(res["aot"][0] + [res["aot"][1]], res["jit"][0] + [res["jit"][1]]):
-        np.testing.assert_array_equal(a.status, b.status)
-        np.testing.assert_array_equal(a.nfev, b.nfev)
-        for key in ("J", "x_T", "v_T", "y_T", "energy_integral", "torque_integral", "mean_power"):
-            _close(getattr(a, key), getattr(b, key), key)
-        if outputs:
-            _close(a.outputs, b.outputs, "outputs")
-            _close(a.y, b.y, "y")
+        _same_run(a, b, outputs)
     assert np.isfinite(res["aot"][1].J).all()
+
+
+def _same_run(a, b, outputs):
+    np.testing.assert_array_equal(a.status, b.status)
+    np.testing.assert_array_equal(a.nfev, b.nfev)
+    for key in ("J", "x_T", "v_T", "y_T", "energy_integral", "torque_integral", "mean_power"):
+        _close(getattr(a, key), getattr(b, key), key)
+    if outputs:
+        _close(a.outputs, b.outputs, "outputs")
+        _close(a.y, b.y, "y")
+
+
+@pytest.mark.slow  # compiles the passive model just in time (about a minute of CPU)
+def test_aot_equals_jit_passive(monkeypatch):
+    mod = _mod_or_skip()
+    g = flapgym.load_gait("monarch-hover")
+    kin, y0 = _passive_start(g)
+    sim = Simulator("monarch")
+    res = {}
+    for name, one in (("aot", mod.wingbeats_3), ("jit", core._entries(MODEL_PASSIVE)[0])):
+        monkeypatch.setitem(core._ENTRY, MODEL_PASSIVE, (one, core._ENTRY[MODEL_PASSIVE][1]))
+        res[name] = sim.run(kin, y0, n_samples=101, periods=3, outputs=True, model="passive")
+    _same_run(res["aot"], res["jit"], True)
+    assert res["aot"].ok[0] and np.ptp(res["aot"].y[0, :, 6]) > 0  # the abdomen moved
+
+
+@pytest.mark.slow  # compiles the integrator just in time for both models (about two minutes of CPU)
+@pytest.mark.parametrize("code", [MODEL_PRESCRIBED, MODEL_VARIATIONAL])
+def test_aot_flow_equals_jit(monkeypatch, code):
+    """``Simulator.flow`` (Floquet, shooting, central differences) from mid-wingbeat, with the
+    dense output, at the Floquet evaluator's tolerance."""
+    mod = _mod_or_skip()
+    g = flapgym.load_gait("monarch-climb")
+    T = 1.0 / g.f
+    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
+    model = "prescribed"
+    if code == MODEL_VARIATIONAL:
+        y0, model = np.r_[y0, np.eye(6).ravel()], "variational"
+    sim = Simulator("monarch", rtol=1e-11)
+    te = 0.3 * T + T * np.linspace(0.0, 1.0, 7)
+    res = {}
+    for name, fn in (("aot", getattr(mod, _aot.export_name("dp5", code))), ("jit", integrate._dp5_entry(code))):
+        monkeypatch.setitem(integrate._DP5_ENTRY, code, fn)
+        res[name] = sim.flow(g.kin(), y0, 0.3 * T, T, model=model, t_eval=te)
+    (sa, ya, ea, na), (sb, yb, eb, nb) = res["aot"], res["jit"]
+    assert sa == sb == 0 and na == nb
+    _close(ya, yb, "y_end")
+    _close(ea, eb, "y_eval")

@@ -89,3 +89,10 @@ def test_with_the_ahead_of_time_kernels_the_env_path_compiles_nothing_heavy(tmp_
     assert p.returncode == 0, p.stderr
     assert "flapgym: compiling" not in p.stderr
     assert float(p.stdout.strip().splitlines()[-1]) < 20.0
+
+
+def test_the_cli_offers_the_warmup_groups():
+    from flapgym.cli import warmup as cli_warmup
+    from flapgym.sim.warmup import GROUPS
+
+    assert cli_warmup._GROUPS == GROUPS
