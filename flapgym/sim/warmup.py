@@ -42,6 +42,7 @@ def warmup(models: tuple[str, ...] = GROUPS, *,
         t0 = time.process_time()
         if name == "prescribed":
             sim.run(kin, y0, n_samples=5)
+            sim.flow(kin, y0, 0.0, T)  # from any phase (central-difference monodromy)
         elif name == "batch":
             sim.run(np.tile(kin, (2, 1)), np.tile(y0, (2, 1)), n_samples=5)  # the batched path (envs too)
         elif name in ("variational", "variational-plain"):

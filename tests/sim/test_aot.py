@@ -3,13 +3,18 @@ by the install, current, used by the simulator for every model the table lists, 
 just-in-time path, on one gait, on row batches split over threads, and on flows from any phase.
 
 Equal bit for bit to the just-in-time kernels loaded from numba's cache (the goldens, recorded
-from cached kernels, hold on the ahead-of-time path); a kernel compiled in the running process
-can differ from its own cached version in the last bits (README, Developing flapgym: seen for
-the monarch climb), so against a cold cache the comparison allows rel 1e-12."""
+from cached kernels, hold on the ahead-of-time path). A kernel compiled in the running process
+can differ from its own cached version in the last bits (README, Developing flapgym; here the
+monarch climb's flow at rel 1e-11 took 2411 right-hand sides compiled in the process, 2317 from
+the cache and ahead of time), so the comparisons fill the cache in a subprocess first
+(``FLAPGYM_AOT=0 flapgym warmup``: every model just in time, minutes of CPU; slow tests) and
+then load the just-in-time kernels from it."""
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 
 import numba
 import numpy as np
@@ -179,22 +184,27 @@ def _gaits(n):
 
 
 def _close(a, b, what):
-    """Equal to rel 1e-12 of the array's scale (a component near 0 of a vector of order 1 may
-    differ in its last bits absolutely, not relatively)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * float(np.max(np.abs(b))) + 1e-300, err_msg=what)
+    """Equal bit for bit (NaN where NaN)."""
+    np.testing.assert_array_equal(np.asarray(a, float), np.asarray(b, float), err_msg=what)
 
 
-def _mod_or_skip():
-    mod = _aot.load()
-    if mod is None:
+@pytest.fixture(scope="module")
+def jit_cached():
+    """The just-in-time kernels of every model compiled into this process's cache by another
+    process, so that the comparisons load them from the cache as a user's second run would."""
+    if _aot.load() is None:
         pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
-    return mod
+    root = os.path.dirname(os.path.dirname(flapgym.__file__))
+    env = dict(os.environ, FLAPGYM_AOT="0", PYTHONPATH=os.pathsep.join([root, os.environ.get("PYTHONPATH", "")]))
+    subprocess.run([sys.executable, "-m", "flapgym", "warmup", "--only", "prescribed", "batch", "variational",
+                    "passive"], check=True, env=env, capture_output=True, timeout=3600)
+    return _aot.load()
 
 
+@pytest.mark.slow  # the just-in-time kernels of every model are compiled for the comparison
 @pytest.mark.parametrize("outputs", [False, True])
-def test_aot_equals_jit(monkeypatch, outputs):
-    mod = _mod_or_skip()
+def test_aot_equals_jit(monkeypatch, jit_cached, outputs):
+    mod = jit_cached
     jit = core._entries(MODEL_PRESCRIBED)
     sim = Simulator("monarch")
     gaits = _gaits(5)
@@ -227,9 +237,9 @@ def _same_run(a, b, outputs):
         _close(a.y, b.y, "y")
 
 
-@pytest.mark.slow  # compiles the passive model just in time (about a minute of CPU)
-def test_aot_equals_jit_passive(monkeypatch):
-    mod = _mod_or_skip()
+@pytest.mark.slow
+def test_aot_equals_jit_passive(monkeypatch, jit_cached):
+    mod = jit_cached
     g = flapgym.load_gait("monarch-hover")
     kin, y0 = _passive_start(g)
     sim = Simulator("monarch")
@@ -241,12 +251,12 @@ def test_aot_equals_jit_passive(monkeypatch):
     assert res["aot"].ok[0] and np.ptp(res["aot"].y[0, :, 6]) > 0  # the abdomen moved
 
 
-@pytest.mark.slow  # compiles the integrator just in time for both models (about two minutes of CPU)
+@pytest.mark.slow
 @pytest.mark.parametrize("code", [MODEL_PRESCRIBED, MODEL_VARIATIONAL])
-def test_aot_flow_equals_jit(monkeypatch, code):
+def test_aot_flow_equals_jit(monkeypatch, jit_cached, code):
     """``Simulator.flow`` (Floquet, shooting, central differences) from mid-wingbeat, with the
     dense output, at the Floquet evaluator's tolerance."""
-    mod = _mod_or_skip()
+    mod = jit_cached
     g = flapgym.load_gait("monarch-climb")
     T = 1.0 / g.f
     y0 = np.array([0.0, 0.0, 0.0, *g.v0])
