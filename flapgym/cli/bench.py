@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-__all__ = ["register", "run", "measure"]
+__all__ = ["register", "run", "measure", "measure_free"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,20 +21,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--repeats", type=int, default=7, help="timing repeats, 1 to 1000 (default 7)")
     p.add_argument("--seconds", type=float, default=0.4, help="time per repeat, > 0 to 60 s (default 0.4 s)")
     p.add_argument("--batch", type=int, default=64, help="gaits per batched call, 1 to 4096 (default 64)")
+    p.add_argument("--body", default="prescribed",
+                   help="prescribed (default: the figures above) or free: CPU seconds per wingbeat of the free "
+                        "thorax beside the prescribed one on the same gait, one thread (docs/model.md, Free thorax)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
-def _rate(fn, n_per_call: int, repeats: int, seconds: float) -> float:
+def _rate(fn, n_per_call: int, repeats: int, seconds: float, clock=time.perf_counter) -> float:
+    """Median calls x ``n_per_call`` per second of ``clock`` (wall by default; ``time.process_time``
+    for CPU) over ``repeats`` timed runs of about ``seconds`` each."""
     fn()  # warm (compilation, buffers)
     rates = []
     for _ in range(repeats):
         k = 0
-        t0 = time.perf_counter()
+        t0 = clock()
         while True:
             fn()
             k += 1
-            dt = time.perf_counter() - t0
+            dt = clock() - t0
             if dt >= seconds:
                 break
         rates.append(k * n_per_call / dt)
@@ -84,6 +89,51 @@ def measure(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4,
     return out
 
 
+def _cpu_per_call(fn, repeats: int, seconds: float) -> float:
+    """Median CPU seconds (this process) per call of ``fn``."""
+    return 1.0 / _rate(fn, 1, repeats, seconds, time.process_time)
+
+
+def measure_free(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4) -> dict:
+    """CPU seconds per wingbeat of the free thorax and of the prescribed model on the same gait,
+    side by side in one process on one thread (``Simulator.run``, the same entry for both;
+    the free flight from the gait's own initial thorax state); their ratios."""
+    import numba
+
+    import flapgym
+    from flapgym.model.gait import gait_insect
+    from flapgym.sim.free import initial_free_state
+    from flapgym.sim.simulate import Simulator
+
+    g = flapgym.load_gait(gait)
+    insect = gait_insect(gait) or "monarch"
+    sim = Simulator(insect)
+    kin = g.kin()
+    y0 = np.array([0.0, 0.0, 0.0, *g.v0])
+    yf = initial_free_state(kin, v0=g.v0)
+    out = {"gait": gait, "insect": insect, "machine": platform.machine(), "timer": "CPU (process_time), 1 thread"}
+    prev = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        for name, kw in (("trajectory", dict(objective=False, n_samples=2)), ("objective", dict(objective=True))):
+            pres = _cpu_per_call(lambda: sim.run(kin, y0, model="prescribed", **kw), repeats, seconds)
+            free = _cpu_per_call(lambda: sim.run(kin, yf, model="free", **kw), repeats, seconds)
+            out[f"{name}_cpu_s_prescribed"] = pres
+            out[f"{name}_cpu_s_free"] = free
+            out[f"{name}_ratio"] = free / pres
+    finally:
+        numba.set_num_threads(prev)
+    rp = sim.run(kin, y0, model="prescribed", objective=False)
+    rf = sim.run(kin, yf, model="free", objective=False)
+    out["steps_prescribed"], out["steps_free"] = int(rp.n_steps[0]), int(rf.n_steps[0])
+    out["rhs_evaluations_prescribed"], out["rhs_evaluations_free"] = int(rp.nfev[0]), int(rf.nfev[0])
+    out["flapgym_version"] = flapgym.__version__
+    from flapgym.sim import _aot
+
+    out["ahead_of_time_kernels"] = _aot.status()
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     from flapgym.cli import print_json
     from flapgym.cli._checks import check_float, check_int
@@ -91,6 +141,26 @@ def run(args: argparse.Namespace) -> int:
     check_int("--repeats", args.repeats, 1, 1000)
     check_float("--seconds", args.seconds, 0.0, 60.0, lo_open=True)
     check_int("--batch", args.batch, 1, 4096)
+    from flapgym.errors import FlapgymValueError
+    from flapgym.sim.simulate import BODIES
+
+    if args.body not in BODIES:
+        raise FlapgymValueError(f"--body must be one of {', '.join(BODIES)}, got {args.body!r}")
+    if args.body == "free":
+        d = measure_free(args.gait, args.repeats, args.seconds)
+        if args.json:
+            print_json(d)
+            return 0
+        print(f"flapgym bench --body free: {d['gait']} ({d['insect']}), CPU seconds per wingbeat, one thread, "
+              f"medians of {args.repeats} repeats")
+        print(f"  {'':34s} {'prescribed':>12s} {'free':>12s} {'free/prescribed':>16s}")
+        for name, label in (("trajectory", "trajectory only"), ("objective", "trajectory + 1001-sample objective")):
+            print(f"  {label:34s} {d[name + '_cpu_s_prescribed']:12.3e} {d[name + '_cpu_s_free']:12.3e} "
+                  f"{d[name + '_ratio']:16.2f}")
+        print(f"  steps per wingbeat {d['steps_prescribed']} / {d['steps_free']}, right-hand sides "
+              f"{d['rhs_evaluations_prescribed']} / {d['rhs_evaluations_free']}")
+        print(f"  ahead-of-time kernels (prescribed model): {d['ahead_of_time_kernels']}")
+        return 0
     d = measure(args.gait, args.repeats, args.seconds, args.batch)
     if args.json:
         print_json(d)

@@ -26,6 +26,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--periods", type=int, default=1, help=f"number of wingbeats, 1 to {MAX_PERIODS} (default 1)")
     p.add_argument("--body-rate-frame", choices=["paper", "consistent"], default="paper",
                    help="eq 14 as printed (paper, default) or frame-consistent (docs/model.md, body angular velocity)")
+    p.add_argument("--body", default="prescribed",
+                   help="thorax model: prescribed (the paper's thorax law, default) or free (attitude and "
+                        "angular velocity as state, docs/model.md, Free thorax)")
+    p.add_argument("--R0", type=float, nargs=9, default=None, metavar="R",
+                   help="free thorax: initial attitude (thorax to inertial), 9 numbers row by row "
+                        "(default: the gait's thorax pitch at t = 0)")
+    p.add_argument("--omega0", type=float, nargs=3, default=None, metavar="W",
+                   help="free thorax: initial angular velocity, rad/s, thorax frame (default: the gait's pitch rate at t = 0)")
     p.add_argument("--wing-centroid", choices=["paper", "physical"], default="paper",
                    help="the paper's halved spanwise wing centroid (default) or the physical one (docs/model.md, wing centroid)")
     p.add_argument("--samples", type=int, default=1001,
@@ -78,9 +86,22 @@ def run(args: argparse.Namespace) -> int:
     # output paths before the simulation, so that a bad one loses no work
     args.out = check_out_file("--out", args.out, (".npz", ".csv"))
     args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{Path(str(args.gait)).stem}.png")
-    opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid)
+    from flapgym.sim.simulate import BODIES
+
+    if args.body not in BODIES:
+        raise FlapgymValueError(f"--body must be one of {', '.join(BODIES)}, got {args.body!r}")
+    if args.body != "free" and (args.R0 is not None or args.omega0 is not None):
+        raise FlapgymValueError("--R0 and --omega0 set the free thorax's initial state: they need --body free")
+    R0 = None
+    if args.R0 is not None:
+        from flapgym.sim.free import check_attitude
+
+        R0 = check_attitude("--R0", args.R0)
+    if args.omega0 is not None and not np.all(np.isfinite(args.omega0)):
+        raise FlapgymValueError(f"--omega0 must be 3 finite numbers (rad/s), got {args.omega0}")
+    opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid, body=args.body)
     r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
-                         options=opts, n_samples=args.samples)
+                         options=opts, n_samples=args.samples, R0=R0, omega0=args.omega0)
     if args.out is not None:
         _write_series(args.out, r)
     if args.plot is not None:
@@ -93,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     s = r.settings
     print(f"flapgym {d['flapgym_version']}: {s['insect']} / {s['gait'] or args.gait}, {r.periods} wingbeat(s), "
-          f"abdomen {'undulating' if s['abdomen'] else 'fixed'}, body_rate_frame={s['body_rate_frame']}, "
+          f"abdomen {'undulating' if s['abdomen'] else 'fixed'}, body={s['body']}, body_rate_frame={s['body_rate_frame']}, "
           f"wing_centroid={s['wing_centroid']}")
     print(f"  J (eq 19, first wingbeat)      {r.J:.6g}")
     print(f"    w1 |int E dt|                {1e4 * abs(r.energy_integral):.6g}")
@@ -102,6 +123,11 @@ def run(args: argparse.Namespace) -> int:
     print(f"  dv = v(T) - v(0)        (m/s)  {_fmt(r.dv)}")
     print(f"  x after {r.periods} wingbeat(s) (m)    {np.array2string(r.x_T, precision=5)}")
     print(f"  v after {r.periods} wingbeat(s) (m/s)  {np.array2string(r.v_T, precision=5)}")
+    if s["body"] == "free":
+        R = r.R[-1]
+        print(f"  thorax pitch after {r.periods} wingbeat(s) {np.degrees(np.arctan2(R[0, 2], R[0, 0])):+.2f} deg "
+              f"(from {np.degrees(np.arctan2(r.R[0][0, 2], r.R[0][0, 0])):+.2f}), omega (rad/s) "
+              f"{np.array2string(r.omega[-1], precision=4)}")
     print(f"  mean power (W)                 {r.mean_power:.6g}")
     print(f"  mean energy (J)                {r.mean_energy:.6g}")
     sd = d.get("spring_damper")

@@ -7,7 +7,7 @@ import time
 
 __all__ = ["register", "run"]
 
-_GROUPS = ("prescribed", "batch", "variational", "passive")
+_GROUPS = ("prescribed", "batch", "variational", "passive", "free")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,7 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "warmup", help="compile the simulator's kernels ahead of time (for container images and CI caches)",
         description="Compile (or load from the compile cache) every kernel of the simulator: the prescribed "
                     "model (single and batched paths, used by simulate and the envs), the variational model "
-                    "(Floquet) and the passive abdomen. The compiled code is cached on disk in NUMBA_CACHE_DIR "
+                    "(Floquet), the passive abdomen and the free thorax. The compiled code is cached on disk in NUMBA_CACHE_DIR "
                     "if set, else in __pycache__ folders beside flapgym's sources; later processes load it "
                     "instead of compiling. Point NUMBA_CACHE_DIR at a writable folder for a read-only install. "
                     "The prescribed model's two entries are compiled at install (ahead of time, into "

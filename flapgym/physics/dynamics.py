@@ -23,7 +23,7 @@ from flapgym.physics.layout import (
 from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
 
 __all__ = [
-    "wing_forces", "accel", "rhs_prescribed", "sample_outputs", "sample_outputs_into", "part_accel", "switch_basis",
+    "wing_forces", "wing_forces_sym", "accel", "rhs_prescribed", "sample_outputs", "sample_outputs_into", "part_accel", "switch_basis",
     "switch_values", "classify", "position_rhs", "outputs_from",
 ]
 
@@ -75,15 +75,23 @@ def wing_forces(ins, fr, v, aux):
     Returns (F_R, M_R, F_L, M_L) as 3-tuples. ``aux`` selects true or frozen signs
     (see :func:`flapgym.physics.aero.wing_force`). With zero lateral velocity the
     symmetric kinematics make the left wing's airflow the mirror image of the
-    right's (U_L(r) = U_R(r)), so only one wing is evaluated.
+    right's (U_L(r) = U_R(r)), so only one wing is evaluated (the thorax pitching only,
+    as the prescribed thorax does; :func:`wing_forces_sym` for a free one).
     """
+    return wing_forces_sym(ins, fr, v, aux, v[1] == 0.0)
+
+
+@njit(**_JIT, inline="always")
+def wing_forces_sym(ins, fr, v, aux, sym):
+    """:func:`wing_forces` with the mirror symmetry of the flight given: ``sym`` when the left
+    wing's airflow is the right's mirror image (zero lateral velocity, the thorax pitching only)."""
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
     n = int(ins[I_NST])
     a1, a3, b1, b3 = wing_velocity_terms(ins, R, W, QR, WR, _v3(ins, I_MUR), v)
     F1, F3, M1, M3 = wing_force(ins, a1, a3, b1, b3, 1.0, aux, _RIGHT)
     FR = (F1, 0.0, F3)
     MR = (M1, 0.0, M3)
-    if v[1] == 0.0:
+    if sym:
         return FR, MR, FR, (-M1, 0.0, -M3)
     c1, c3, d1, d3 = wing_velocity_terms(ins, R, W, QL, WL, _v3(ins, I_MUL), v)
     G1, G3, N1, N3 = wing_force(ins, c1, c3, d1, d3, -1.0, aux, 2 * n)

@@ -19,6 +19,11 @@ I_BODYRATE = 65  # 0: paper eq 14 (Q_R W), 1: frame-consistent (Q_R^T W)
 I_L = 66
 I_NST = 67
 I_LSCALE = 68  # wing length relative to the monarch's, for scaled tolerances
+#: free thorax only (docs/model.md, Free thorax), bit flags: 1 the W row carries the wings' root
+#: moments (``thorax_row="virtual-work"``; 0 the row as the paper's f_a prints it), 2 (test-facing)
+#: an external thorax moment that holds the thorax on the gait's thorax law
+I_FREE_FLAGS = 69
+FREE_ROOT_MOMENTS, FREE_HELD = 1, 2
 I_ST = 70  # stations: r_k (n), then c_k dr (n)
 
 AERO_MONARCH, AERO_SINUSOIDAL = 0, 1

@@ -129,7 +129,7 @@ def _compile_notice() -> None:
         event.register("numba:compile", _state["listener"])
 
 
-def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive"), *,
+def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "passive", "free"), *,
            verbose: bool = True) -> dict[str, float]:
     """Compile every kernel (loading them from the cache where they are already there),
     through the simulator entry (:class:`flapgym.sim.simulate.Simulator`) and, for the
@@ -160,6 +160,12 @@ def warmup(models: tuple[str, ...] = ("prescribed", "batch", "variational", "pas
             pk = kin.copy()
             pk[L.K_SPRING_K] = 1e-4
             sim.run(pk, np.r_[y0, 0.0, 0.0], n_samples=5, model="passive")
+        elif name == "free":
+            from flapgym.sim.free import initial_free_state
+
+            yf = initial_free_state(kin, v0=g.v0)
+            sim.run(kin, yf, n_samples=5, model="free")
+            sim.run(np.tile(kin, (2, 1)), np.tile(yf, (2, 1)), n_samples=5, model="free")
         else:
             raise ValueError(f"unknown kernel group {name!r}")
         took[name] = time.process_time() - t0

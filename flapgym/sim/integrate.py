@@ -18,7 +18,7 @@ from numba import literally, njit
 from flapgym.physics.dynamics import switch_values
 from flapgym.sim.models import (
     classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
-    jump_correction, jumps, MODEL_STATE_SIZE, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
+    jump_correction, jumps, MODEL_STATE_SIZE, model_accept, model_dense, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
     switch_saltation,
 )
 
@@ -293,6 +293,7 @@ def dense_output(model, t, tn, h, y, K, t_eval, y_eval, j, nf, Dn, sstar, Ajac, 
                     saltation_apply(model, Zs[f], dAs[f], Ajac, (sp - sstar[f]) * h, ystar, tmp)
         for i in range(n):
             y_eval[j, i] = tmp[i]
+        model_dense(model, y_eval[j])
         j += 1
     return j
 
@@ -361,8 +362,8 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     sstar = np.empty(cap)
     sother = np.empty(cap)
     jwk = np.empty((9, 4 * cap))
-    jmap = np.empty((4, 2, 2, n))
-    cwk = np.empty((4, 4))
+    jmap = np.empty((4, 2, 4, n))
+    cwk = np.empty((4, 6))
     Dn = np.empty((cap, 4, n))
     y13 = np.empty(n)
     y23 = np.empty(n)
@@ -370,7 +371,7 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     sv = np.empty((4, ns))
     corr = np.zeros(n)
     cerr = np.zeros(n)
-    Ajac = np.zeros((4, 4))
+    Ajac = np.zeros((6, 6))
     tjac = -np.inf
     jac_age = jacobian_max_age(model, kin)
     tmp2 = np.empty(n)
@@ -382,9 +383,10 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     ystar = np.empty(n)
     m_eval = t_eval.shape[0]
     j = 0
+    model_dense(model, y)  # a state handed in with its chart coordinate set: on the group first
     while j < m_eval and t_eval[j] <= t0:
         for i in range(n):
-            y_eval[j, i] = y0[i]
+            y_eval[j, i] = y[i]
         j += 1
     t = t0
     classify_state(model, t, y, kin, ins, aux)
@@ -477,6 +479,7 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
         if nf > 0:
             for i in range(n):
                 y[i] = ynew[i] + corr[i]
+            model_accept(model, y, K[0])
             # new signs: the flips' final signs; the derivative there follows from the
             # end-of-step derivative, the jumps at the end node and A times the
             # velocity correction (first order in the correction, which is ~1e-5).
@@ -504,6 +507,7 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
             for i in range(n):
                 y[i] = ynew[i]
                 K[0, i] = K[6, i]
+            model_accept(model, y, K[0])
         h *= factor
         rejected = False
         nacc += 1

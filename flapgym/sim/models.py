@@ -2,7 +2,8 @@
 
 ``MODEL_PRESCRIBED`` (0): 6 states (x, xdot), all attitudes prescribed (paper eq 18);
 ``MODEL_VARIATIONAL`` (1, 2): plus the fundamental matrix (Floquet); ``MODEL_PASSIVE`` (3):
-plus the free abdomen pitch. What differs between models are the hooks at the end of this
+plus the free abdomen pitch; ``MODEL_FREE`` (4): the free thorax (attitude and angular
+velocity as state, integrated on SO(3); :mod:`flapgym.physics.free`). What differs between models are the hooks at the end of this
 file (``model_rhs``, ``model_frames``, ``model_jump_accel``, ``jacobian``,
 ``saltation_terms``, ``sample_outputs_at``): each is a table from model code to a compiled
 function, and the choice is made when a kernel is compiled for one model (the code is a
@@ -28,6 +29,7 @@ from flapgym.physics.aero import station_force, station_force_changes, station_j
 from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sample_outputs_into, switch_basis
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive, sample_outputs_passive
+from flapgym.physics.free import fold, free_frames, free_jump_map, rhs_free, sample_outputs_free, symmetric
 from flapgym.physics.layout import (
     I_BODYRATE, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
 )
@@ -36,7 +38,7 @@ from flapgym.physics.so3 import add, cross, mm, mtv, mv
 __all__ = [
     "rhs", "n_switch", "classify_state", "node_at", "jumps", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
     "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply", "switch_saltation", "end_saltation",
-    "is_variational", "model_rhs", "model_frames", "model_jump_accel", "sample_outputs_at", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
+    "is_variational", "MODEL_FREE", "model_accept", "model_dense", "jump_map", "jump_combine", "model_rhs", "model_frames", "model_jump_accel", "sample_outputs_at", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
 
 MODEL_PRESCRIBED = 0
@@ -50,7 +52,11 @@ MODEL_VARIATIONAL_PLAIN = 2
 #: 8 states: (x, xdot, theta_A, theta_A'), the abdomen pitch free under a spring-damper
 #: (``flapgym.physics.passive``); wings and body prescribed.
 MODEL_PASSIVE = 3
-MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8}
+#: 21 states: (x, xdot, R (9), W, theta), the thorax free (``flapgym.physics.free``: layout
+#: there; theta the integrator's chart coordinate, folded into R after every step)
+MODEL_FREE = 4
+MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8,
+                    MODEL_FREE: 21}
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
@@ -103,19 +109,32 @@ def is_variational(model):
 @njit(**_JIT)
 def n_vel(model):
     """Number of velocity-like states (their derivatives jump at a switch)."""
+    if model == MODEL_FREE:
+        return 6
     return 4 if model == MODEL_PASSIVE else 3
 
 
 @njit(**_JIT)
 def vel_index(model, i):
-    """State index of velocity-like state i: xdot_1..3 (3, 4, 5), theta_A' (7)."""
-    return 3 + i if i < 3 else 7
+    """State index of velocity-like state i: xdot_1..3 (3, 4, 5), theta_A' (7), W_1..3 (15..17)."""
+    if i < 3:
+        return 3 + i
+    return 12 + i if model == MODEL_FREE else 7
 
 
 @njit(**_JIT)
 def pos_index(model, i):
-    """State index of the position-like state whose derivative is velocity-like state i."""
-    return i if i < 3 else 6
+    """State index of the position-like state whose derivative is velocity-like state i (the
+    free thorax's chart coordinate theta, whose derivative is W to first order in theta)."""
+    if i < 3:
+        return i
+    return 15 + i if model == MODEL_FREE else 6
+
+
+@njit(**_JIT)
+def _lateral(model, i):
+    """Whether velocity-like state i is lateral (odd under the mirror y -> -y): xdot_2, W_1, W_3."""
+    return i == 1 or (model == MODEL_FREE and (i == 3 or i == 5))
 
 
 def rhs(model, t, y, kin, ins, aux, dy):
@@ -142,11 +161,21 @@ def n_switch(model, ins):
     return 4 * int(ins[I_NST])
 
 
+@njit(**_JIT, inline="always")
+def mirror_symmetric(model, y):
+    """Whether the state's flight is mirror-symmetric (the left wing's airflow the right's
+    mirror image): zero lateral velocity; the free thorax also only pitching
+    (:func:`flapgym.physics.free.symmetric`)."""
+    if model == MODEL_FREE:
+        return symmetric(y)
+    return y[4] == 0.0
+
+
 @njit(**_JIT)
 def n_active_switch(model, ns, y):
-    """Switching functions to watch: with zero lateral velocity the left wing mirrors the
+    """Switching functions to watch: in a mirror-symmetric flight the left wing mirrors the
     right exactly, so only the right wing's (the first half) are watched."""
-    if y[4] == 0.0:
+    if mirror_symmetric(model, y):
         return ns // 2
     return ns
 
@@ -154,7 +183,7 @@ def n_active_switch(model, ns, y):
 @njit(**_JIT)
 def classify_state(model, t, y, kin, ins, aux):
     """Write the true signs of all switching functions at (t, y) into ``aux[1:]``."""
-    classify(ins, frames(kin, t), (y[3], y[4], y[5]), aux)
+    classify(ins, model_frames(model, kin, t, y), (y[3], y[4], y[5]), aux)
 
 
 @njit(**_JIT)
@@ -215,13 +244,13 @@ def jumps(model, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
     Only the flipping station's force changes (its lift reverses, its alpha reflects).
     The force changes of all flips at all nodes go through one vectorised loop
     (:func:`flapgym.physics.aero.station_force_changes`); each node's frames map them to
-    dy/dt once (:func:`_jump_map`). ``wk`` (9, >= 4 nf) and ``M`` (4, 2, 2, n) are work arrays.
+    dy/dt once (:data:`jump_map`). ``wk`` (9, >= 4 nf) and ``M`` (4, 2, 4, n) are work arrays.
     """
     n = int(ins[I_NST])
     nst = Dn.shape[2]
     m = 4 * nf
     for p in range(4):
-        _jump_map(model, ins, nodes[p][0], ys[p][4] == 0.0, M[p])
+        jump_map(model, ins, nodes[p][0], mirror_symmetric(model, ys[p]), M[p])
     for f in range(nf):
         j = flips[f]
         wing = j // (2 * n)
@@ -250,11 +279,11 @@ def jumps(model, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
     station_force_changes(ins, wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6], m, wk[7], wk[8])
     for f in range(nf):
         wing = flips[f] // (2 * n)
+        r = ins[I_ST + flips[f] % n]
         for p in range(4):
             d1 = wk[7, p * nf + f]
             d3 = wk[8, p * nf + f]
-            for i in range(nst):
-                Dn[f, p, i] = M[p, wing, 0, i] * d1 + M[p, wing, 1, i] * d3
+            jump_combine(model, M[p, wing], d1, d3, r, Dn[f, p])
 
 
 @njit(**_JIT)
@@ -265,7 +294,7 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
     (new signs) and A times the velocity correction; positions' derivative is the
     corrected velocity itself. First order in the correction (~1e-5 m/s). Returns False
     (nothing written) for models where a fresh evaluation is needed instead."""
-    if model == MODEL_PASSIVE or is_variational(model):
+    if model == MODEL_PASSIVE or model == MODEL_FREE or is_variational(model):
         return False
     for i in range(6):
         acc = K6[i]
@@ -302,10 +331,12 @@ def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
     """A = d(xddot)/d(xdot) (3x3) at (t, y) with the signs in ``aux`` (forward differences
     about ``f0`` = dy/dt there). With zero lateral velocity the lateral column and row
     vanish by symmetry and are not evaluated. Returns the number of evaluations."""
-    sym = y[4] == 0.0
+    sym = mirror_symmetric(model, y)
     nv = n_vel(model)
+    nlat = 0
     for c in range(nv):
-        if sym and c == 1:
+        if sym and _lateral(model, c):
+            nlat += 1
             for r in range(nv):
                 A[r, c] = 0.0
             continue
@@ -319,10 +350,11 @@ def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
             ir = vel_index(model, r)
             A[r, c] = (dy[ir] - f0[ir]) / eps
     if sym:
-        for c in range(nv):
-            if c != 1:
-                A[1, c] = 0.0
-        return nv - 1
+        for r in range(nv):
+            if _lateral(model, r):
+                for c in range(nv):
+                    A[r, c] = 0.0
+        return nv - nlat
     return nv
 
 
@@ -355,7 +387,7 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err, wk):
     I2 = wk[1]
     I3 = wk[2]
     AI3 = wk[3]
-    for i in range(4):
+    for i in range(nv):
         I1[i] = 0.0
         I2[i] = 0.0
         I3[i] = 0.0
@@ -654,6 +686,11 @@ def _frames_passive(kin, t, y):
 
 
 @njit(**_JIT, inline="always")
+def _frames_free(kin, t, y):
+    return free_frames(kin, t, y)
+
+
+@njit(**_JIT, inline="always")
 def _jump_accel_plain(ins, fr, da, row):
     row[3] = da[0]
     row[4] = da[1]
@@ -678,6 +715,45 @@ def _sample_plain(t, x, v, y, kin, ins, aux, out):
 
 
 @njit(**_JIT, inline="always")
+def _sample_free(t, x, v, y, kin, ins, aux, out):
+    sample_outputs_free(t, x, v, y, kin, ins, aux, out)
+
+
+@njit(**_JIT, inline="always")
+def _combine_plain(Mw, d1, d3, r, row):
+    for i in range(row.shape[0]):
+        row[i] = Mw[0, i] * d1 + Mw[1, i] * d3
+
+
+@njit(**_JIT, inline="always")
+def _combine_free(Mw, d1, d3, r, row):
+    for i in range(row.shape[0]):
+        row[i] = Mw[0, i] * d1 + Mw[1, i] * d3 + r * (Mw[2, i] * d1 + Mw[3, i] * d3)
+
+
+@njit(**_JIT, inline="always")
+def _no_accept(y, k0):
+    pass
+
+
+@njit(**_JIT, inline="always")
+def _no_dense(y):
+    pass
+
+
+@njit(**_JIT, inline="always")
+def _accept_free(y, k0):
+    fold(y)
+    for i in range(3):
+        k0[18 + i] = y[15 + i]  # theta' = dexp^-1_0(W) = W
+
+
+@njit(**_JIT, inline="always")
+def _dense_free(y):
+    fold(y)
+
+
+@njit(**_JIT, inline="always")
 def _sample_passive(t, x, v, y, kin, ins, aux, out):
     sample_outputs_passive(t, x, v, y[6], y[7], kin, ins, aux, out)
 
@@ -685,16 +761,28 @@ def _sample_passive(t, x, v, y, kin, ins, aux, out):
 #: dy/dt of ``model`` (``model_rhs(model, t, y, kin, ins, aux, dy)``).
 model_rhs = _by_model("model_rhs", 6, {
     MODEL_PRESCRIBED: rhs_prescribed, MODEL_VARIATIONAL: rhs_variational,
-    MODEL_VARIATIONAL_PLAIN: rhs_variational, MODEL_PASSIVE: rhs_passive,
+    MODEL_VARIATIONAL_PLAIN: rhs_variational, MODEL_PASSIVE: rhs_passive, MODEL_FREE: rhs_free,
 })
 #: The frames (attitudes and rates) at (t, y): the passive model takes the abdomen's from the state.
-model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive}, default=_frames_plain)
+model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive, MODEL_FREE: _frames_free},
+                         default=_frames_plain)
 #: Write the jump of the velocity-like derivatives for a jump ``da`` of the aerodynamic
 #: acceleration into ``row`` (n,) (the passive model through its mass matrix).
 model_jump_accel = _by_model("model_jump_accel", 4, {MODEL_PASSIVE: _jump_accel_passive}, default=_jump_accel_plain)
 #: The sampled outputs at one grid point ``y`` (the passive model's abdomen from the state;
 #: ``aux`` the true-sign aux of :func:`flapgym.physics.dynamics.live_aux`).
-sample_outputs_at = _by_model("sample_outputs_at", 8, {MODEL_PASSIVE: _sample_passive}, default=_sample_plain)
+sample_outputs_at = _by_model("sample_outputs_at", 8, {MODEL_PASSIVE: _sample_passive, MODEL_FREE: _sample_free},
+                              default=_sample_plain)
+#: The jump map of :func:`jumps` at one node (``jump_map(model, ins, fr, sym, M)``, M (2, 4, n)):
+#: the free thorax's station forces also move its W row through their root moments.
+jump_map = _by_model("jump_map", 4, {MODEL_FREE: free_jump_map}, default=_jump_map, pass_model=True)
+#: One jump row from the map: ``jump_combine(model, M[wing], d1, d3, r, row)`` (r the station radius).
+jump_combine = _by_model("jump_combine", 5, {MODEL_FREE: _combine_free}, default=_combine_plain)
+#: After an accepted step, in place on the new state ``y`` and its derivative ``k0`` (the free
+#: thorax folds its chart coordinate into R: the attitude stays on SO(3)); nothing for the others.
+model_accept = _by_model("model_accept", 2, {MODEL_FREE: _accept_free}, default=_no_accept)
+#: On a dense-output row in place (the free thorax folds its chart coordinate into R).
+model_dense = _by_model("model_dense", 1, {MODEL_FREE: _dense_free}, default=_no_dense)
 jacobian = _by_model("jacobian", 9, {
     MODEL_VARIATIONAL: _jacobian_analytic, MODEL_VARIATIONAL_PLAIN: _jacobian_analytic,
 }, default=_jacobian_fd, pass_model=True)

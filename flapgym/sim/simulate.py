@@ -30,7 +30,7 @@ from flapgym.sim.core import (
 from flapgym.sim.core import objective as _objective
 from flapgym.sim.integrate import STATUS_MESSAGES, dp5
 from flapgym.sim.models import (
-    MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
+    MODEL_FREE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
 )
 
 __all__ = [
@@ -52,6 +52,8 @@ __all__ = [
     "W1",
     "W2",
     "REFERENCE_SAMPLES",
+    "BODIES",
+    "THORAX_ROWS",
 ]
 
 REFERENCE_SAMPLES = 1001
@@ -62,8 +64,16 @@ MODELS = {
     "passive": MODEL_PASSIVE,
     "variational": MODEL_VARIATIONAL,
     "variational-plain": MODEL_VARIATIONAL_PLAIN,
+    "free": MODEL_FREE,
 }
 _L_MONARCH = monarch().l
+#: thorax models of :class:`ModelOptions`: ``"prescribed"`` (the paper's R(t)) or ``"free"``
+#: (attitude and angular velocity as state, docs/model.md, Free thorax)
+BODIES = ("prescribed", "free")
+#: the free thorax's W row (docs/model.md, Free thorax): ``"paper"`` carries the aerodynamic
+#: generalized force as the paper's f_a prints it (the wing forces' moments about x, without the
+#: wings' root moments), ``"virtual-work"`` adds the root moments Q_i M_i (momentum-consistent)
+THORAX_ROWS = ("paper", "virtual-work")
 
 
 @dataclass(frozen=True)
@@ -76,6 +86,12 @@ class ModelOptions:
     - ``n_stations``: blade-element stations on [0, l], both ends included, plain sum.
     - ``rtol``; absolute tolerances ``atol_x`` (m) and ``atol_v`` (m/s) for the monarch,
       scaled by wing length for other insects.
+    - ``body``: ``"prescribed"`` (the paper: the thorax follows its law, eq 7) or ``"free"``
+      (the thorax unactuated, its attitude and rate state; docs/model.md, Free thorax). It
+      chooses :meth:`Simulator.run`'s default model.
+    - ``thorax_row`` (free thorax only): ``"paper"`` (default, f_a as the paper prints it: the
+      thorax row without the wings' root moments) or ``"virtual-work"`` (with them; the
+      thorax's own Newton-Euler balance holds). A known issue, docs/model.md, Free thorax.
     """
 
     body_rate_frame: str = "paper"
@@ -85,9 +101,13 @@ class ModelOptions:
     atol_x: float = 2e-9
     atol_v: float = 2e-7
     max_steps: int = 200_000
+    body: str = "prescribed"
+    thorax_row: str = "paper"
 
     def __post_init__(self) -> None:
         _check_choice("body_rate_frame", self.body_rate_frame, BODY_RATE_FRAMES)
+        _check_choice("body", self.body, BODIES)
+        _check_choice("thorax_row", self.thorax_row, THORAX_ROWS)
         _check_choice("wing_centroid", self.wing_centroid, WING_CENTROIDS)
         if not (isinstance(self.n_stations, (int, np.integer)) and 2 <= self.n_stations <= 2000):
             raise FlapgymValueError(f"n_stations must be an integer in [2, 2000], got {self.n_stations!r}")
@@ -150,6 +170,7 @@ def _pack(insect: Insect, options: "ModelOptions") -> np.ndarray:
     a[L.I_L] = insect.l
     a[L.I_NST] = n
     a[L.I_LSCALE] = insect.l / _L_MONARCH
+    a[L.I_FREE_FLAGS] = L.FREE_ROOT_MOMENTS if options.thorax_row == "virtual-work" else 0.0
     r = np.linspace(0.0, insect.l, n)
     dr = insect.l / (n - 1)
     a[L.I_ST : L.I_ST + n] = r
@@ -186,7 +207,10 @@ class WingbeatResult:
     Arrays have one row per sample ``t`` (s): ``x``, ``v`` (m, m/s, inertial NED),
     ``xddot``, ``tau_R/L/A`` (N m, body frame), ``E`` (J, eq 20 with x(0) = 0),
     ``P`` (m, 3) joint powers (R, L, A) in W, ``F_R``/``F_L`` and ``M_R``/``M_L``
-    (wing frames), ``tau_B`` body-holding torque, ``P_aero`` aerodynamic power.
+    (wing frames), ``tau_B`` body-holding torque (zero to rounding with the free thorax),
+    ``P_aero`` aerodynamic power; ``R`` (m, 3, 3) the thorax attitude (thorax to inertial)
+    and ``omega`` (m, 3) its angular velocity (rad/s, thorax frame), the gait's law or the
+    free state.
     ``J``, ``energy_integral``, ``torque_integral``, ``dx``, ``dv`` refer to the first
     wingbeat; ``mean_power`` and ``mean_energy`` to all wingbeats.
     """
@@ -213,6 +237,8 @@ class WingbeatResult:
     settings: dict[str, Any] = field(default_factory=dict)
     theta_A: np.ndarray | None = None
     theta_A_dot: np.ndarray | None = None
+    R: np.ndarray | None = None
+    omega: np.ndarray | None = None
 
     @property
     def success(self) -> bool:
@@ -255,6 +281,17 @@ class WingbeatResult:
         res = y - A @ sol
         return SpringDamper(float(sol[0]), float(sol[1]), float(sol[2]), float(np.sqrt(np.mean(res**2))))
 
+    def state_at(self, k: int) -> dict[str, Any]:
+        """The thorax state at sample ``k`` as JSON-ready lists: ``x`` (m), ``R`` (3x3, thorax
+        to inertial, rows), ``v`` (m/s), ``omega`` (rad/s, thorax frame)."""
+        d: dict[str, Any] = {"x": self.x[k].tolist()}
+        if self.R is not None:
+            d["R"] = self.R[k].tolist()
+        d["v"] = self.v[k].tolist()
+        if self.omega is not None:
+            d["omega"] = self.omega[k].tolist()
+        return d
+
     def to_dict(self) -> dict[str, Any]:
         """The scalars as JSON-ready Python types (the CLI's ``--json`` object)."""
         d: dict[str, Any] = {
@@ -272,6 +309,9 @@ class WingbeatResult:
             "message": self.message,
             "nfev": self.nfev,
         }
+        if self.t.shape[0]:
+            d["initial_state"] = self.state_at(0)
+            d["final_state"] = self.state_at(-1)
         if self.outputs is not None and self.theta_A is not None:
             sd = self.spring_damper()
             d["spring_damper"] = {k: (None if not math.isfinite(v) else v) for k, v in sd.to_dict().items()}
@@ -303,6 +343,10 @@ def _model_atol(ins: np.ndarray, options: ModelOptions, model: int) -> np.ndarra
     """Absolute tolerances of ``model``'s state (positions scaled by wing length)."""
     if model == MODEL_PASSIVE:
         return np.r_[_atol(ins, options), options.atol_v * 1e-1, options.atol_v * 1e1]
+    if model == MODEL_FREE:
+        # R's entries never carry error (zero derivative: the step moves theta); W and theta
+        # as the passive model's theta_A' and theta_A
+        return np.r_[_atol(ins, options), np.ones(9), np.full(3, options.atol_v * 1e1), np.full(3, options.atol_v * 1e-1)]
     return _atol(ins, options, MODEL_STATE_SIZE[model])
 
 
@@ -453,17 +497,19 @@ class Simulator:
 
     def run(self, kins: np.ndarray, states: np.ndarray, *, periods: int = 1, n_samples: int | None = None,
             objective: bool = True, outputs: bool = False, wind: np.ndarray | Sequence[float] | None = None,
-            model: str = "prescribed") -> RunResult:
+            model: str | None = None) -> RunResult:
         """Fly ``periods`` wingbeats of each row of ``kins`` from the matching row of ``states``.
 
         ``kins``: (N, KIN_LEN) rows of any kinematics' ``.kin()``, or one row (KIN_LEN,).
         ``states``: (N, 6) or (6,) = (x, xdot) inertial; (N, 8) = (x, xdot, theta_A,
         theta_A') for ``model="passive"`` (the kinematics carry the spring-damper law);
+        (N, 21) = (x, xdot, R, W, theta) for ``model="free"`` (:mod:`flapgym.sim.free` builds
+        them; theta zero; no wind);
         (N, 42) = (x, xdot, Psi) for ``model="variational"`` (or ``"variational-plain"``,
         without saltation), which gives ``y_T`` only (no objective). ``n_samples``
         points per wingbeat for the objective's trapezoid (default: the simulator's).
         ``objective=False`` integrates the trajectory only (J etc. NaN). ``outputs=True``
-        also returns the sampled grid. ``wind``: None or (N, 3)/(3,) m/s NED, constant
+        also returns the sampled grid. ``model`` None flies ``options.body``. ``wind``: None or (N, 3)/(3,) m/s NED, constant
         over the run: the flight is the wind-free flight of the air-relative state
         ``u = xdot - w`` shifted back, x(t) = x_u(t) + w t, so x_T, v_T, y and the energy
         integral (hence J) are converted to the inertial frame exactly (the body-relative
@@ -474,6 +520,8 @@ class Simulator:
 
     def _run(self, kins, states, periods, n_samples, objective, outputs, wind, model, reuse) -> RunResult:
         # reuse: a single row's grids are the simulator's buffers (overwritten by the next call)
+        if model is None:
+            model = self.options.body
         mid = MODELS.get(model)
         if mid is None:
             raise FlapgymValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
@@ -494,6 +542,9 @@ class Simulator:
             periods = _check_periods(periods, n_samples)
         want = bool(objective) and mid != MODEL_VARIATIONAL and mid != MODEL_VARIATIONAL_PLAIN
         outputs = bool(outputs)
+        if wind is not None and mid == MODEL_FREE:
+            # the energy's frame change below assumes body-relative parts periodic in time
+            raise FlapgymValueError("wind is not supported with model='free' (give the air-relative velocity instead)")
         if wind is not None:
             wind = np.asarray(wind, dtype=float)
             if wind.shape == (3,):
@@ -675,6 +726,9 @@ def simulate(
     outputs: bool = True,
     check_bounds: bool = True,
     raise_on_failure: bool = True,
+    body: str | None = None,
+    R0: Any = None,
+    omega0: Sequence[float] | None = None,
 ) -> WingbeatResult:
     """Simulate ``periods`` wingbeats of ``gait`` flown by ``insect``.
 
@@ -682,7 +736,17 @@ def simulate(
     ``abdomen=False`` holds theta_A at theta_A0. ``v0`` overrides the gait's initial
     velocity. ``n_samples`` points per wingbeat (1001 is the paper's reference grid).
     ``outputs=False`` skips the sampled torques and energy (trajectory only, faster).
+    ``body`` (``"prescribed"`` or ``"free"``; None: ``options.body``) chooses the thorax model;
+    with ``"free"``, ``R0`` (3x3, thorax to inertial) and ``omega0`` (rad/s, thorax frame)
+    override the initial attitude and rate that the gait's thorax law gives
+    (docs/model.md, Free thorax).
     """
+    if body is not None:
+        _check_choice("body", body, BODIES)
+        options = dataclasses.replace(options, body=body)
+    free = options.body == "free"
+    if not free and (R0 is not None or omega0 is not None):
+        raise FlapgymValueError("R0 and omega0 set the free thorax's initial state: they need body='free'")
     ins_obj, k = resolve(insect, gait)
     if not (isinstance(n_samples, (int, np.integer)) and 3 <= n_samples <= MAX_SAMPLES):
         raise FlapgymValueError(f"n_samples must be an integer in [3, {MAX_SAMPLES}], got {n_samples!r}")
@@ -695,7 +759,12 @@ def simulate(
     v0a = np.asarray(k.v0 if v0 is None else v0, dtype=float)
     if v0a.shape != (3,) or not np.all(np.isfinite(v0a)):
         raise FlapgymValueError(f"v0 must be 3 finite numbers (m/s), got {v0!r}")
-    y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
+    if free:
+        from flapgym.sim.free import initial_free_state
+
+        y0 = initial_free_state(kin, x0, v0a, R0, omega0)
+    else:
+        y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
     periods = int(periods)
     res = Simulator(ins_obj, options).run(kin, y0, periods=periods, n_samples=int(n_samples),
                                           objective=outputs, outputs=True)
@@ -713,10 +782,17 @@ def simulate(
         from flapgym.physics.kinematics import abdomen_angle
 
         thA, thAd = abdomen_angle(kin, t_grid)
+    if free:
+        from flapgym.sim.free import state_parts
+
+        sp = state_parts(y_grid)
+        R_grid, om_grid = sp["R"], sp["omega"]
+    else:
+        R_grid, om_grid = _thorax_law(kin, t_grid)
     return WingbeatResult(
         t=t_grid,
         x=y_grid[:, :3],
-        v=y_grid[:, 3:],
+        v=y_grid[:, 3:6],
         outputs=res.outputs[0] if outputs and status == 0 else None,
         x_T=res.x_T[0],
         v_T=res.v_T[0],
@@ -736,7 +812,21 @@ def simulate(
         settings=settings,
         theta_A=thA,
         theta_A_dot=thAd,
+        R=R_grid,
+        omega=om_grid,
     )
+
+
+def _thorax_law(kin: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The prescribed thorax's R (m, 3, 3) and W (m, 3) at times t (eq 7: pitch theta_B(t) about e2)."""
+    from flapgym.physics.kinematics import angle_series_of
+
+    a = angle_series_of(kin, t)
+    c, s = np.cos(a[:, 9]), np.sin(a[:, 9])
+    z, o = np.zeros_like(c), np.ones_like(c)
+    R = np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+    W = np.stack([z, a[:, 10], z], -1)
+    return R, W
 
 
 @dataclass(frozen=True, eq=False)
@@ -769,7 +859,8 @@ def simulate_batch(
 
     ``kins`` (N, KIN_LEN) kinematics arrays (``Gait.kin()`` rows), ``v0s`` (N, 3).
     ``objective=False`` integrates the trajectories only. Row i equals
-    ``simulate(insect, gait_i)`` exactly.
+    ``simulate(insect, gait_i)`` exactly (with ``options.body == "free"``, the free thorax from
+    each gait's thorax law at t = 0, as ``simulate(..., body="free")``).
     """
     kins = np.asarray(kins, dtype=float)
     v0s = np.asarray(v0s, dtype=float)
@@ -779,8 +870,13 @@ def simulate_batch(
     if v0s.shape != (N, 3):
         raise FlapgymValueError(f"v0s must have shape ({N}, 3), got {v0s.shape}")
     x0s = np.zeros((N, 3)) if x0s is None else np.asarray(x0s, dtype=float)
-    r = Simulator(insect, options).run(kins, np.hstack([x0s, v0s]), periods=periods, n_samples=n_samples,
-                                       objective=objective)
+    if options.body == "free":
+        from flapgym.sim.free import initial_free_state
+
+        states = np.stack([initial_free_state(kins[i], x0s[i], v0s[i]) for i in range(N)]) if N else np.zeros((0, 21))
+    else:
+        states = np.hstack([x0s, v0s])
+    r = Simulator(insect, options).run(kins, states, periods=periods, n_samples=n_samples, objective=objective)
     return BatchResult(
         x_T=r.x_T, v_T=r.v_T, J=r.J, energy_integral=r.energy_integral, torque_integral=r.torque_integral,
         mean_power=r.mean_power, mean_energy=r.mean_energy, status=r.status, nfev=r.nfev,

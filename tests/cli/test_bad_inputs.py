@@ -167,6 +167,20 @@ for kind in BAD_FILES:
     if kind in ("binary", "latin1", "folder"):  # the CSV reader's kin (YAML kinds are YAML-only)
         case(f"experiment-data-{kind}", ["experiment", "--data", f"{{{kind}}}"], words)
 case("bench-gait-binary", ["bench", "--gait", "{binary}"], ["not UTF-8"])
+# the free thorax (issue 28): its model name and initial state
+case("simulate-body-unknown", ["simulate", "--gait", "monarch-hover", "--body", "floating"],
+     ["--body", "prescribed, free", "'floating'"])
+case("bench-body-unknown", ["bench", "--body", "loose"], ["--body", "prescribed, free"])
+case("simulate-R0-not-orthogonal", ["simulate", "--gait", "monarch-hover", "--body", "free", "--R0",
+                                    "1", "0", "0", "0", "1", "0", "0", "0.1", "1"], ["--R0", "rotation matrix"])
+case("simulate-R0-reflection", ["simulate", "--gait", "monarch-hover", "--body", "free", "--R0",
+                                "1", "0", "0", "0", "1", "0", "0", "0", "-1"], ["--R0", "det R = +1"])
+case("simulate-R0-nan", ["simulate", "--gait", "monarch-hover", "--body", "free", "--R0",
+                         "1", "0", "0", "0", "nan", "0", "0", "0", "1"], ["--R0", "finite"])
+case("simulate-omega0-nan", ["simulate", "--gait", "monarch-hover", "--body", "free", "--omega0", "0", "nan", "0"],
+     ["--omega0", "finite", "rad/s"])
+case("simulate-R0-prescribed", ["simulate", "--gait", "monarch-hover", "--omega0", "0", "1", "0"],
+     ["--omega0", "--body free"])
 case("simulate-gait-yaml11", ["simulate", "--gait", "{yaml11}"], ["gait.f", "1.0e6"])
 case("simulate-gait-deep100", ["simulate", "--gait", "{deep100}"], ["line 1", "more than 64 levels"])
 case("simulate-gait-bigv0", ["simulate", "--gait", "{bigv0}"], ["limit"])
