@@ -7,7 +7,7 @@ import time
 
 __all__ = ["register", "run"]
 
-_GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive")  # flapgym.sim.warmup.GROUPS
+_GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free")  # flapgym.sim.warmup.GROUPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,7 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "warmup", help="compile the simulator's kernels ahead of time (for container images and CI caches)",
         description="Compile (or load from the compile cache) every kernel of the simulator: the prescribed "
                     "model (single and batched paths, used by simulate and the envs), the variational model "
-                    "(Floquet) and the passive abdomen. The compiled code is cached on disk in NUMBA_CACHE_DIR "
+                    "(Floquet), the passive abdomen and the free thorax. The compiled code is cached on disk in NUMBA_CACHE_DIR "
                     "if set, else in __pycache__ folders beside flapgym's sources; later processes load it "
                     "instead of compiling. Point NUMBA_CACHE_DIR at a writable folder for a read-only install. "
                     "The entries of the prescribed, variational and passive models are compiled at install (ahead "

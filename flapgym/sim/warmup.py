@@ -20,7 +20,7 @@ __all__ = ["warmup", "GROUPS"]
 
 #: the kernel groups, in the order warmup compiles them (``variational-plain``: the variational
 #: equation without saltation, which only shows what the saltation is worth)
-GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive")
+GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free")
 
 
 def warmup(models: tuple[str, ...] = GROUPS, *,
@@ -51,6 +51,12 @@ def warmup(models: tuple[str, ...] = GROUPS, *,
             pk = kin.copy()
             pk[L.K_SPRING_K] = 1e-4
             sim.run(pk, np.r_[y0, 0.0, 0.0], n_samples=5, model="passive")
+        elif name == "free":
+            from flapgym.sim.free import initial_free_state
+
+            yf = initial_free_state(kin, v0=g.v0)
+            sim.run(kin, yf, n_samples=5, model="free")
+            sim.run(np.tile(kin, (2, 1)), np.tile(yf, (2, 1)), n_samples=5, model="free")
         else:
             raise ValueError(f"unknown kernel group {name!r}")
         took[name] = time.process_time() - t0
