@@ -35,6 +35,28 @@ import numpy as np
 
 RTOL = 1e-9
 ATOL = 1e-14
+#: The goldens were recorded on a CPU with AVX-512 (they match an AMD Zen 4, znver4, at RTOL).
+#: On a CPU without it (an AMD Zen 3, znver3, AVX2 only) LLVM compiles the blade-element sums
+#: with narrower vectors, so they round differently, and the adaptive step control carries
+#: that into every figure: measured 2026-12-21, the same tree (a07f310) differed from the
+#: goldens by up to 3.8e-8 relative (the climb's first left-wing torque sample; J 1.6e-9, the
+#: batch end states 7.5e-9, the Floquet figures 2.5e-9). That is within the integrator's own
+#: tolerance (rtol 2e-7), so such a host compares at this tolerance; a refactoring that moves
+#: a figure by more than the integrator's error still fails there, and at RTOL on AVX-512.
+CROSS_ISA_RTOL = 1e-7
+
+
+def host_rtol() -> float:
+    """The tolerance for comparing this host's figures with the goldens: :data:`RTOL` on a CPU
+    with AVX-512 (the goldens' own instruction set), :data:`CROSS_ISA_RTOL` on one without."""
+    try:
+        import llvmlite.binding as ll
+
+        features = ll.get_host_cpu_features()
+        has512 = bool(features.get("avx512f", False))
+    except Exception:  # no feature query: the loose tolerance, never a false failure
+        has512 = False
+    return RTOL if has512 else CROSS_ISA_RTOL
 #: Central-difference Floquet figures ("... fd" entries and the passive orbit, whose Newton
 #: Jacobian and monodromy are central differences too): the monodromy is
 #: (y_T(v + h) - y_T(v - h)) / 2h with h = 1e-5 m/s from flights at rel 1e-11 to 1e-12, so a

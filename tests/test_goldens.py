@@ -51,8 +51,8 @@ def _check(category: str, tmp_path: Path) -> None:
     subprocess.run([sys.executable, str(ROOT / "benchmarks" / "goldens.py"), "record", "--out", str(tmp_path),
                     "--only", category], check=True, env=env, capture_output=True)
     new = json.loads((tmp_path / f"{category}.json").read_text())
-    d = G.diff(old, new)
-    assert not d, f"{category}: {len(d)} numbers changed, first: " + "; ".join(d[:5])
+    d = G.diff(old, new, rtol=G.host_rtol())
+    assert not d, f"{category}: {len(d)} numbers changed (rtol {G.host_rtol():g}), first: " + "; ".join(d[:5])
 
 
 # The envs category is compared by tests/envs/test_goldens_semantics.py: issue 18 asked for
@@ -67,6 +67,12 @@ def test_fast_goldens_unchanged(category, tmp_path):
 @pytest.mark.parametrize("category", G.SLOW)
 def test_slow_goldens_unchanged(category, tmp_path):
     _check(category, tmp_path)
+
+
+def test_host_tolerance_is_one_of_the_two():
+    assert G.host_rtol() in (G.RTOL, G.CROSS_ISA_RTOL)
+    assert G.diff({"a": 1.0}, {"a": 1.0 + 5e-8}, rtol=G.CROSS_ISA_RTOL) == []
+    assert G.diff({"a": 1.0}, {"a": 1.0 + 5e-7}, rtol=G.CROSS_ISA_RTOL)
 
 
 def test_diff_detects_a_change():

@@ -38,7 +38,7 @@ def test_env_goldens_differ_only_by_the_documented_semantics(tmp_path):
     new = json.loads((tmp_path / "envs.json").read_text())
     gait = "vector flapgym/MonarchHoverGait-v0 []"
     unexplained = []
-    for line in G.diff(old, new):
+    for line in G.diff(old, new, rtol=G.host_rtol()):
         path = line.split(":")[0]
         key = path.split("/")[-1].split("[")[0]
         if key == "is_success" and "only in new" in line:
@@ -65,5 +65,5 @@ def test_env_goldens_differ_only_by_the_documented_semantics(tmp_path):
         *_, info = venv.step(a)
         rec.append(G._info_numbers(info["final_info"]))
     rec = json.loads(json.dumps(G._clean(rec)))
-    d = [x for x in G.diff(old[gait]["info"], rec) if "is_success" not in x]
+    d = [x for x in G.diff(old[gait]["info"], rec, rtol=G.host_rtol()) if "is_success" not in x]
     assert not d, d[:5]
