@@ -17,7 +17,6 @@ is the yardstick, and the report says so. Every input (the run, its model, the
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path

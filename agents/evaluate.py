@@ -11,7 +11,6 @@ records it (``model_file``, ``model_note`` in the JSON). Bad arguments exit 2 wi
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path

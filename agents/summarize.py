@@ -12,7 +12,6 @@ folder is read, and ``--out`` checked, before anything is written: bad ones exit
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
