@@ -58,7 +58,7 @@ def test_wheel_contents(installed):
     shipped = {n.rsplit("/", 1)[1] for n in names if n.startswith("flapgym/data/agents/")}
     assert shipped == {p.name for p in (ROOT / "configs" / "agents").glob("*.yml")}
     assert not any(n.endswith((".nbi", ".nbc")) for n in names)
-    # the prescribed model's kernels, compiled ahead of time by the build (flapgym/sim/_aot.py)
+    # the simulator's kernels, compiled ahead of time by the build (flapgym/sim/_aot_build.py)
     assert any(n.startswith("flapgym/sim/_kernels_aot.") and n.endswith((".so", ".pyd")) for n in names)
 
 
