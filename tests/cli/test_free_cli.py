@@ -20,7 +20,9 @@ def test_simulate_free_json_states(capsys):
     R0 = np.array(d["initial_state"]["R"])
     assert abs(np.arctan2(R0[0, 2], R0[0, 0]) - 0.981168) < 5e-7
     assert np.allclose(d["initial_state"]["omega"], [0.0, 18.49680, 0.0], atol=5e-6)
-    assert d["final_state"]["x"] == d["x_T"] and d["final_state"]["v"] == d["v_T"]
+    # the last sample (dense output) and the integrator's end state agree to rounding
+    assert np.allclose(d["final_state"]["x"], d["x_T"], rtol=1e-12, atol=1e-18)
+    assert np.allclose(d["final_state"]["v"], d["v_T"], rtol=1e-12, atol=1e-18)
 
 
 def test_simulate_free_explicit_initial_state(capsys):
@@ -36,4 +38,4 @@ def test_simulate_prescribed_json_states(capsys):
     assert d["settings"]["body"] == "prescribed"
     R0 = np.array(d["initial_state"]["R"])
     assert abs(np.arctan2(R0[0, 2], R0[0, 0]) - 0.981168) < 5e-7
-    assert d["final_state"]["x"] == d["x_T"]
+    assert np.allclose(d["final_state"]["x"], d["x_T"], rtol=1e-12, atol=1e-18)
