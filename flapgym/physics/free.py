@@ -42,7 +42,7 @@ from flapgym.physics.layout import (
     I_G, I_JA, I_JB, I_JL, I_JR, I_M, I_MA, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA, I_NUL, I_NUR,
     FREE_HELD, FREE_ROOT_MOMENTS, I_FREE_FLAGS, O_LEN, O_TAUB,
 )
-from flapgym.physics.so3 import add, cross, dot, mm, mtv, mv, scale, sub
+from flapgym.physics.so3 import add, cross, dot, mm, mtm, mtv, mv, scale, sub
 
 __all__ = [
     "FREE_X", "FREE_V", "FREE_R", "FREE_W", "FREE_TH", "FREE_SIZE", "exp_so3", "dexpinv", "fold",
@@ -101,8 +101,17 @@ def _attitude(y):
 
 @njit(**_JIT)
 def fold(y):
-    """Fold the chart coordinate into the attitude: R <- R exp(hat(theta)), theta <- 0 (in place)."""
+    """Fold the chart coordinate into the attitude: R <- R exp(hat(theta)), theta <- 0 (in place).
+
+    The product of two rotations is a rotation, but its rounding is not: over 10^5 steps the
+    products drift off SO(3) (1e-13 after 400 wingbeats). One step of the polar projection,
+    ``R (3 I - R^T R) / 2``, takes the rounding's drift back (second order in it), so R stays
+    orthogonal to a few ulp; it keeps the exact zeros of a pitch-only attitude."""
     R = _attitude(y)
+    RtR = mtm(R, R)
+    C = (1.5 - 0.5 * RtR[0], -0.5 * RtR[1], -0.5 * RtR[2], -0.5 * RtR[3], 1.5 - 0.5 * RtR[4], -0.5 * RtR[5],
+         -0.5 * RtR[6], -0.5 * RtR[7], 1.5 - 0.5 * RtR[8])
+    R = mm(R, C)
     for i in range(9):
         y[6 + i] = R[i]
     y[18] = 0.0

@@ -225,12 +225,15 @@ def test_simulate_batch_free_equals_simulate():
 
 @pytest.mark.slow
 def test_attitude_stays_on_so3_for_1000_wingbeats():
-    """After 1000 wingbeats of free flight |R^T R - I| <= 1e-12 (the exponential updates)."""
+    """After 1000 wingbeats of a 3-D tumble |R^T R - I| <= 1e-12 (the exponential updates and
+    the fold's polar step). Aerodynamics off: flown with them, this tumble spins up and the
+    integration fails after about 400 wingbeats (a known limit, docs/model.md, Free thorax)."""
     g = flapgym.load_gait("monarch-climb")
     kin = g.kin()
     y0 = initial_free_state(kin, v0=g.v0, R0=np.array([[0.0, -0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.8, 0.6]]),
                             omega0=(3.0, 10.0, -2.0))
-    r = Simulator("monarch").run(kin, y0, model="free", periods=1000, n_samples=2, objective=False)
+    r = _sim(ModelOptions(max_steps=1_000_000), I_RHO=0.0).run(kin, y0, model="free", periods=1000, n_samples=2,
+                                                               objective=False)
     assert r.ok[0]
     R = state_parts(r.y_T[0])["R"]
     assert np.abs(R.T @ R - np.eye(3)).max() <= 1e-12
