@@ -20,9 +20,9 @@ def compiled_from_the_cache():
     written while compiling the batched one itself, and the bit-for-bit comparisons between
     the two paths failed on a clean clone. Loading both from the cache makes them agree;
     with a full cache this takes a few seconds. The kernels compiled ahead of time at install
-    load from their module instead; the plain variational equation (no saltation), which one
-    test compares with, is left to that test: each xdist worker runs this fixture, and both
-    compiling it here cost a minute and a half of set-up on each."""
+    load from their module instead. Without the module (``FLAPGYM_AOT=0``) the plain variational
+    equation (no saltation), which one test compares with, is left to that test: each xdist
+    worker runs this fixture, and both compiling it here would cost each a minute and a half."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     subprocess.run([sys.executable, "-m", "flapgym", "warmup", "--only", "prescribed", "batch", "variational",
                     "passive"], check=True, env=env, capture_output=True)

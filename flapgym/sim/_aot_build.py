@@ -29,7 +29,7 @@ from pathlib import Path
 from numba import njit, types
 
 from flapgym.sim import _aot
-from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL
+from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
 
 __all__ = ["ENTRIES", "SIG_WINGBEATS", "SIG_ROWS", "SIG_DP5", "build", "main"]
 
@@ -65,6 +65,8 @@ ENTRIES = (
     ("rows", MODEL_PRESCRIBED, SIG_ROWS),             # batched runs, vector envs, the optimizer
     ("dp5", MODEL_PRESCRIBED, SIG_DP5),               # flows from any phase (central differences)
     ("dp5", MODEL_VARIATIONAL, SIG_DP5),              # Floquet, orbit shooting
+    ("wingbeats", MODEL_VARIATIONAL, SIG_WINGBEATS),  # Simulator.run(model="variational")
+    ("dp5", MODEL_VARIATIONAL_PLAIN, SIG_DP5),        # without saltation (what the saltation is worth)
     ("wingbeats", MODEL_PASSIVE, SIG_WINGBEATS),      # flapgym passive, the passive orbit
 )
 

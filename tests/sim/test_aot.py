@@ -25,7 +25,7 @@ from numba.core.typing.typeof import Purpose
 import flapgym
 from flapgym.physics import layout as L
 from flapgym.sim import _aot, _aot_build, core, integrate
-from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL
+from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
 from flapgym.sim.simulate import Simulator
 
 _BUILT_OFF = os.environ.get("FLAPGYM_AOT", "1") == "0" or os.environ.get("FLAPGYM_BUILD_AOT", "1") == "0"
@@ -109,9 +109,9 @@ def test_signatures_are_the_types_the_simulator_passes(monkeypatch):
 
         return f
 
-    for code in (MODEL_PRESCRIBED, MODEL_PASSIVE):
+    for code in (MODEL_PRESCRIBED, MODEL_PASSIVE, MODEL_VARIATIONAL):
         monkeypatch.setitem(core._ENTRY, code, (recorder("wingbeats"), recorder("rows")))
-    for code in (MODEL_PRESCRIBED, MODEL_VARIATIONAL):
+    for code in (MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN):
         monkeypatch.setitem(integrate._DP5_ENTRY, code, recorder("dp5"))
     g = flapgym.load_gait("monarch-hover")
     kin, y0 = g.kin(), np.array([0.0, 0.0, 0.0, *g.v0])
@@ -123,7 +123,9 @@ def test_signatures_are_the_types_the_simulator_passes(monkeypatch):
                  lambda: sim.run(np.tile(kin, (3, 1)), np.tile(y0, (3, 1)), n_samples=11, outputs=True),
                  lambda: sim.run(pkin, py0, n_samples=11, model="passive"),
                  lambda: sim.flow(kin, y0, 0.01, 0.05), lambda: sim.flow(kin, y0, 0.0, 0.05, t_eval=[0.0, 0.05]),
-                 lambda: sim.flow(kin, z0, 0.0, 0.05, model="variational")):
+                 lambda: sim.flow(kin, z0, 0.0, 0.05, model="variational"),
+                 lambda: sim.flow(kin, z0, 0.0, 0.05, model="variational-plain"),
+                 lambda: sim.run(kin, z0, n_samples=11, model="variational")):
         with pytest.raises(_Got):
             call()
     sigs = {"wingbeats": _aot_build.SIG_WINGBEATS, "rows": _aot_build.SIG_ROWS, "dp5": _aot_build.SIG_DP5}
@@ -196,8 +198,8 @@ def jit_cached():
         pytest.skip(f"ahead-of-time kernels not in use: {_aot.status()}")
     root = os.path.dirname(os.path.dirname(flapgym.__file__))
     env = dict(os.environ, FLAPGYM_AOT="0", PYTHONPATH=os.pathsep.join([root, os.environ.get("PYTHONPATH", "")]))
-    subprocess.run([sys.executable, "-m", "flapgym", "warmup", "--only", "prescribed", "batch", "variational",
-                    "passive"], check=True, env=env, capture_output=True, timeout=3600)
+    subprocess.run([sys.executable, "-m", "flapgym", "warmup"], check=True, env=env, capture_output=True,
+                   timeout=3600)
     return _aot.load()
 
 
@@ -252,7 +254,23 @@ def test_aot_equals_jit_passive(monkeypatch, jit_cached):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("code", [MODEL_PRESCRIBED, MODEL_VARIATIONAL])
+def test_aot_equals_jit_variational_run(monkeypatch, jit_cached):
+    """``Simulator.run(model="variational")``: the orbit and the fundamental matrix at T."""
+    mod = jit_cached
+    g = flapgym.load_gait("monarch-hover")
+    z0 = np.r_[0.0, 0.0, 0.0, g.v0, np.eye(6).ravel()]
+    sim = Simulator("monarch", rtol=1e-10)
+    res = {}
+    for name, one in (("aot", mod.wingbeats_1), ("jit", core._entries(MODEL_VARIATIONAL)[0])):
+        monkeypatch.setitem(core._ENTRY, MODEL_VARIATIONAL, (one, core._ENTRY[MODEL_VARIATIONAL][1]))
+        res[name] = sim.run(g.kin(), z0, n_samples=11, model="variational", outputs=True)
+    np.testing.assert_array_equal(res["aot"].nfev, res["jit"].nfev)
+    _close(res["aot"].y_T, res["jit"].y_T, "y_T")
+    _close(res["aot"].y, res["jit"].y, "y")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("code", [MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN])
 def test_aot_flow_equals_jit(monkeypatch, jit_cached, code):
     """``Simulator.flow`` (Floquet, shooting, central differences) from mid-wingbeat, with the
     dense output, at the Floquet evaluator's tolerance."""
@@ -261,8 +279,8 @@ def test_aot_flow_equals_jit(monkeypatch, jit_cached, code):
     T = 1.0 / g.f
     y0 = np.array([0.0, 0.0, 0.0, *g.v0])
     model = "prescribed"
-    if code == MODEL_VARIATIONAL:
-        y0, model = np.r_[y0, np.eye(6).ravel()], "variational"
+    if code != MODEL_PRESCRIBED:
+        y0, model = np.r_[y0, np.eye(6).ravel()], "variational" if code == MODEL_VARIATIONAL else "variational-plain"
     sim = Simulator("monarch", rtol=1e-11)
     te = 0.3 * T + T * np.linspace(0.0, 1.0, 7)
     res = {}
