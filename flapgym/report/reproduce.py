@@ -310,6 +310,12 @@ def sec_passive(ctx) -> dict[str, Any]:
     return passive_report(ctx["out"])
 
 
+def sec_free_flight(ctx) -> dict[str, Any]:
+    from flapgym.stability.free_flight import free_flight_report
+
+    return free_flight_report(ctx["out"])
+
+
 def sec_rl(ctx) -> dict[str, Any]:
     rl = ctx.get("rl")
     if rl is None:
@@ -394,7 +400,7 @@ def sec_differences(ctx) -> dict[str, Any]:
 SECTIONS: list[tuple[str, Callable]] = [
     ("table1", sec_table1), ("trajectories", sec_trajectories), ("energy_power", sec_energy_power),
     ("spring_damper", sec_spring_damper), ("floquet", sec_floquet), ("insects", sec_insects), ("live", sec_live),
-    ("snapshots", sec_snapshots), ("passive", sec_passive), ("rl", sec_rl), ("closed_loop", sec_closed_loop),
+    ("snapshots", sec_snapshots), ("passive", sec_passive), ("free_flight", sec_free_flight), ("rl", sec_rl), ("closed_loop", sec_closed_loop),
     ("differences", sec_differences),
 ]
 

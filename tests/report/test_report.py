@@ -24,7 +24,7 @@ def test_report_files(report):
     out, r = report
     md = (out / "report.md").read_text()
     for title in ("Table 1", "Flight trajectories", "Energy and power", "Spring-damper", "Floquet", "Other insects",
-                  "live monarch", "snapshots", "Is the abdomen passive?", "Differences from the paper"):
+                  "live monarch", "snapshots", "Is the abdomen passive?", "Free flight", "Differences from the paper"):
         assert title in md, title
     for sec, figs in r["figures"].items():
         for f in figs:

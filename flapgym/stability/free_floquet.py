@@ -1,0 +1,221 @@
+"""Floquet analysis of a free-thorax wingbeat in the 12 tangent coordinates (issue 28, item 3).
+
+The free thorax's state lives on R^3 x SO(3) x R^3 x R^3; shooting and Floquet see it through
+the 12 tangent coordinates of :mod:`flapgym.sim.free` (position dx 3, attitude dR 3 in the Lie
+algebra, thorax frame, velocity dv 3, angular velocity dW 3): ``retract(y, d)`` moves a state,
+``difference(y0, y1)`` measures the step. The wingbeat map's linearisation about the flight
+from ``y0`` (periodic or not) is
+
+    M[:, j] = d/dh difference(y_T, flow(retract(y0, h e_j)))  at h = 0,
+
+a map from the tangent space at y0 to the one at y_T (the same space when the orbit is periodic).
+
+How it is built (plainly: not by variational equations). :func:`free_monodromy` takes central
+differences of the flow (the one integrator, every lift switch located, at rel 1e-12) over
+``segments`` pieces of the wingbeat and multiplies the pieces' Jacobians, each about the
+nominal state at the piece's start (the chain rule on the group through retract/difference):
+the short pieces keep the perturbed flights close to the nominal one while a tumbling body's
+perturbations grow by orders of magnitude over a wingbeat. The check (tests) compares it with
+whole-wingbeat central differences (``segments=1``) at 1e-4: a real check of the chain rule
+on the group (a wrong chart or transport at the junctions, e.g. left for right perturbations,
+breaks it by O(1)), and of the integrator's smoothness of the flow across the lift switches.
+No saltation is added by hand: finite differences of the located-switch flow contain it.
+
+Modes are named from the eigenvectors of the 9x9 block of (dR, dv, dW) (the three position
+multipliers are exactly 1: free flight is translation invariant): scaled by wing length l and
+flapping frequency f (v / (l f), W / f, dR in rad), each eigenvector is labelled by the group
+holding most of its norm: longitudinal ``surge`` (v1), ``heave`` (v3), ``pitch`` (dR2, W2);
+lateral ``sideslip`` (v2), ``roll`` (dR1, W1), ``yaw`` (dR3, W3).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+from flapgym.physics import layout as L
+from flapgym.sim.free import TANGENT_SIZE, difference, initial_free_state, retract
+from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator, resolve
+
+__all__ = ["FD_RTOL", "FD_STEP", "MODE_GROUPS", "FreeFloquetResult", "free_monodromy", "label_modes", "free_floquet",
+           "published_free_floquet", "floquet_table"]
+
+FD_RTOL = 1e-12
+FD_STEP = 1e-5
+#: mode name -> tangent indices (dx 0:3, dR 3:6, dv 6:9, dW 9:12), positions left out
+MODE_GROUPS: dict[str, tuple[int, ...]] = {
+    "surge": (6,), "heave": (8,), "pitch": (4, 10), "sideslip": (7,), "roll": (3, 9), "yaw": (5, 11)}
+LONGITUDINAL = ("surge", "heave", "pitch")
+
+
+@dataclass(frozen=True, eq=False)
+class FreeFloquetResult:
+    """Floquet analysis of one free-thorax wingbeat [t0, t0 + T] in the 12 tangent coordinates.
+
+    ``monodromy`` (12, 12); ``multipliers`` (9,) complex of the (dR, dv, dW) block by
+    decreasing modulus (the three position multipliers are exactly 1 and left out), their
+    ``exponents`` ln(rho)/T (1/s), ``eigenvectors`` (12, 9) (unit, scaled coordinates, position
+    rows zero), ``labels`` (9,) (:data:`MODE_GROUPS` names), ``shares`` (9,) the share of the
+    named group in the scaled eigenvector's norm squared; ``stable`` all |rho| < 1 but the
+    neutral yaw about gravity of a periodic orbit; ``periodicity_residual`` |difference(y0, y_T)|
+    over the non-position coordinates (0 for a periodic orbit: the map's linearisation is then a
+    monodromy in the strict sense). ``body``, ``body_rate_frame``, ``thorax_row``, ``method``
+    state what was computed; ``y0``/``y_T`` (21,) the free states.
+    """
+
+    T: float
+    t0: float
+    monodromy: np.ndarray
+    multipliers: np.ndarray
+    exponents: np.ndarray
+    eigenvectors: np.ndarray
+    labels: tuple[str, ...]
+    shares: np.ndarray
+    periodicity_residual: float
+    y0: np.ndarray
+    y_T: np.ndarray
+    status: int
+    message: str
+    nfev: int
+    body_rate_frame: str
+    thorax_row: str
+    method: str
+    body: str = "free"
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(np.abs(self.multipliers) < 1.0))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "body": self.body, "body_rate_frame": self.body_rate_frame, "thorax_row": self.thorax_row,
+            "method": self.method, "T": self.T, "t0": self.t0, "status": self.status, "message": self.message,
+            "nfev": self.nfev, "periodicity_residual": self.periodicity_residual,
+            "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
+            "moduli": [float(abs(z)) for z in self.multipliers],
+            "exponents": [float(z.real) for z in self.exponents],
+            "labels": list(self.labels), "shares": [float(s) for s in self.shares],
+            "stable": self.stable, "monodromy": self.monodromy.tolist(),
+        }
+
+
+def _steps(step: float) -> np.ndarray:
+    return np.full(TANGENT_SIZE, float(step))
+
+
+def free_monodromy(sim: Simulator, kin: np.ndarray, y0: np.ndarray, t0: float = 0.0, *, segments: int = 4,
+                   step: float = FD_STEP) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """(M (12, 12), y_T (21,), status, nfev): the wingbeat map's linearisation from (t0, y0) in
+    the tangent coordinates, by central differences over ``segments`` equal pieces of the
+    wingbeat (module docstring) with ``sim``'s options (use rel 1e-12: :data:`FD_RTOL`)."""
+    if not (isinstance(segments, (int, np.integer)) and 1 <= segments <= 64):
+        raise FlapgymValueError(f"segments must be an integer in [1, 64], got {segments!r}")
+    T = 1.0 / float(kin[L.K_F])
+    h = T / segments
+    y = np.asarray(y0, dtype=float).copy()
+    M = np.eye(TANGENT_SIZE)
+    nfev = 0
+    worst = 0
+    d = _steps(step)
+    for k in range(segments):
+        ta = t0 + k * h
+        st, yb, _, n = sim.flow(kin, y, ta, h, model="free")
+        nfev += n
+        worst = max(worst, st)
+        D = np.empty((TANGENT_SIZE, TANGENT_SIZE))
+        for j in range(TANGENT_SIZE):
+            e = np.zeros(TANGENT_SIZE)
+            e[j] = d[j]
+            sp, yp, _, n1 = sim.flow(kin, retract(y, e), ta, h, model="free")
+            sm, ym, _, n2 = sim.flow(kin, retract(y, -e), ta, h, model="free")
+            nfev += n1 + n2
+            worst = max(worst, sp, sm)
+            D[:, j] = (difference(yb, yp) - difference(yb, ym)) / (2.0 * d[j])
+        M = D @ M
+        y = retract(yb, np.zeros(TANGENT_SIZE))  # folded onto the group
+    return M, y, int(worst), nfev
+
+
+def _scales(l: float, f: float) -> np.ndarray:
+    return np.r_[np.full(3, 1.0 / l), np.ones(3), np.full(3, 1.0 / (l * f)), np.full(3, 1.0 / f)]
+
+
+def label_modes(M: np.ndarray, l: float, f: float) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray]:
+    """(multipliers (9,), eigenvectors (12, 9) in scaled coordinates, labels, shares) of the
+    (dR, dv, dW) block of a free monodromy ``M`` (12, 12); wing length ``l`` (m), frequency ``f`` (Hz)."""
+    s = _scales(l, f)
+    Ms = (s[:, None] * M) / s[None, :]
+    A = Ms[3:, 3:]
+    w, Q = np.linalg.eig(A)
+    order = np.argsort(-np.abs(w), kind="stable")
+    w, Q = w[order], Q[:, order]
+    vec = np.zeros((TANGENT_SIZE, 9), dtype=complex)
+    vec[3:] = Q / np.linalg.norm(Q, axis=0)
+    labels, shares = [], []
+    for i in range(9):
+        e = np.abs(vec[:, i]) ** 2
+        sh = {name: float(sum(e[j] for j in idx)) for name, idx in MODE_GROUPS.items()}
+        name = max(sh, key=sh.get)
+        labels.append(name)
+        shares.append(sh[name] / max(float(e.sum()), 1e-300))
+    return w.astype(complex), vec, tuple(labels), np.asarray(shares)
+
+
+def free_floquet(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool = True,
+                 options: ModelOptions = ModelOptions(), v0: Sequence[float] | None = None, R0: Any = None,
+                 omega0: Sequence[float] | None = None, segments: int = 4, step: float = FD_STEP,
+                 rtol: float = FD_RTOL) -> FreeFloquetResult:
+    """Floquet analysis of the first free-thorax wingbeat of ``gait`` from its v0 (or ``v0``) and
+    its thorax law at t = 0 (or ``R0``, ``omega0``): :func:`free_monodromy` at ``rtol``, modes
+    by :func:`label_modes`. The options' eq 14 frame and thorax row are used and stated."""
+    ins, k = resolve(insect, gait)
+    if not abdomen:
+        k = k.without_abdomen()
+    kin = k.kin()
+    v = np.asarray(k.v0 if v0 is None else v0, dtype=float)
+    y0 = initial_free_state(kin, (0.0, 0.0, 0.0), v, R0, omega0)
+    opts = dataclasses.replace(options, body="free", rtol=rtol)
+    sim = Simulator(ins, opts)
+    M, yT, status, nfev = free_monodromy(sim, kin, y0, 0.0, segments=segments, step=step)
+    T = 1.0 / float(kin[L.K_F])
+    w, vec, labels, shares = label_modes(M, ins.l, 1.0 / T)
+    with np.errstate(divide="ignore"):
+        mu = np.log(w.astype(complex)) / T
+    res = float(np.linalg.norm(difference(y0, yT)[3:]))
+    return FreeFloquetResult(T=T, t0=0.0, monodromy=M, multipliers=w, exponents=mu, eigenvectors=vec, labels=labels,
+                             shares=shares, periodicity_residual=res, y0=y0, y_T=yT, status=status,
+                             message=STATUS_MESSAGES[status], nfev=nfev, body_rate_frame=opts.body_rate_frame,
+                             thorax_row=opts.thorax_row,
+                             method=f"central differences of the flow in tangent coordinates, {segments} segments, "
+                                    f"step {step:g}, rtol {rtol:g}")
+
+
+def published_free_floquet(cases: Sequence[tuple[str, bool]] | None = None) -> list[dict[str, Any]]:
+    """:func:`free_floquet` of the published monarch cases (first free wingbeat), JSON-ready."""
+    from flapgym.stability.free_flight import PUBLISHED_CASES
+
+    out = []
+    for g, ab in (cases or PUBLISHED_CASES):
+        r = free_floquet(None, g, abdomen=ab)
+        d = r.to_dict()
+        d.pop("monodromy")
+        d.update(gait=g, abdomen="undulating" if ab else "fixed")
+        out.append(d)
+    return out
+
+
+def floquet_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Markdown table of :func:`published_free_floquet` rows: |rho| and label per mode."""
+    out = ["| gait | abdomen | periodicity residual | largest multiplier moduli (label) | pitch-mode moduli | stable |",
+           "|---|---|---|---|---|---|"]
+    for r in rows:
+        mods = ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(r["moduli"][:4], r["labels"][:4]))
+        pm = ", ".join(f"{m:.3g}" for m, lab in zip(r["moduli"], r["labels"]) if lab == "pitch") or "none"
+        out.append(f"| {r['gait']} | {r['abdomen']} | {r['periodicity_residual']:.3g} | {mods} | {pm} | "
+                   f"{'yes' if r['stable'] else 'no'} |")
+    return "\n".join(out)
