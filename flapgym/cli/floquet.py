@@ -43,8 +43,41 @@ def register(subparsers: Any) -> None:
                    help="Fig 14: slowest exponent and multipliers per wingbeat for the four insects")
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write the figures (modes and periodic parts, Figs 10/11; Fig 14) into DIR (needs matplotlib)")
+    p.add_argument("--body", default="prescribed", choices=("prescribed", "free"),
+                   help="thorax model: prescribed (the paper, default) or free (12 tangent coordinates, "
+                        "docs/free_flight.md)")
+    p.add_argument("--thorax-row", default="paper", choices=("paper", "virtual-work"),
+                   help="with --body free: the thorax row of eq 16 (docs/model.md, Free thorax)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
+
+
+def _run_free(args: argparse.Namespace) -> int:
+    from flapgym.cli import print_json
+    from flapgym.sim.simulate import ModelOptions
+    from flapgym.stability.free_floquet import FD_RTOL, free_floquet
+
+    if args.compare_insects or args.find_orbit or args.start_periods or args.plot or args.method != "variational":
+        raise FlapgymValueError("--body free analyses the first wingbeat from the gait's state by central differences; "
+                                "it takes no --compare-insects/--find-orbit/--start-periods/--plot/--method")
+    gait = args.gait or "monarch-hover"
+    res = free_floquet(args.insect, gait, abdomen=not args.no_abdomen, v0=args.v0,
+                       options=ModelOptions(thorax_row=args.thorax_row),
+                       rtol=FD_RTOL if args.rtol is None else args.rtol)
+    if args.json:
+        print_json(res.to_dict())
+        return 0 if res.status == 0 else 1
+    print(f"{gait}{' (abdomen fixed)' if args.no_abdomen else ''}, body free: {res.message}")
+    print(f"eq 14 frame {res.body_rate_frame}, thorax row {res.thorax_row}; {res.method}")
+    print(f"T = {res.T:.6f} s, periodicity residual |difference(y0, y_T)| (dR, dv, dW) = {res.periodicity_residual:.3g}"
+          f"{' (not a periodic orbit: the first wingbeat linearised)' if res.periodicity_residual > 1e-6 else ''}")
+    print(f"{'mode':>4s} {'label':>9s} {'share':>6s} {'rho':>18s} {'|rho|':>8s} {'mu (1/s)':>10s}")
+    for i, z in enumerate(res.multipliers):
+        print(f"{i + 1:4d} {res.labels[i]:>9s} {res.shares[i]:6.2f} {_fmt_c(z):>18s} {abs(z):8.4f} "
+              f"{res.exponents[i].real:10.4f}")
+    print("plus three position multipliers exactly 1 (translation); "
+          f"{'stable' if res.stable else 'unstable'}")
+    return 0 if res.status == 0 else 1
 
 
 def _fmt_c(z: complex) -> str:
@@ -62,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     for i, v in enumerate(args.v0 or ()):
         check_float(f"--v0[{i}]", v, -10.0, 10.0)
     check_out_dir("--plot", args.plot)
+    if args.body == "free":
+        return _run_free(args)
     if args.compare_insects:
         if args.gait is not None or args.insect is not None or args.v0 is not None or args.start_periods:
             raise FlapgymValueError("--compare-insects uses the four insects' Table 3 gaits; it takes no --insect/--gait/--v0/--start-periods")

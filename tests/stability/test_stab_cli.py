@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from flapgym.cli import main
 
 
@@ -51,3 +53,16 @@ def test_bad_input_exit_code(capsys):
     assert main(["floquet", "--gait", "no-such-gait"]) == 2
     assert "unknown gait" in capsys.readouterr().err
     assert main(["floquet", "--compare-insects", "--gait", "monarch-hover"]) == 2
+
+
+def test_free_body_json_states_model_and_frame(capsys):
+    code, d = _json(capsys, ["floquet", "--body", "free", "--rtol", "1e-9", "--json"])
+    assert code == 0 and d["body"] == "free" and d["body_rate_frame"] == "paper" and d["thorax_row"] == "paper"
+    assert len(d["multipliers"]) == 9 and len(d["labels"]) == 9 and len(d["monodromy"]) == 12
+    assert set(d["labels"]) <= {"surge", "heave", "pitch", "sideslip", "roll", "yaw"}
+    assert d["moduli"] == sorted(d["moduli"], reverse=True)
+    assert main(["floquet", "--body", "free", "--find-orbit"]) == 2
+    assert "--body free" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        main(["floquet", "--body", "loose"])
+    assert e.value.code == 2
