@@ -36,7 +36,7 @@ from flapgym.physics import layout as L
 from flapgym.sim.simulate import G, ModelOptions, simulate
 
 __all__ = ["PUBLISHED_CASES", "PITCH_WINGBEATS", "thorax_pitch", "fly_free", "hidden_moment", "VARIANTS", "published_free_flight",
-           "published_table", "free_flight_report"]
+           "published_table", "orbit_verdict", "free_flight_report"]
 
 #: (gait, abdomen undulating) of the paper's monarch cases (Table 1)
 PUBLISHED_CASES: tuple[tuple[str, bool], ...] = (
@@ -209,6 +209,23 @@ def _plot_pitch(rows: Sequence[dict[str, Any]], path: Path) -> None:
     save_figure(fig, path)
 
 
+def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
+    """The literature's claim (paper refs 32, 33) against the hover orbits' pitch multipliers."""
+    hov = {o["abdomen"]: o for o in orbits if o["gait"] == "monarch-hover" and o.get("floquet")}
+    if set(hov) != {"undulating", "fixed"}:
+        return "The hover orbits were not both found: the claim of refs 32, 33 is not tested here."
+    pm = {a: max(m for m, lab in zip(o["floquet"]["moduli"], o["floquet"]["labels"]) if lab == "pitch")
+          for a, o in hov.items()}
+    unstable = all(v > 1.0 for v in pm.values())
+    return (f"Largest pitch multiplier of the hover orbit: {pm['undulating']:.3f} with the prescribed undulation, "
+            f"{pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 (butterfly flight is "
+            f"pitch-unstable without active abdomen control) is "
+            f"{'confirmed' if unstable else 'refuted'} for these orbits: an open-loop abdomen, undulating or fixed, "
+            f"{'leaves' if unstable else 'makes'} the pitch {'unstable' if unstable else 'stable'}"
+            f"{' (the undulation makes it worse)' if unstable and pm['undulating'] > pm['fixed'] else ''}. "
+            "Passive abdomen and energy-optimised free trims: not computed.")
+
+
 def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:
     """The report section "Free flight: the thorax let go" (``flapgym reproduce``, full and quick)."""
     rows = published_free_flight()
@@ -234,11 +251,19 @@ def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:
           published_table(rows), "",
           f"With the hover gait (abdomen undulating, eq 14 as printed) the free thorax passes 90 deg after "
           f"{'never' if hov['t_vertical'] is None else '%.2f' % hov['t_vertical']['wingbeats']} wingbeats and has "
-          f"turned {_deg(hov['pitch_after'][str(PITCH_WINGBEATS[-1])] - hov['pitch_0'])} deg after "
-          f"{PITCH_WINGBEATS[-1]}: none of the published gaits can be flown with an unactuated thorax; their "
+          f"pitched {_deg(hov['pitch_after']['1'] - hov['pitch_0'])} deg up after one: none of the published gaits can be flown with an unactuated thorax; their "
           "periodicity rests on the hidden moment in the last columns. Periodic free orbits need a trim "
           "(docs/free_flight.md).", "",
           *[f"![{f}]({f})" for f in figs], ""]
-    data = {"cases": [{k: v for k, v in r.items() if k != "series"} for r in rows],
+    from flapgym.stability.free_floquet import orbit_table, published_free_orbits
+
+    orbits = published_free_orbits()
+    md[-len(figs) - 1:-len(figs) - 1] = [
+        "Periodic free orbits of the published wing and abdomen motion (Newton shooting on the initial pitch, v1, v3 "
+        "and W2; periodic in attitude, velocity and angular velocity, not in position: they drift), and their Floquet "
+        "multipliers (12 tangent coordinates less the three position ones, by central differences of the flow; "
+        "labels from the eigenvectors; docs/free_flight.md). These are not energy-minimising trims.", "",
+        orbit_table(orbits), "", orbit_verdict(orbits), ""]
+    data = {"cases": [{k: v for k, v in r.items() if k != "series"} for r in rows], "orbits": orbits,
             "source": "published gaits (paper Table 1), flapgym free-thorax model"}
     return {"md": "\n".join(md), "data": data, "figures": figs}

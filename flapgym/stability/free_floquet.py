@@ -43,7 +43,8 @@ from flapgym.sim.free import TANGENT_SIZE, difference, initial_free_state, retra
 from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator, resolve
 
 __all__ = ["FD_RTOL", "FD_STEP", "MODE_GROUPS", "FreeFloquetResult", "free_monodromy", "label_modes", "free_floquet",
-           "published_free_floquet", "floquet_table"]
+           "published_free_floquet", "floquet_table",
+           "LONGITUDINAL_TANGENT", "free_orbit", "published_free_orbits", "orbit_table"]
 
 FD_RTOL = 1e-12
 FD_STEP = 1e-5
@@ -218,4 +219,89 @@ def floquet_table(rows: Sequence[dict[str, Any]]) -> str:
         pm = ", ".join(f"{m:.3g}" for m, lab in zip(r["moduli"], r["labels"]) if lab == "pitch") or "none"
         out.append(f"| {r['gait']} | {r['abdomen']} | {r['periodicity_residual']:.3g} | {mods} | {pm} | "
                    f"{'yes' if r['stable'] else 'no'} |")
+    return "\n".join(out)
+
+
+#: tangent indices of the symmetric (longitudinal) shooting unknowns: pitch dR2, v1, v3, W2
+LONGITUDINAL_TANGENT = (4, 6, 8, 10)
+
+
+def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool = True,
+               options: ModelOptions = ModelOptions(), rtol: float = 1e-10, tol: float = 1e-10,
+               max_iter: int = 40) -> dict[str, Any]:
+    """A periodic free-thorax orbit of ``gait``'s wing and abdomen motion: Newton shooting on the
+    initial pitch, v1, v3 and W2 (the longitudinal tangent coordinates; a symmetric gait keeps
+    the lateral ones zero) from the gait's v0 and thorax law at t = 0, so that the wingbeat map
+    returns attitude, velocity and angular velocity (not position: the orbit may drift).
+    Jacobians by :func:`free_monodromy` (2 segments, step 1e-6), steps halved until the
+    residual falls. Returns a JSON-ready dict: ``converged``, ``residual`` (norm of the
+    longitudinal tangent residual), ``iterations``, ``pitch_0`` (rad), ``v0`` (m/s), ``omega0``
+    (rad/s, thorax frame), ``R0`` (rows), ``drift_per_wingbeat`` (m, x(T) - x(0)), the options used."""
+    ins, k = resolve(insect, gait)
+    if not abdomen:
+        k = k.without_abdomen()
+    kin = k.kin()
+    opts = dataclasses.replace(options, body="free", rtol=rtol)
+    sim = Simulator(ins, opts)
+    T = 1.0 / float(kin[L.K_F])
+    lon = list(LONGITUDINAL_TANGENT)
+    y = initial_free_state(kin, (0.0, 0.0, 0.0), k.v0)
+
+    def resid(yy):
+        st, yT, _, _ = sim.flow(kin, yy, 0.0, T, model="free")
+        return difference(yy, yT)[lon], yT, st
+
+    r, yT, st = resid(y)
+    it = 0
+    while it < max_iter and np.linalg.norm(r) > tol and st == 0:
+        M, _, st, _ = free_monodromy(sim, kin, y, 0.0, segments=2, step=1e-6)
+        d = np.linalg.solve(M[np.ix_(lon, lon)] - np.eye(len(lon)), -r)
+        s = 1.0
+        while True:
+            e = np.zeros(TANGENT_SIZE)
+            e[lon] = s * d
+            yn = retract(y, e)
+            rn, yTn, stn = resid(yn)
+            if (stn == 0 and np.linalg.norm(rn) < np.linalg.norm(r)) or s < 1e-3:
+                break
+            s *= 0.5
+        y, r, yT, st = yn, rn, yTn, stn
+        it += 1
+    R0 = y[6:15].reshape(3, 3)
+    return {"gait": gait if isinstance(gait, str) else "gait", "abdomen": "undulating" if abdomen else "fixed",
+            "body": "free", "body_rate_frame": opts.body_rate_frame, "thorax_row": opts.thorax_row,
+            "converged": bool(np.linalg.norm(r) <= tol and st == 0), "residual": float(np.linalg.norm(r)),
+            "iterations": it, "status": int(st), "pitch_0": float(math.atan2(-R0[2, 0], R0[0, 0])),
+            "R0": R0.tolist(), "v0": y[3:6].tolist(), "omega0": y[15:18].tolist(),
+            "drift_per_wingbeat": (yT[0:3] - y[0:3]).tolist(), "T": T}
+
+
+def published_free_orbits(cases: Sequence[tuple[str, bool]] | None = None) -> list[dict[str, Any]]:
+    """:func:`free_orbit` of each published case, with :func:`free_floquet` on the orbit found
+    (rel 1e-12, 4 segments): ``floquet`` (JSON-ready, without the monodromy) when converged."""
+    from flapgym.stability.free_flight import PUBLISHED_CASES
+
+    out = []
+    for g, ab in (cases or PUBLISHED_CASES):
+        o = free_orbit(None, g, abdomen=ab)
+        if o["converged"]:
+            f = free_floquet(None, g, abdomen=ab, v0=o["v0"], R0=o["R0"], omega0=o["omega0"]).to_dict()
+            f.pop("monodromy")
+            o["floquet"] = f
+        out.append(o)
+    return out
+
+
+def orbit_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Markdown table of :func:`published_free_orbits` rows."""
+    out = ["| gait's wing motion | abdomen | converged (residual) | pitch at t = 0 (deg) | v0 (m/s) | drift per wingbeat (mm) "
+           "| multiplier moduli (label) | stable |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        f = r.get("floquet")
+        mods = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
+        st = "n/a" if f is None else ("yes" if f["stable"] else "no")
+        v = ", ".join(f"{x:+.4f}" for x in r["v0"])
+        dr = ", ".join(f"{1e3 * x:+.2f}" for x in r["drift_per_wingbeat"])
+        out.append(f"| {r['gait']} | {r['abdomen']} | {'yes' if r['converged'] else 'no'} ({r['residual']:.1e}) | "
+                   f"{math.degrees(r['pitch_0']):.2f} | ({v}) | ({dr}) | {mods} | {st} |")
     return "\n".join(out)
