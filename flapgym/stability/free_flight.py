@@ -201,7 +201,7 @@ def _plot_pitch(rows: Sequence[dict[str, Any]], path: Path) -> None:
             if r["abdomen"] == "undulating":
                 ax.plot(tw, np.degrees(s["law_pitch"]), "k--", lw=1, label="prescribed law (eq 7)")
         ax.axhline(90.0, color="0.5", lw=0.8)
-        ax.set_title(g)
+        ax.text(0.02, 0.96, g, transform=ax.transAxes, va="top", fontsize=9)
         ax.set_xlabel("t / T (wingbeats)")
         ax.grid(alpha=0.3)
         legend_above(ax)
