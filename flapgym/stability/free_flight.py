@@ -211,13 +211,14 @@ def _plot_pitch(rows: Sequence[dict[str, Any]], path: Path) -> None:
 
 def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
     """The literature's claim (paper refs 32, 33) against the hover orbits' pitch multipliers."""
-    hov = {o["abdomen"]: o for o in orbits if o["gait"] == "monarch-hover" and o.get("floquet")}
+    hov = {o["abdomen"]: o for o in orbits
+           if o["gait"] == "monarch-hover" and o.get("floquet") and o["thorax_row"] == "paper"}
     if set(hov) != {"undulating", "fixed"}:
         return "The hover orbits were not both found: the claim of refs 32, 33 is not tested here."
     pm = {a: max(m for m, lab in zip(o["floquet"]["moduli"], o["floquet"]["labels"]) if lab == "pitch")
           for a, o in hov.items()}
     unstable = all(v > 1.0 for v in pm.values())
-    return (f"Largest pitch multiplier of the hover orbit: {pm['undulating']:.3f} with the prescribed undulation, "
+    return (f"Largest pitch multiplier of the hover orbit (the paper's thorax row): {pm['undulating']:.3f} with the prescribed undulation, "
             f"{pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 (butterfly flight is "
             f"pitch-unstable without active abdomen control) is "
             f"{'confirmed' if unstable else 'refuted'} for these orbits: an open-loop abdomen, undulating or fixed, "

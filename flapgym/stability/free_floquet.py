@@ -44,7 +44,7 @@ from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator, resol
 
 __all__ = ["FD_RTOL", "FD_STEP", "MODE_GROUPS", "FreeFloquetResult", "free_monodromy", "label_modes", "free_floquet",
            "published_free_floquet", "floquet_table",
-           "LONGITUDINAL_TANGENT", "free_orbit", "published_free_orbits", "orbit_table"]
+           "LONGITUDINAL_TANGENT", "ORBIT_CASES", "free_orbit", "published_free_orbits", "orbit_table"]
 
 FD_RTOL = 1e-12
 FD_STEP = 1e-5
@@ -276,16 +276,22 @@ def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool
             "drift_per_wingbeat": (yT[0:3] - y[0:3]).tolist(), "T": T}
 
 
-def published_free_orbits(cases: Sequence[tuple[str, bool]] | None = None) -> list[dict[str, Any]]:
-    """:func:`free_orbit` of each published case, with :func:`free_floquet` on the orbit found
-    (rel 1e-12, 4 segments): ``floquet`` (JSON-ready, without the monodromy) when converged."""
-    from flapgym.stability.free_flight import PUBLISHED_CASES
+#: (gait, abdomen undulating, thorax row) of :func:`published_free_orbits`: the four published
+#: cases with the paper's thorax row, and the hover motions with the virtual-work row
+ORBIT_CASES: tuple[tuple[str, bool, str], ...] = (
+    ("monarch-hover", True, "paper"), ("monarch-hover", False, "paper"), ("monarch-climb", True, "paper"),
+    ("monarch-climb", False, "paper"), ("monarch-hover", True, "virtual-work"), ("monarch-hover", False, "virtual-work"))
 
+
+def published_free_orbits(cases: Sequence[tuple[str, bool, str]] = ORBIT_CASES) -> list[dict[str, Any]]:
+    """:func:`free_orbit` of each (gait, abdomen, thorax row), with :func:`free_floquet` on the orbit
+    found (rel 1e-12, 4 segments): ``floquet`` (JSON-ready, without the monodromy) when converged."""
     out = []
-    for g, ab in (cases or PUBLISHED_CASES):
-        o = free_orbit(None, g, abdomen=ab)
+    for g, ab, row in cases:
+        opts = ModelOptions(thorax_row=row)
+        o = free_orbit(None, g, abdomen=ab, options=opts)
         if o["converged"]:
-            f = free_floquet(None, g, abdomen=ab, v0=o["v0"], R0=o["R0"], omega0=o["omega0"]).to_dict()
+            f = free_floquet(None, g, abdomen=ab, v0=o["v0"], R0=o["R0"], omega0=o["omega0"], options=opts).to_dict()
             f.pop("monodromy")
             o["floquet"] = f
         out.append(o)
@@ -294,14 +300,14 @@ def published_free_orbits(cases: Sequence[tuple[str, bool]] | None = None) -> li
 
 def orbit_table(rows: Sequence[dict[str, Any]]) -> str:
     """Markdown table of :func:`published_free_orbits` rows."""
-    out = ["| gait's wing motion | abdomen | converged (residual) | pitch at t = 0 (deg) | v0 (m/s) | drift per wingbeat (mm) "
-           "| multiplier moduli (label) | stable |", "|---|---|---|---|---|---|---|---|"]
+    out = ["| gait's wing motion | abdomen | thorax row | converged (residual) | pitch at t = 0 (deg) | v0 (m/s) | drift per wingbeat (mm) "
+           "| multiplier moduli (label) | stable |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         f = r.get("floquet")
         mods = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
         st = "n/a" if f is None else ("yes" if f["stable"] else "no")
         v = ", ".join(f"{x:+.4f}" for x in r["v0"])
         dr = ", ".join(f"{1e3 * x:+.2f}" for x in r["drift_per_wingbeat"])
-        out.append(f"| {r['gait']} | {r['abdomen']} | {'yes' if r['converged'] else 'no'} ({r['residual']:.1e}) | "
+        out.append(f"| {r['gait']} | {r['abdomen']} | {r['thorax_row']} | {'yes' if r['converged'] else 'no'} ({r['residual']:.1e}) | "
                    f"{math.degrees(r['pitch_0']):.2f} | ({v}) | ({dr}) | {mods} | {st} |")
     return "\n".join(out)
