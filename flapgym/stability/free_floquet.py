@@ -268,12 +268,16 @@ def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool
         y, r, yT, st = yn, rn, yTn, stn
         it += 1
     R0 = y[6:15].reshape(3, 3)
+    _, _, ye, _ = sim.flow(kin, y, 0.0, T, model="free", t_eval=np.linspace(0.0, T, 201))
+    p = np.unwrap(np.arctan2(-ye[:, 12], ye[:, 6]))  # R_31, R_11 of the row-major R at 6:15
     return {"gait": gait if isinstance(gait, str) else "gait", "abdomen": "undulating" if abdomen else "fixed",
             "body": "free", "body_rate_frame": opts.body_rate_frame, "thorax_row": opts.thorax_row,
             "converged": bool(np.linalg.norm(r) <= tol and st == 0), "residual": float(np.linalg.norm(r)),
             "iterations": it, "status": int(st), "pitch_0": float(math.atan2(-R0[2, 0], R0[0, 0])),
             "R0": R0.tolist(), "v0": y[3:6].tolist(), "omega0": y[15:18].tolist(),
-            "drift_per_wingbeat": (yT[0:3] - y[0:3]).tolist(), "T": T}
+            "drift_per_wingbeat": (yT[0:3] - y[0:3]).tolist(), "T": T,
+            "pitch_mean": float(np.mean(p[:-1])), "pitch_amplitude": float(0.5 * (p.max() - p.min())),
+            "turns_per_wingbeat": int(round((p[-1] - p[0]) / (2.0 * math.pi)))}
 
 
 #: (gait, abdomen undulating, thorax row) of :func:`published_free_orbits`: the four published
@@ -300,8 +304,9 @@ def published_free_orbits(cases: Sequence[tuple[str, bool, str]] = ORBIT_CASES) 
 
 def orbit_table(rows: Sequence[dict[str, Any]]) -> str:
     """Markdown table of :func:`published_free_orbits` rows."""
-    out = ["| gait's wing motion | abdomen | thorax row | converged (residual) | pitch at t = 0 (deg) | v0 (m/s) | drift per wingbeat (mm) "
-           "| multiplier moduli (label) | stable |", "|---|---|---|---|---|---|---|---|---|"]
+    out = ["| gait's wing motion | abdomen | thorax row | converged (residual) | pitch at t = 0 (deg) "
+           "| pitch oscillation, mean +- amplitude (deg) | v0 (m/s) | drift per wingbeat (mm) "
+           "| multiplier moduli (label) | stable |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         f = r.get("floquet")
         mods = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
@@ -309,5 +314,8 @@ def orbit_table(rows: Sequence[dict[str, Any]]) -> str:
         v = ", ".join(f"{x:+.4f}" for x in r["v0"])
         dr = ", ".join(f"{1e3 * x:+.2f}" for x in r["drift_per_wingbeat"])
         out.append(f"| {r['gait']} | {r['abdomen']} | {r['thorax_row']} | {'yes' if r['converged'] else 'no'} ({r['residual']:.1e}) | "
-                   f"{math.degrees(r['pitch_0']):.2f} | ({v}) | ({dr}) | {mods} | {st} |")
+                   f"{math.degrees(r['pitch_0']):.2f} | "
+                   + (f"tumbling, {r['turns_per_wingbeat']:+d} turn per wingbeat" if r.get("turns_per_wingbeat") else
+                      f"{math.degrees(r['pitch_mean']):.1f} +- {math.degrees(r['pitch_amplitude']):.1f}")
+                   + f" | ({v}) | ({dr}) | {mods} | {st} |")
     return "\n".join(out)
