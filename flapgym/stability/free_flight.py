@@ -217,14 +217,19 @@ def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
         return "The hover orbits were not both found: the claim of refs 32, 33 is not tested here."
     pm = {a: max(m for m, lab in zip(o["floquet"]["moduli"], o["floquet"]["labels"]) if lab == "pitch")
           for a, o in hov.items()}
-    unstable = all(v > 1.0 for v in pm.values())
-    return (f"Largest pitch multiplier of the hover orbit (the paper's thorax row): {pm['undulating']:.3f} with the prescribed undulation, "
-            f"{pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 (butterfly flight is "
-            f"pitch-unstable without active abdomen control) is "
-            f"{'confirmed' if unstable else 'refuted'} for these orbits: an open-loop abdomen, undulating or fixed, "
-            f"{'leaves' if unstable else 'makes'} the pitch {'unstable' if unstable else 'stable'}"
-            f"{' (the undulation makes it worse)' if unstable and pm['undulating'] > pm['fixed'] else ''}. "
-            "Passive abdomen and energy-optimised free trims: not computed.")
+    head = (f"Largest pitch multiplier of the hover orbit (the paper's thorax row): {pm['undulating']:.3f} with the "
+            f"prescribed undulation, {pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 "
+            "(butterfly flight is pitch-unstable without active abdomen control) is ")
+    tail = " Passive abdomen and energy-optimised free trims: not computed."
+    if all(v > 1.0 for v in pm.values()):
+        worse = " (the undulation makes it worse)" if pm["undulating"] > pm["fixed"] else ""
+        return (head + "confirmed for these orbits: an open-loop abdomen, undulating or fixed, leaves the pitch "
+                f"unstable{worse}." + tail)
+    if all(v < 1.0 for v in pm.values()):
+        return head + "refuted for these orbits: the pitch is stable with the abdomen undulating open loop and fixed." + tail
+    st = "undulating" if pm["undulating"] < 1.0 else "fixed"
+    return (head + f"refuted in part for these orbits: the pitch is stable with the abdomen {st} only "
+            "(open loop: no active control)." + tail)
 
 
 def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:

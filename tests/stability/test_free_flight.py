@@ -79,3 +79,18 @@ def test_table_has_one_row_per_case(hover):
     lines = md.splitlines()
     assert len(lines) == 3 and lines[2].startswith("| monarch-hover | undulating | paper | paper | 56.2 | 149.0 |")
     assert "not reached" in lines[2]  # 5 wingbeats not flown
+
+
+def test_orbit_verdict_reads_the_pitch_multipliers():
+    from flapgym.stability.free_flight import orbit_verdict
+
+    def orb(ab, pitch_mod, row="paper"):
+        return {"gait": "monarch-hover", "abdomen": ab, "thorax_row": row,
+                "floquet": {"moduli": [2.0, pitch_mod, 0.5], "labels": ["yaw", "pitch", "pitch"]}}
+
+    assert "is confirmed" in orbit_verdict([orb("undulating", 1.2), orb("fixed", 1.1)])
+    assert "makes it worse" in orbit_verdict([orb("undulating", 1.2), orb("fixed", 1.1)])
+    assert "is refuted" in orbit_verdict([orb("undulating", 0.9), orb("fixed", 0.8)])
+    # another thorax row's orbits do not stand in for the paper row's pair
+    assert "not tested" in orbit_verdict([orb("undulating", 1.2, "virtual-work"), orb("fixed", 1.1)])
+    assert "stable with the abdomen undulating only" in orbit_verdict([orb("undulating", 0.9), orb("fixed", 1.1)])
