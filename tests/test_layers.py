@@ -108,7 +108,7 @@ def test_the_papers_figures_live_only_in_flapgym_paper():
 #: the top of the file or inside a function), so the imports point one way and no two import
 #: each other. ``_kernels_aot`` is the compiled extension the loader imports. A new module of
 #: flapgym.sim takes its place here.
-SIM_ORDER = ("_kernels_aot", "limits", "_aot", "_compile", "models", "integrate", "core", "simulate",
+SIM_ORDER = ("_kernels_aot", "limits", "free", "_aot", "_compile", "models", "integrate", "core", "simulate",
              "shooting", "analysis", "warmup", "_aot_build")
 
 

@@ -29,7 +29,6 @@ import json
 import math
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -38,6 +37,7 @@ import numpy as np
 from flapgym.baselines.files import atomic_write, jsonable, prepare_out, write_gait_yaml
 from flapgym.baselines.settings import OptimizerSettings, case_name
 from flapgym.errors import FlapgymValueError
+from flapgym.model.envelope import Envelope, load_envelope, shipped_envelope  # noqa: F401  (the sweep's reader lives in the model layer)
 from flapgym.model.task import flight_velocity
 
 __all__ = ["sweep", "analyse", "open_loop_check", "Envelope", "load_envelope", "shipped_envelope", "DEFAULT_SPEEDS",
@@ -227,70 +227,6 @@ def _write_summary(path: Path, rows, settings, insect, climb, t0, c0, old_rows) 
     return d
 
 
-@dataclass(frozen=True)
-class Envelope:
-    """A finished sweep: its rows (see :func:`sweep`) and where its gaits are."""
-
-    rows: tuple[dict[str, Any], ...]
-    gait_dir: Any  # a Path or an importlib Traversable
-    insect: str = "monarch"
-
-    def feasible(self, abdomen: bool = True) -> list[dict[str, Any]]:
-        return sorted((r for r in self.rows if r.get("feasible") and r["abdomen"] == abdomen), key=lambda r: r["speed"])
-
-    def gait(self, row: dict[str, Any]):
-        from flapgym.model.gait import Gait
-
-        p = self.gait_dir / f"{row['case']}.yaml"
-        from flapgym._files import parse_yaml
-
-        return Gait.from_dict(parse_yaml(p.read_text(), str(p)), source=str(p))
-
-    def gait_at(self, speed: float, abdomen: bool = True, how: str = "interpolate"):
-        """The sweep's open-loop gait for a commanded ``speed`` (m/s).
-
-        ``how="nearest"``: the optimum at the nearest feasible speed of the sweep (a lookup;
-        ties go to the slower speed). ``how="interpolate"``: the 18 parameters and v0
-        linearly interpolated between the optima at the two feasible speeds around ``speed``
-        (a gain-scheduled open loop), clamped to the sweep's feasible range. The Table 1 box
-        and both nonlinear constraints are convex, so an interpolated gait meets them when its
-        two ends do; it is not itself an optimum, nor exactly periodic at ``speed``."""
-        from flapgym.model.gait import Gait
-
-        U = flight_velocity(speed, 0.0, names=("speed", "climb_angle"))[0]
-        if how not in ("nearest", "interpolate"):
-            raise FlapgymValueError(f"how must be 'nearest' or 'interpolate', got {how!r}")
-        rows = self.feasible(abdomen)
-        if not rows:
-            raise FlapgymValueError(f"the sweep has no periodic gait with abdomen={abdomen}")
-        sp = np.array([r["speed"] for r in rows])
-        if how == "nearest" or U <= sp[0] or U >= sp[-1] or U in sp:
-            r = min(rows, key=lambda r: (abs(r["speed"] - U), r["speed"]))
-            return self.gait(r)
-        i = int(np.searchsorted(sp, U))
-        a, b = self.gait(rows[i - 1]), self.gait(rows[i])
-        w = (U - sp[i - 1]) / (sp[i] - sp[i - 1])
-        p = (1 - w) * a.params() + w * b.params()
-        v0 = (1 - w) * np.asarray(a.v0) + w * np.asarray(b.v0)
-        return Gait.from_params(p, v0=tuple(v0.tolist()), x_f=(U / p[0], 0.0, 0.0),
-                                name=f"{self.insect}-cruise-{U:g}ms-interpolated" + ("" if abdomen else "-fixed-abdomen"),
-                                notes=f"flapgym envelope: interpolated between the optima at {sp[i - 1]:g} and "
-                                      f"{sp[i]:g} m/s (weight {w:.4g})")
-
-    def gait_file(self, row: dict[str, Any]) -> str:
-        """The path of a row's gait file."""
-        return str(self.gait_dir / f"{row['case']}.yaml")
-
-    def nearest(self, speed: float) -> tuple[str, str, float, float] | None:
-        """(gait file, fixed-abdomen gait file, J, J fixed) of the sweep's feasible speed nearest ``speed``."""
-        a, b = self.feasible(True), self.feasible(False)
-        if not a or not b:
-            return None
-        ra = min(a, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
-        rb = min(b, key=lambda r: (abs(r["speed"] - speed), r["speed"]))
-        return self.gait_file(ra), self.gait_file(rb), float(ra["J"]), float(rb["J"])
-
-
 def open_loop_check(env: Envelope, speeds: Sequence[float], abdomen: bool = True) -> list[dict[str, Any]]:
     """The two open-loop baselines at commanded ``speeds``: the nearest sweep gait (a lookup)
     and the interpolated gait (gain-scheduled open loop), each flown on its own periodic
@@ -311,28 +247,6 @@ def open_loop_check(env: Envelope, speeds: Sequence[float], abdomen: bool = True
                         "speed_error": float(vm[0] - U), "climb_rate": float(-vm[2]), "J": float(w.J),
                         "mean_power": float(w.mean_power)})
     return out
-
-
-def load_envelope(path: str | Path) -> Envelope:
-    """A sweep's output folder (``envelope.json`` and ``gaits/``)."""
-    p = Path(path)
-    f = p / "envelope.json"
-    if not f.exists():
-        raise FlapgymValueError(f"{str(p)!r} is not an envelope sweep folder (no envelope.json)")
-    d = json.loads(f.read_text())
-    return Envelope(rows=tuple(d["rows"]), gait_dir=p / "gaits", insect=d.get("insect", "monarch"))
-
-
-def shipped_envelope(insect: str = "monarch") -> Envelope | None:
-    """The sweep shipped with flapgym (``flapgym/data/envelope/<insect>/``), or None."""
-    from importlib import resources
-
-    base = resources.files("flapgym") / "data" / "envelope" / insect
-    f = base / "envelope.json"
-    if not f.is_file():
-        return None
-    d = json.loads(f.read_text())
-    return Envelope(rows=tuple(d["rows"]), gait_dir=base / "gaits", insect=insect)
 
 
 def _finite(x) -> bool:

@@ -210,10 +210,8 @@ def speed_task(speed: float, climb_angle: float = 0.0, insect: str = "monarch") 
 
 def _nearest_envelope(insect: str, speed: float):
     """(gait, gait_fixed_abdomen, J, J_fixed) of the shipped envelope speed nearest ``speed``, or None."""
-    try:
-        from flapgym.baselines.envelope import shipped_envelope
-    except ImportError:  # pragma: no cover
-        return None
+    from flapgym.model.envelope import shipped_envelope
+
     env = shipped_envelope(insect)
     if env is None:
         return None

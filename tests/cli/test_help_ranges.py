@@ -54,6 +54,8 @@ BASE = {
     "floquet": [],
     "bench": [],
     "robustness": ["--trials", "1", "--num-envs", "1"],
+    "envelope": ["--out", "envelope-out"],
+    "optimize": ["--insect", "monarch", "--task", "cruise", "--out", "optimize-out"],
 }
 EXTRA = {("simulate", "--samples"): ["--periods", "1"], ("passive", "--k"): [], ("passive", "--c"): []}
 
