@@ -29,7 +29,7 @@ from pathlib import Path
 from numba import njit, types
 
 from flapgym.sim import _aot
-from flapgym.sim.models import MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
+from flapgym.sim.models import MODEL_FREE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
 
 __all__ = ["ENTRIES", "SIG_WINGBEATS", "SIG_ROWS", "SIG_DP5", "build", "main"]
 
@@ -68,6 +68,9 @@ ENTRIES = (
     ("wingbeats", MODEL_VARIATIONAL, SIG_WINGBEATS),  # Simulator.run(model="variational")
     ("dp5", MODEL_VARIATIONAL_PLAIN, SIG_DP5),        # without saltation (what the saltation is worth)
     ("wingbeats", MODEL_PASSIVE, SIG_WINGBEATS),      # flapgym passive, the passive orbit
+    ("wingbeats", MODEL_FREE, SIG_WINGBEATS),         # the free thorax (flapgym simulate --body free)
+    ("rows", MODEL_FREE, SIG_ROWS),                   # free-thorax batches
+    ("dp5", MODEL_FREE, SIG_DP5),                     # free-flight Floquet (central differences), orbits
 )
 
 
