@@ -104,8 +104,8 @@ def block_main_job() -> str:
             f"({d['date'][:10]}, load average {d['loadavg']:.0f}, `bash benchmarks/main_job.sh`), wall time: install "
             f"{install:.0f} s (torch {w['torch']:.0f} s, flapgym and the `rl`, `plot` extras with the ahead-of-time "
             f"compile {w['install']:.0f} s), `simulate` {w['simulate']:.0f} s, `reproduce --quick` {w['reproduce']:.0f} s "
-            f"(it compiles the Floquet and passive models), training {w['train']:.0f} s, which ended with "
-            f"`{d['train_last_line'].split(' (more than')[0]}`; venv {d['venv_size']}B.")
+            f"(commit {d['commit']}), training {w['train']:.0f} s, which ended with "
+            f"`{d['train_last_line']}`; venv {d['venv_size']}B.")
 
 
 def block_reproduced_rows() -> list[str]:
