@@ -208,10 +208,9 @@ def blocks_in(text: str) -> list[tuple[str, str]]:
 
 
 def replace_block(text: str, name: str, body: str) -> str:
-    begin, end = markers(name)
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    return f"{head}{begin}\n{body}\n{end}{tail}"
+    from flapgym._files import replace_marked_text
+
+    return replace_marked_text(text, *markers(name), body)
 
 
 def outside_blocks(text: str) -> str:

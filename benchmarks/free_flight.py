@@ -79,12 +79,13 @@ def block(out: Path) -> str:
 
 def write_block(path: Path, text: str) -> None:
     """Replace the text between the free-flight markers of ``path`` with ``text``."""
-    s = path.read_text()
-    if BEGIN not in s or END not in s:
-        raise SystemExit(f"free_flight.py: error: {path} has no {BEGIN} ... {END} block")
-    head, rest = s.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    path.write_text(f"{head}{BEGIN}\n{text}\n{END}{tail}")
+    from flapgym._files import replace_marked_block
+    from flapgym.errors import FlapgymValueError
+
+    try:
+        replace_marked_block(path, BEGIN, END, text)
+    except FlapgymValueError as e:
+        raise SystemExit(f"free_flight.py: error: {e}") from None
 
 
 def main(argv=None) -> int:

@@ -178,12 +178,13 @@ def table(jobs: list[dict[str, Any]]) -> tuple[str, dict[str, Any]]:
 
 def write_block(path: Path, block: str) -> None:
     """Replace the text between the protocol markers of ``path`` with ``block``."""
-    text = path.read_text()
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"rl_protocol.py: error: {path} has no {BEGIN} ... {END} block")
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    path.write_text(f"{head}{BEGIN}\n{block}\n{END}{tail}")
+    from flapgym._files import replace_marked_block
+    from flapgym.errors import FlapgymValueError
+
+    try:
+        replace_marked_block(path, BEGIN, END, block)
+    except FlapgymValueError as e:
+        raise SystemExit(f"rl_protocol.py: error: {e}") from None
 
 
 def main(argv=None) -> int:

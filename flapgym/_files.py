@@ -180,3 +180,22 @@ def load_mapping_file(path: str | Path, what: str, max_bytes: int = MAX_CONFIG_B
         except RecursionError:
             raise FlapgymValueError(f"{source}: JSON nested too deeply") from None
     return parse_yaml(text, source, allow_aliases)
+
+
+def replace_marked_text(text: str, begin: str, end: str, body: str, source: str = "the text") -> str:
+    """``text`` with what lies between the markers ``begin`` and ``end`` replaced by ``body`` (on
+    lines of its own): the one way a generated results block is written into a docs page
+    (benchmarks/docs_blocks.py, benchmarks/rl_protocol.py, benchmarks/free_flight.py, the
+    envelope's docs block). A FlapgymValueError when a marker is missing."""
+    if begin not in text or end not in text:
+        raise FlapgymValueError(f"{source} has no {begin} ... {end} block")
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return f"{head}{begin}\n{body}\n{end}{tail}"
+
+
+def replace_marked_block(path: str | Path, begin: str, end: str, body: str) -> None:
+    """Rewrite the file ``path`` with its ``begin`` ... ``end`` block replaced by ``body``
+    (:func:`replace_marked_text`)."""
+    p = Path(path)
+    p.write_text(replace_marked_text(p.read_text(), begin, end, body, str(p)))

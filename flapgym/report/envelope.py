@@ -186,15 +186,9 @@ def plot_envelope(d: dict[str, Any], path: str | Path) -> Path:
 
 def write_docs_block(path: str | Path, block: str) -> None:
     """Replace the text between the envelope markers of ``path`` with ``block``."""
-    from flapgym.errors import FlapgymValueError
+    from flapgym._files import replace_marked_block
 
-    p = Path(path)
-    text = p.read_text()
-    if BEGIN not in text or END not in text:
-        raise FlapgymValueError(f"{p} has no {BEGIN} ... {END} block")
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    p.write_text(f"{head}{BEGIN}\n{block}\n{END}{tail}")
+    replace_marked_block(path, BEGIN, END, block)
 
 
 def sec_envelope(ctx: dict[str, Any]) -> dict[str, Any]:
