@@ -398,8 +398,11 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
     ])
     remaining = max(0, total - done_steps)
     t0 = time.time()
-    model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=not args.quiet,
-                reset_num_timesteps=ckpt is None, tb_log_name=f"{args.algo}")
+    try:
+        model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=not args.quiet,
+                    reset_num_timesteps=ckpt is None, tb_log_name=f"{args.algo}")
+    finally:
+        model.logger.close()  # progress.csv is flushed and closed also when training raises
     wall = time.time() - t0
     model.save(out / "final_model.zip")
     if norm:
@@ -425,6 +428,8 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
         summary["eval_timesteps"] = z["timesteps"].tolist()
         summary["eval_mean_reward"] = z["results"].mean(1).tolist()
     (out / "train_summary.json").write_text(json.dumps(summary, indent=2))
+    eval_env.close()
+    env.close()
     return summary
 
 

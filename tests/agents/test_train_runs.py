@@ -87,6 +87,7 @@ def test_second_training_on_the_same_out_is_refused(tmp_path, capsys):
     finally:
         first.kill()
         first.wait()
+        first.stderr.close()
 
 
 def test_resume_with_another_env_is_refused_and_changes_nothing(hover_run, conf, capsys):

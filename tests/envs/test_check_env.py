@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import warnings
 
 import gymnasium as gym
@@ -21,6 +22,7 @@ def test_all_ids_registered():
 
 @pytest.mark.parametrize("abdomen", [True, False])
 def test_gymnasium_check_env(env_id, abdomen):
+    gc.collect()  # an earlier test's garbage in this worker must not warn inside the record
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
         env = gym.make(env_id, abdomen=abdomen)
@@ -32,6 +34,7 @@ def test_gymnasium_check_env(env_id, abdomen):
 def test_sb3_check_env(env_id):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
+    gc.collect()
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
         env = gym.make(env_id)
