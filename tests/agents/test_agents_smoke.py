@@ -228,7 +228,7 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     while not list((out / "checkpoints").glob("model_*_steps.zip")) and time.time() - t0 < 240:
         time.sleep(0.2)
     p.send_signal(signal.SIGKILL)
-    p.wait(timeout=30)
+    p.communicate(timeout=30)  # waits and closes the pipes
     done = max(int(x.name.split("_")[1]) for x in (out / "checkpoints").glob("model_*_steps.zip"))
     assert done >= 150
     rows = [r for r in (out / "logs" / "progress.csv").read_text().splitlines() if r.strip()]

@@ -266,7 +266,7 @@ def test_cli_killed_and_resumed(tmp_path, tiny_run):
             os.kill(proc.pid, signal.SIGKILL)
             break
         time.sleep(0.05)
-    proc.wait(timeout=30)
+    proc.communicate(timeout=30)  # waits and closes the stderr pipe
     if proc.returncode == 0:
         pytest.skip("the run finished before it could be killed")
     kept = sp.read_text().splitlines()

@@ -3,6 +3,7 @@
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from flapgym.cli import main
 
@@ -27,7 +28,7 @@ def test_second_run_on_same_out_refused_with_pid(tmp_path, capsys):
         assert sorted(p.name for p in out.iterdir()) == [".flapgym.lock"]  # the refused run wrote nothing
     finally:
         holder.kill()
-        holder.wait()
+        holder.communicate()
 
 
 def test_lock_released_when_holder_killed(tmp_path):
@@ -38,7 +39,7 @@ def test_lock_released_when_holder_killed(tmp_path):
     holder = subprocess.Popen([sys.executable, "-c", HOLD, str(out)], stdout=subprocess.PIPE, text=True)
     assert holder.stdout.readline().strip() == "held"
     holder.kill()
-    holder.wait()
+    holder.communicate()
     t0 = time.monotonic()
     with FolderLock(out):
         assert (out / ".flapgym.lock").read_text().strip() != str(holder.pid)
@@ -47,7 +48,7 @@ def test_lock_released_when_holder_killed(tmp_path):
 
 def _children(pid: int) -> list[int]:
     out = []
-    for p in __import__("pathlib").Path("/proc").iterdir():
+    for p in Path("/proc").iterdir():
         if p.name.isdigit():
             try:
                 stat = (p / "stat").read_text()
@@ -60,7 +61,7 @@ def _children(pid: int) -> list[int]:
 
 def _alive(pid: int) -> bool:
     try:
-        stat = open(f"/proc/{pid}/stat").read()
+        stat = Path(f"/proc/{pid}/stat").read_text()
     except OSError:
         return False
     return stat.rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has exited

@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -164,7 +165,7 @@ def test_every_kernel_source_is_stamped():
     for sub in ("sim", "physics"):
         for name in os.listdir(os.path.join(root, sub)):
             p = os.path.join(root, sub, name)
-            if name.endswith(".py") and "njit" in open(p, encoding="utf-8").read():
+            if name.endswith(".py") and "njit" in Path(p).read_text(encoding="utf-8"):
                 assert os.path.realpath(p) in {str(s) for s in stamped}, name
 
 
