@@ -1,9 +1,15 @@
-"""Gaits: the 18 kinematic parameters of paper eqs 4-8 plus the initial velocity.
+"""Gaits: the 18 kinematic parameters of paper eqs 4-8 plus the initial velocity, and
+optional left-right wing differences.
 
 A :class:`Gait` is frozen and validated on construction (finite values, the open
 intervals of phi_K and theta_C, psi_N in {1, 2}); :meth:`Gait.check` adds the Table 1
 bounds (which depend on the insect's natural frequency) and the two nonlinear
 constraints. Angles are radians, f is Hz, v0 and x_f are m/s and m.
+
+Wing differences (:data:`DIFF_NAMES`, default 0): ``dphi_m``, ``dphi_0``, ``dtheta_0``,
+``dpsi_0`` fly the right wing at value + d/2 and the left at value - d/2 of phi_m, phi_0,
+theta_0, psi_0 (docs/model.md, Kinematics); the bounds then hold for each wing. They are not
+among the 19 :data:`PARAM_NAMES` (the optimizer's decision variables).
 """
 
 from __future__ import annotations
@@ -33,6 +39,8 @@ __all__ = [
     "gait_insect",
     "kin_rows",
     "check_gait",
+    "DIFF_NAMES",
+    "DIFF_OF",
 ]
 
 #: The 19 kinematic parameters in the order of paper Table 1 (f first, psi_N included).
@@ -42,7 +50,11 @@ PARAM_NAMES: tuple[str, ...] = (
     "theta_Am", "theta_A0", "theta_Aa",
 )
 GAIT_KEYS = PARAM_NAMES + ("v0",)
-OPTIONAL_KEYS = ("x_f", "name", "notes")
+#: left-right wing differences (right = value + d/2, left = value - d/2), rad
+DIFF_NAMES: tuple[str, ...] = ("dphi_m", "dphi_0", "dtheta_0", "dpsi_0")
+#: the parameter each difference splits
+DIFF_OF: dict[str, str] = {"dphi_m": "phi_m", "dphi_0": "phi_0", "dtheta_0": "theta_0", "dpsi_0": "psi_0"}
+OPTIONAL_KEYS = ("x_f", "name", "notes") + DIFF_NAMES
 
 PHI_MAX = 5 * math.pi / 12
 PSI_MAX = math.pi / 36
@@ -81,7 +93,9 @@ def bounds(f_n: float) -> dict[str, tuple[float, float]]:
 
 @dataclass(frozen=True)
 class Gait:
-    """One wingbeat's kinematics (paper eqs 4-8) and the initial velocity v0 = xdot(0)."""
+    """One wingbeat's kinematics (paper eqs 4-8), the initial velocity v0 = xdot(0) and the
+    wing differences ``dphi_m``, ``dphi_0``, ``dtheta_0``, ``dpsi_0`` (rad; right wing value + d/2,
+    left value - d/2; 0: the symmetric gait of the paper)."""
 
     f: float
     beta: float
@@ -106,9 +120,13 @@ class Gait:
     x_f: tuple[float, float, float] | None = None
     name: str = ""
     notes: str = ""
+    dphi_m: float = 0.0
+    dphi_0: float = 0.0
+    dtheta_0: float = 0.0
+    dpsi_0: float = 0.0
 
     def __post_init__(self) -> None:
-        for k in PARAM_NAMES:
+        for k in PARAM_NAMES + DIFF_NAMES:
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
                 raise FlapgymValueError(f"gait.{k} must be a number, got {short(v)}" + _yaml11_hint(v))
@@ -157,9 +175,25 @@ class Gait:
         """The 18 parameters as an array in :data:`PARAM_NAMES` order."""
         return np.array([getattr(self, k) for k in PARAM_NAMES], dtype=float)
 
+    def diffs(self) -> np.ndarray:
+        """The wing differences (4,) in :data:`DIFF_NAMES` order (rad)."""
+        return np.array([getattr(self, k) for k in DIFF_NAMES], dtype=float)
+
+    @property
+    def symmetric(self) -> bool:
+        """Whether the gait is left-right symmetric (all wing differences zero)."""
+        return not any(getattr(self, k) for k in DIFF_NAMES)
+
+    def wing(self, side: str) -> dict[str, float]:
+        """phi_m, phi_0, theta_0, psi_0 of one wing (``side`` "right": value + d/2, "left": value - d/2)."""
+        if side not in ("right", "left"):
+            raise FlapgymValueError(f"side must be 'right' or 'left', got {side!r}")
+        sg = 0.5 if side == "right" else -0.5
+        return {p: getattr(self, p) + sg * getattr(self, d) for d, p in DIFF_OF.items()}
+
     def kin(self) -> np.ndarray:
         """The flat kinematics array the compiled code reads (see ``physics.layout``)."""
-        return kin_rows(self.params())
+        return kin_rows(self.params(), None if self.symmetric else self.diffs())
 
     def violations(self, f_n: float) -> list[str]:
         """Messages for every bound or nonlinear constraint this gait breaks."""
@@ -180,6 +214,57 @@ class Gait:
             out.append(
                 f"|psi_m| + |psi_0| = {abs(self.psi_m) + abs(self.psi_0):.6g} exceeds psi_max = pi/36 = {PSI_MAX:.6g}"
             )
+        if not self.symmetric and not out:
+            out.extend(self._wing_violations())
+        return out
+
+    def _wing_excess(self, **d: float) -> float:
+        """Largest amount by which either wing breaks a bound or nonlinear constraint (0 if
+        none) with the differences ``d`` replacing this gait's."""
+        g = {k: d.get(k, getattr(self, k)) for k in DIFF_NAMES}
+        worst = 0.0
+        for sg in (0.5, -0.5):
+            w = {p: getattr(self, p) + sg * g[k] for k, p in DIFF_OF.items()}
+            for p, v in w.items():
+                lo, hi = TABLE1_BOUNDS[p]
+                worst = max(worst, lo - v, v - hi)
+            worst = max(worst, abs(w["phi_m"]) + abs(w["phi_0"]) - PHI_MAX, abs(self.psi_m) + abs(w["psi_0"]) - PSI_MAX)
+        return worst
+
+    def difference_range(self, name: str) -> tuple[float, float] | None:
+        """The interval of wing difference ``name`` (a :data:`DIFF_NAMES` entry) that keeps both
+        wings inside the bounds, the other fields as they are; None when no value does."""
+        if name not in DIFF_NAMES:
+            raise FlapgymValueError(f"unknown wing difference {name!r}; allowed: {', '.join(DIFF_NAMES)}")
+        if self._wing_excess(**{name: 0.0}) > _BOUND_TOL:
+            return None  # the excess is convex in each difference: the feasible set is an interval
+        ends = []
+        for sg in (-1.0, 1.0):
+            a, b = 0.0, math.pi
+            for _ in range(60):
+                m = 0.5 * (a + b)
+                a, b = (m, b) if self._wing_excess(**{name: sg * m}) <= 0.0 else (a, m)
+            ends.append(sg * a)
+        return ends[0], ends[1]
+
+    def _wing_violations(self) -> list[str]:
+        """Messages for each wing difference that puts a wing outside the bounds, with the
+        interval that would fit given the other fields."""
+        out = []
+        if self._wing_excess() <= _BOUND_TOL:
+            return out
+        detail = _wing_detail(self)
+        for k in DIFF_NAMES:
+            v = getattr(self, k)
+            rng = self.difference_range(k)
+            if v == 0.0 or rng is None or rng[0] - _BOUND_TOL <= v <= rng[1] + _BOUND_TOL:
+                continue
+            out.append(f"gait.{k} = {v:.6g} puts a wing outside the Table 1 bounds ({detail}); given "
+                       f"{DIFF_OF[k]} = {getattr(self, DIFF_OF[k]):.6g} and the other fields, {k} must lie in "
+                       f"[{rng[0]:.6g}, {rng[1]:.6g}]")
+        if not out:
+            out.append(f"the wing differences {', '.join(f'{k} = {getattr(self, k):.6g}' for k in DIFF_NAMES if getattr(self, k))} "
+                       f"together put a wing outside the Table 1 bounds ({detail})")
         return out
 
     def check(self, f_n: float) -> "Gait":
@@ -197,6 +282,8 @@ class Gait:
             worst = max(worst, lo - v, v - hi)
         worst = max(worst, abs(self.phi_m) + abs(self.phi_0) - PHI_MAX)
         worst = max(worst, abs(self.psi_m) + abs(self.psi_0) - PSI_MAX)
+        if not self.symmetric:
+            worst = max(worst, self._wing_excess())
         return max(0.0, worst)
 
     def to_dict(self) -> dict[str, Any]:
@@ -208,6 +295,9 @@ class Gait:
             d["name"] = self.name
         if self.notes:
             d["notes"] = self.notes
+        for k in DIFF_NAMES:  # only when set: a symmetric gait's file keeps the paper's keys
+            if getattr(self, k):
+                d[k] = getattr(self, k)
         return d
 
     @classmethod
@@ -250,7 +340,23 @@ class Gait:
 
 
 _ALLOWED = ("f, beta, phi_m/K/0, theta_m/C/0/a, psi_m/N/a/0, theta_Bm/B0/Ba, theta_Am/A0/Aa, v0; "
-            "optional x_f, name, notes")
+            "optional x_f, name, notes, dphi_m, dphi_0, dtheta_0, dpsi_0")
+
+
+def _wing_detail(g: "Gait") -> str:
+    """Each wing's split parameters where they break a bound, for an error message."""
+    parts = []
+    for side in ("right", "left"):
+        w = g.wing(side)
+        for p, v in w.items():
+            lo, hi = TABLE1_BOUNDS[p]
+            if not lo - _BOUND_TOL <= v <= hi + _BOUND_TOL:
+                parts.append(f"{side} {p} = {v:.6g} outside [{lo:.6g}, {hi:.6g}]")
+        if abs(w["phi_m"]) + abs(w["phi_0"]) > PHI_MAX + _BOUND_TOL:
+            parts.append(f"{side} |phi_m| + |phi_0| = {abs(w['phi_m']) + abs(w['phi_0']):.6g} > phi_max = {PHI_MAX:.6g}")
+        if abs(g.psi_m) + abs(w["psi_0"]) > PSI_MAX + _BOUND_TOL:
+            parts.append(f"{side} |psi_m| + |psi_0| = {abs(g.psi_m) + abs(w['psi_0']):.6g} > psi_max = {PSI_MAX:.6g}")
+    return "; ".join(parts)
 
 
 def _yaml11_hint(v: Any) -> str:
@@ -336,11 +442,14 @@ def check_gait(gait: Gait, insect: Any) -> Gait:
     raise FlapgymValueError(msg + "; --allow-out-of-bounds (allow_out_of_bounds=True) flies it as an experiment")
 
 
-def kin_rows(params: np.ndarray) -> np.ndarray:
+def kin_rows(params: np.ndarray, diffs: np.ndarray | None = None) -> np.ndarray:
     """Kinematics arrays of parametric gaits: rows (N, 19) of :data:`PARAM_NAMES` values give
-    (N, KIN_LEN); one row (19,) gives (KIN_LEN,). The one packing of gait parameters."""
+    (N, KIN_LEN); one row (19,) gives (KIN_LEN,). ``diffs`` (N, 4) or (4,): the wing differences
+    in :data:`DIFF_NAMES` order (None: zero, a symmetric gait). The one packing of gait parameters."""
     p = np.asarray(params, dtype=float)
     k = np.zeros(p.shape[:-1] + (L.KIN_LEN,))
     k[..., L.K_KIND] = L.KIND_PARAMETRIC
     k[..., L.K_F : L.K_THA_A + 1] = p
+    if diffs is not None:
+        k[..., L.K_DPHI_M : L.K_DPSI_0 + 1] = diffs
     return k

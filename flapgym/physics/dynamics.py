@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from flapgym.physics.aero import classify_wing, wing_force, wing_velocity_terms
-from flapgym.physics.kinematics import frames
+from flapgym.physics.kinematics import frames, mirrored_wings
 from flapgym.physics.layout import (
     I_G, I_JA, I_JB, I_JL, I_JR, I_M, I_MA, I_MB, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA,
     I_NST, I_NUL, I_NUR, I_ST, O_E, O_FL, O_FR, O_KE, O_ML, O_MR, O_PA,
@@ -76,9 +76,10 @@ def wing_forces(ins, fr, v, aux):
     (see :func:`flapgym.physics.aero.wing_force`). With zero lateral velocity the
     symmetric kinematics make the left wing's airflow the mirror image of the
     right's (U_L(r) = U_R(r)), so only one wing is evaluated (the thorax pitching only,
-    as the prescribed thorax does; :func:`wing_forces_sym` for a free one).
+    as the prescribed thorax does; :func:`wing_forces_sym` for a free one); a gait with wing
+    differences has no such symmetry (:func:`flapgym.physics.kinematics.mirrored_wings`).
     """
-    return wing_forces_sym(ins, fr, v, aux, v[1] == 0.0)
+    return wing_forces_sym(ins, fr, v, aux, v[1] == 0.0 and mirrored_wings(fr))
 
 
 @njit(**_JIT, inline="always")

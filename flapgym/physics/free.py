@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit
 
 from flapgym.physics.dynamics import _m3, _v3, accel, outputs_from, wing_forces, wing_forces_sym
-from flapgym.physics.kinematics import frames
+from flapgym.physics.kinematics import frames, mirrored_wings
 from flapgym.physics.layout import (
     I_G, I_JA, I_JB, I_JL, I_JR, I_M, I_MA, I_ML, I_MR, I_MUA, I_MUL, I_MUR, I_NUA, I_NUL, I_NUR,
     FREE_HELD, FREE_ROOT_MOMENTS, I_FREE_FLAGS, O_LEN, O_TAUB,
@@ -313,7 +313,7 @@ def rhs_free(t, y, kin, ins, aux, dy):
     """dy/dt of the 21-number free-thorax state (module docstring) with the signs in ``aux``."""
     fr = free_frames(kin, t, y)
     v = (y[3], y[4], y[5])
-    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, symmetric(y))
+    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, symmetric(y) and mirrored_wings(fr))
     xdd, Wd = free_accel(ins, fr, FR, MR, FL, ML, _mext(t, y, kin, ins, aux))
     th = dexpinv((y[18], y[19], y[20]), fr[1])
     for i in range(3):
@@ -332,7 +332,7 @@ def sample_outputs_free(t, x, v, y, kin, ins, aux, out):
     ``tau_B`` is the thorax's Newton-Euler imbalance: zero to rounding with the virtual-work W row,
     ``-(Q_R M_R + Q_L M_L)`` with the paper's."""
     fr0 = free_frames(kin, t, y)
-    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, symmetric(y))
+    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, symmetric(y) and mirrored_wings(fr0))
     xdd, Wd = free_accel(ins, fr0, FR, MR, FL, ML, _mext(t, y, kin, ins, aux))
     fr = (fr0[0], fr0[1], Wd, fr0[3], fr0[4], fr0[5], fr0[6], fr0[7], fr0[8], fr0[9], fr0[10], fr0[11])
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)

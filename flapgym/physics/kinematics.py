@@ -13,14 +13,15 @@ import numpy as np
 from numba import njit
 
 from flapgym.physics.layout import (
-    FOURIER_BASE, FOURIER_STRIDE, K_BETA, K_F, K_KIND, K_PHI_0, K_PHI_K, K_PHI_M, K_PSI_0,
+    K_DPHI_0, K_DPHI_M, K_DPSI_0, K_DTHETA_0, FOURIER_BASE, FOURIER_STRIDE, K_BETA, K_F, K_KIND, K_PHI_0, K_PHI_K, K_PHI_M, K_PSI_0,
     K_PSI_A, K_PSI_M, K_PSI_N, K_THA_0, K_THA_A, K_THA_M, K_THB_0, K_THB_A, K_THB_M,
     K_THETA_0, K_THETA_A, K_THETA_C, K_THETA_M, KIND_PARAMETRIC,
 )
 from flapgym.physics.kernel_io import kernel_input
 from flapgym.physics.so3 import mirror_y, mm, rot_x, rot_y, rot_z
 
-__all__ = ["angles", "angles_of", "angle_series_of", "abdomen_angle", "frames", "frames_of", "wing_rates"]
+__all__ = ["angles", "angles_of", "angle_series_of", "abdomen_angle", "frames", "frames_of", "wing_rates",
+           "lr_symmetric", "mirrored_wings", "stroke_half_difference"]
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 TWO_PI = 2.0 * np.pi
@@ -128,24 +129,83 @@ def wing_rates(phi, phi1, phi2, theta, theta1, theta2, psi, psi1, psi2):
     return W, Wd
 
 
+@njit(**_JIT, inline="always")
+def lr_symmetric(kin):
+    """Whether the gait is left-right symmetric: all four wing differences (dphi_m, dphi_0,
+    dtheta_0, dpsi_0) zero, so that the left wing's motion is the right's mirror image."""
+    return (kin[K_DPHI_M] == 0.0 and kin[K_DPHI_0] == 0.0 and kin[K_DTHETA_0] == 0.0
+            and kin[K_DPSI_0] == 0.0)
+
+
+@njit(**_JIT, inline="always")
+def mirrored_wings(fr):
+    """Whether the frames' left wing is exactly the right's mirror image (attitude and rate):
+    true at every instant of a symmetric gait (:func:`frames` builds it so), false in general
+    for a gait with wing differences."""
+    QR, WR, QL, WL = fr[3], fr[4], fr[6], fr[7]
+    return (QL[0] == QR[0] and QL[1] == -QR[1] and QL[2] == QR[2] and QL[3] == -QR[3]
+            and QL[4] == QR[4] and QL[5] == -QR[5] and QL[6] == QR[6] and QL[7] == -QR[7]
+            and QL[8] == QR[8] and WL[0] == -WR[0] and WL[1] == WR[1] and WL[2] == -WR[2])
+
+
+@njit(**_JIT)
+def stroke_half_difference(kin, t):
+    """Half the right-minus-left flapping angle of a parametric gait and its two derivatives
+    (rad, rad/s, rad/s^2): from eq 4, ``(dphi_m asin(phi_K cos wt) / asin(phi_K) + dphi_0) / 2``."""
+    w = TWO_PI * kin[K_F]
+    K = kin[K_PHI_K]
+    am = 0.5 * kin[K_DPHI_M] / np.arcsin(K)
+    c = np.cos(w * t)
+    s = np.sin(w * t)
+    u = K * c
+    u1 = -K * w * s
+    u2 = -K * w * w * c
+    q = 1.0 - u * u
+    sq = np.sqrt(q)
+    return (am * np.arcsin(u) + 0.5 * kin[K_DPHI_0], am * u1 / sq,
+            am * (u2 / sq + u * u1 * u1 / (q * sq)))
+
+
+@njit(**_JIT, inline="always")
+def _wing(beta, phi, phi1, phi2, th, th1, th2, psi, psi1, psi2):
+    """A right-wing-convention attitude relative to the body (eq 2) and its rates."""
+    Q = mm(mm(rot_y(beta), rot_x(phi)), mm(rot_z(-psi), rot_y(th)))
+    W, Wd = wing_rates(phi, phi1, phi2, th, th1, th2, psi, psi1, psi2)
+    return Q, W, Wd
+
+
 @njit(**_JIT)
 def frames(kin, t):
     """Attitudes and angular velocities of all parts at time t.
 
     Returns (R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA): R the body attitude
     (inertial <- body), Q_i the part attitude relative to the body, W (body frame) and
-    W_i (part frame) angular velocities, Wd their time derivatives.
+    W_i (part frame) angular velocities, Wd their time derivatives. The left wing is the
+    right's mirror image (``Q_L = M Q_R M``, M = diag(1, -1, 1)), of its own angles when the
+    gait has wing differences (:func:`lr_symmetric`).
     """
     (phi, phi1, phi2, th, th1, th2, psi, psi1, psi2,
      thb, thb1, thb2, tha, tha1, tha2) = angles(kin, t)
     R = rot_y(thb)
     W = (0.0, thb1, 0.0)
     Wd = (0.0, thb2, 0.0)
-    QR = mm(mm(rot_y(kin[K_BETA]), rot_x(phi)), mm(rot_z(-psi), rot_y(th)))
-    WR, WdR = wing_rates(phi, phi1, phi2, th, th1, th2, psi, psi1, psi2)
-    QL = mirror_y(QR)
-    WL = (-WR[0], WR[1], -WR[2])
-    WdL = (-WdR[0], WdR[1], -WdR[2])
+    if lr_symmetric(kin):
+        QR = mm(mm(rot_y(kin[K_BETA]), rot_x(phi)), mm(rot_z(-psi), rot_y(th)))
+        WR, WdR = wing_rates(phi, phi1, phi2, th, th1, th2, psi, psi1, psi2)
+        QL = mirror_y(QR)
+        WL = (-WR[0], WR[1], -WR[2])
+        WdL = (-WdR[0], WdR[1], -WdR[2])
+    else:
+        # wing differences: the right wing at value + d/2, the left (in its mirrored
+        # convention) at value - d/2 (parametric gaits only)
+        e, e1, e2 = stroke_half_difference(kin, t)
+        dth = 0.5 * kin[K_DTHETA_0]
+        dps = 0.5 * kin[K_DPSI_0]
+        QR, WR, WdR = _wing(kin[K_BETA], phi + e, phi1 + e1, phi2 + e2, th + dth, th1, th2, psi + dps, psi1, psi2)
+        Ql, Wl, Wdl = _wing(kin[K_BETA], phi - e, phi1 - e1, phi2 - e2, th - dth, th1, th2, psi - dps, psi1, psi2)
+        QL = mirror_y(Ql)
+        WL = (-Wl[0], Wl[1], -Wl[2])
+        WdL = (-Wdl[0], Wdl[1], -Wdl[2])
     QA = rot_y(tha)
     WA = (0.0, tha1, 0.0)
     WdA = (0.0, tha2, 0.0)

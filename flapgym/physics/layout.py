@@ -37,7 +37,10 @@ KIND_PARAMETRIC, KIND_FOURIER = 0, 1
 # Fourier: angle j (phi, theta, psi, theta_B, theta_A) at base 3 + 13 j:
 # [frequency multiple, number of harmonics (<= 5), A0, AN_1..AN_5, BN_1..BN_5]
 FOURIER_BASE, FOURIER_STRIDE, FOURIER_MAXH = 3, 13, 5
-KIN_LEN = 3 + 5 * FOURIER_STRIDE  # 68
+# left-right differences of a parametric gait (docs/model.md, Kinematics): the right wing flies
+# value + d/2, the left value - d/2 of phi_m, phi_0, theta_0, psi_0; all zero in a symmetric gait
+K_DPHI_M, K_DPHI_0, K_DTHETA_0, K_DPSI_0 = 68, 69, 70, 71
+KIN_LEN = 72
 
 
 def empty_kin() -> np.ndarray:

@@ -19,7 +19,8 @@ from flapgym.physics.dynamics import switch_values
 from flapgym.sim import _aot
 from flapgym.sim.models import (
     classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
-    jump_correction, jumps, MODEL_STATE_SIZE, model_accept, model_dense, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
+    jump_correction, jumps, MODEL_STATE_SIZE, mirror_symmetric, model_accept, model_dense, model_rhs, n_active_switch, n_switch,
+    node_at, partner, saltation_apply,
     switch_saltation,
 )
 
@@ -234,7 +235,7 @@ def locate_switches(model, t, tn, h, y, ynew, K, kin, ins, aux, ns, y13, y23, sv
     nd1 = node_at(model, t + h / 3.0, y13, kin, ins)
     _dense(y, K, h, 2.0 / 3.0, y23)
     nd2 = node_at(model, t + 2.0 * h / 3.0, y23, kin, ins)
-    nq = n_active_switch(model, ns, y)
+    nq = n_active_switch(model, ns, y, kin)
     switch_values(ins, nd0[1], nq, sv[0])
     switch_values(ins, nd1[1], nq, sv[1])
     switch_values(ins, nd2[1], nq, sv[2])
@@ -448,14 +449,14 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
                         tbest = sstar[g]
                         so = sto[g]
                 sother[f] = so
-            jumps(model, ins, nodes, (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
+            jumps(model, kin, ins, nodes, (y, y13, y23, ynew), flips, sfrom, sto, sother, nf, jwk, jmap, Dn)
             for f in range(nf):
                 jump_correction(model, Dn[f], sstar[f], 1.0, h, Ajac, corr, cerr, cwk)
                 if variational:
                     # the model's own effect of the switch (the variational model: saltation of Psi)
                     _dense(y, K, h, sstar[f], ystar)
                     switch_saltation(model, kin, ins, t + sstar[f] * h, ystar, _dense_accel(K, sstar[f]), flips[f],
-                                     sfrom[f], sto[f], sother[f], y[4] == 0.0, Zs[f], dAs[f], Ajac,
+                                     sfrom[f], sto[f], sother[f], mirror_symmetric(model, y, kin), Zs[f], dAs[f], Ajac,
                                      (1.0 - sstar[f]) * h, ynew, corr)
             # the switch corrections' neglected terms count as step error
             e2 = 0.0

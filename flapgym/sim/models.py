@@ -27,7 +27,7 @@ from numba.extending import overload
 
 from flapgym.physics.aero import station_force, station_force_changes, station_jacobian, wing_velocity_terms
 from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sample_outputs_into, switch_basis
-from flapgym.physics.kinematics import frames
+from flapgym.physics.kinematics import frames, lr_symmetric, mirrored_wings
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive, sample_outputs_passive
 from flapgym.physics.free import fold, free_frames, free_jump_map, rhs_free, sample_outputs_free, symmetric
 from flapgym.physics.layout import (
@@ -162,20 +162,23 @@ def n_switch(model, ins):
 
 
 @njit(**_JIT, inline="always")
-def mirror_symmetric(model, y):
-    """Whether the state's flight is mirror-symmetric (the left wing's airflow the right's
-    mirror image): zero lateral velocity; the free thorax also only pitching
-    (:func:`flapgym.physics.free.symmetric`)."""
+def mirror_symmetric(model, y, kin):
+    """Whether the flight from state ``y`` is mirror-symmetric (the left wing's airflow the
+    right's mirror image): a left-right symmetric gait (no wing differences,
+    :func:`flapgym.physics.kinematics.lr_symmetric`) and zero lateral velocity; the free
+    thorax also only pitching (:func:`flapgym.physics.free.symmetric`)."""
+    if not lr_symmetric(kin):
+        return False
     if model == MODEL_FREE:
         return symmetric(y)
     return y[4] == 0.0
 
 
 @njit(**_JIT)
-def n_active_switch(model, ns, y):
+def n_active_switch(model, ns, y, kin):
     """Switching functions to watch: in a mirror-symmetric flight the left wing mirrors the
     right exactly, so only the right wing's (the first half) are watched."""
-    if mirror_symmetric(model, y):
+    if mirror_symmetric(model, y, kin):
         return ns // 2
     return ns
 
@@ -234,7 +237,7 @@ def _jump_map(model, ins, fr, sym, M):
 
 
 @njit(**_JIT)
-def jumps(model, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
+def jumps(model, kin, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
     """Jumps of dy/dt at the step's four nodes for the sign flips ``0..nf-1``: ``Dn[f, p]``
     (n,) at node p (``nodes[p]`` from :func:`node_at` at state ``ys[p]``) when switching
     function ``flips[f]`` goes from ``s_old[f]`` to ``s_new[f]``, the same station's other
@@ -250,7 +253,7 @@ def jumps(model, ins, nodes, ys, flips, s_old, s_new, s_other, nf, wk, M, Dn):
     nst = Dn.shape[2]
     m = 4 * nf
     for p in range(4):
-        jump_map(model, ins, nodes[p][0], mirror_symmetric(model, ys[p]), M[p])
+        jump_map(model, ins, nodes[p][0], mirror_symmetric(model, ys[p], kin), M[p])
     for f in range(nf):
         j = flips[f]
         wing = j // (2 * n)
@@ -331,7 +334,7 @@ def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
     """A = d(xddot)/d(xdot) (3x3) at (t, y) with the signs in ``aux`` (forward differences
     about ``f0`` = dy/dt there). With zero lateral velocity the lateral column and row
     vanish by symmetry and are not evaluated. Returns the number of evaluations."""
-    sym = mirror_symmetric(model, y)
+    sym = mirror_symmetric(model, y, kin)
     nv = n_vel(model)
     nlat = 0
     for c in range(nv):
@@ -485,9 +488,9 @@ def velocity_jacobian(ins, fr, v, aux):
     """A = d xddot / d xdot (9-tuple, row-major, 1/s) at frames ``fr`` and velocity ``v``
     with the signs selected by ``aux`` (true or frozen, as in ``wing_forces``).
 
-    With zero lateral velocity the left wing's stations see the right wing's airflow
-    (mirror symmetry), so the right wing's G serves both; their (R Q) differ, so the
-    lateral row and column are not lost.
+    With zero lateral velocity and mirror-image wings (a symmetric gait) the left wing's
+    stations see the right wing's airflow (mirror symmetry), so the right wing's G serves
+    both; their (R Q) differ, so the lateral row and column are not lost.
     """
     R, W, Wd, QR, WR, WdR, QL, WL, WdL, QA, WA, WdA = fr
     n = int(ins[I_NST])
@@ -498,7 +501,7 @@ def velocity_jacobian(ins, fr, v, aux):
     G11, G13, G31, G33 = _wing_G(ins, a1, a3, b1, b3, 1.0, aux, 0)
     A = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     A = _add_wing_block(A, mm(R, QR), G11, G13, G31, G33, im)
-    if v[1] != 0.0:
+    if v[1] != 0.0 or not mirrored_wings(fr):
         c1, c3, d1, d3 = wing_velocity_terms(ins, R, W, QL, WL, muL, v)
         G11, G13, G31, G33 = _wing_G(ins, c1, c3, d1, d3, -1.0, aux, 2 * n)
     A = _add_wing_block(A, mm(R, QL), G11, G13, G31, G33, im)
@@ -664,7 +667,7 @@ def end_saltation(model, kin, ins, t, y, K6, nq, aux, aux_chk, Z, dA, A):
         if aux_chk[1 + q] != aux[1 + q] and aux[1 + q] != 0.0 and aux_chk[1 + q] != 0.0:
             qp = partner(model, ins, q)
             saltation_terms(model, kin, ins, t, y, acc, q, aux[1 + q], aux_chk[1 + q],
-                            aux_chk[1 + qp], y[4] == 0.0, Z, dA)
+                            aux_chk[1 + qp], mirror_symmetric(model, y, kin), Z, dA)
             saltation_apply(model, Z, dA, A, 0.0, y, y)
 
 
