@@ -39,6 +39,21 @@ velocity most and sit inside their bounds (the optimizer gait has f, theta_m, th
 theta_B0, theta_Am and the psi constraint at their limits, where a correction could
 only go one way).
 
+Free thorax (``body="free"``, docs/closed_loop.md). The thorax's attitude and rate join the
+state: s is the 12 tangent coordinates of :mod:`flapgym.sim.free` (position 3, attitude 3 in
+the thorax frame, velocity 3, angular velocity 3) of the state against the nominal free orbit
+(:func:`flapgym.stability.free_floquet.free_orbit`: periodic in attitude, velocity and rate, its
+position drifting by a constant step per wingbeat), A (12, 12) the orbit's wingbeat map
+(:func:`~flapgym.stability.free_floquet.free_monodromy`), B (12, m) central differences of the end
+state over the inputs: by default today's symmetric ones plus the four left-right wing
+differences (:data:`FREE_INPUTS`). A symmetric input cannot move the lateral states (the mirror
+symmetry keeps them exactly zero), so with symmetric inputs alone the 12-state map has rank 6
+at most; :func:`controllability` gives the rank and names the uncontrollable directions (PBH
+test). The LQR acts on all 12 states when the inputs make the map stabilisable,
+Q = diag(position_scale^-2 (3), attitude_scale^-2 (3), velocity_scale^-2 (3), rate_scale^-2 (3)).
+Its corrections are not saturated here (no free-flight env yet; the gains are checked on the
+closed-loop map at 1e-5 perturbations, where the bounds are not reached).
+
 Every controller exposes ``predict(obs, state=None, episode_start=None,
 deterministic=True) -> (action, state)`` as a Stable-Baselines3 model does, so the
 robustness protocol (:mod:`flapgym.evaluation.robustness`) takes any of them.
@@ -52,15 +67,25 @@ from typing import Any, Sequence
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.model.gait import PARAM_NAMES, Gait, load_gait
+from flapgym.model.gait import DIFF_NAMES, PARAM_NAMES, Gait, kin_rows, load_gait
 
 __all__ = ["LQRWeights", "LQRDesign", "LQRController", "design_lqr", "DEFAULT_INPUTS", "LONGITUDINAL",
-           "multipliers_json"]
+           "multipliers_json", "FREE_INPUTS", "FREE_STATES", "FREE_GAIT", "FREE_GROUPS", "controllability", "BODIES"]
 
 DEFAULT_INPUTS: tuple[str, ...] = ("beta", "phi_m", "theta_0")
+#: the free thorax's default inputs: the symmetric ones and the four left-right wing differences
+FREE_INPUTS: tuple[str, ...] = DEFAULT_INPUTS + DIFF_NAMES
+#: the free thorax's 12 tangent states (:mod:`flapgym.sim.free`)
+FREE_STATES: tuple[str, ...] = ("x", "y", "z", "dR1", "dR2", "dR3", "v1", "v2", "v3", "W1", "W2", "W3")
+#: the free thorax's default gait: the published hover wing motion, whose shooting orbit exists
+#: (docs/free_flight.md, section 3)
+FREE_GAIT = "monarch-hover"
+BODIES = ("prescribed", "free")
 #: State indices the LQR acts on: x, z, xdot, zdot of s = (x, y, z, xdot, ydot, zdot).
 LONGITUDINAL = np.array([0, 2, 3, 5])
 _IDX = {n: i for i, n in enumerate(PARAM_NAMES)}
+#: column of an input in the free body's rows (the 19 parameters, then the wing differences)
+_COL = {**_IDX, **{n: len(PARAM_NAMES) + i for i, n in enumerate(DIFF_NAMES)}}
 #: Integrator accuracy of the linearisation and of the measured closed-loop map.
 LQR_RTOL = 1e-12
 #: Central-difference steps: gait parameters (rad, Hz) and states (m, m/s).
@@ -82,15 +107,23 @@ class LQRWeights:
     position_scale: float = 0.005
     velocity_scale: float = 0.01
     input_scale: float = 0.05
+    #: free thorax only: attitude (rad, about 3 deg) and angular velocity (rad/s) scales
+    attitude_scale: float = 0.05
+    rate_scale: float = 0.5
 
     def __post_init__(self) -> None:
-        for k in ("position_scale", "velocity_scale", "input_scale"):
+        for k in ("position_scale", "velocity_scale", "input_scale", "attitude_scale", "rate_scale"):
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
                 raise FlapgymValueError(f"LQR weight {k} must be a finite number > 0, got {v!r}")
 
     def Q(self) -> np.ndarray:
         return np.diag([self.position_scale ** -2] * 2 + [self.velocity_scale ** -2] * 2)
+
+    def Q_free(self) -> np.ndarray:
+        """Q (12, 12) on the free thorax's tangent states (:data:`FREE_STATES`)."""
+        return np.diag(np.repeat([self.position_scale, self.attitude_scale, self.velocity_scale, self.rate_scale], 3)
+                       ** -2.0)
 
     def R(self, m: int) -> np.ndarray:
         return np.eye(m) * self.input_scale ** -2
@@ -111,6 +144,10 @@ class LQRDesign:
     ``gait`` the nominal gait with v0 = v* (its periodic orbit), ``inputs`` the m gait
     parameters corrected, ``A`` (6, 6), ``B`` (6, m), ``K`` (m, 6) (zero lateral columns),
     ``P`` (4, 4) the DARE solution on the longitudinal states, ``Q`` (4, 4), ``R`` (m, m).
+    ``body="free"``: A (12, 12), B (12, m), K (m, 12), P and Q (12, 12) on the tangent states
+    :data:`FREE_STATES`; ``settings["free"]`` holds the orbit (``y0``, ``y_T`` (21,), the kin)
+    and ``settings["controllability"]`` the :func:`controllability` of the inputs, symmetric
+    alone and all.
     """
 
     insect: Any
@@ -125,10 +162,18 @@ class LQRDesign:
     R: np.ndarray
     orbit_residual: float
     settings: dict[str, Any] = field(default_factory=dict)
+    body: str = "prescribed"
 
     @property
     def v_star(self) -> np.ndarray:
+        if self.body == "free":
+            return np.asarray(self.settings["free"]["y0"][3:6], dtype=float)
         return np.asarray(self.gait.v0, dtype=float)
+
+    @property
+    def acts_on(self) -> np.ndarray:
+        """State indices the gains act on (the DARE's states)."""
+        return LONGITUDINAL if self.body != "free" else np.arange(len(FREE_STATES))
 
     @property
     def x_f(self) -> np.ndarray:
@@ -145,7 +190,7 @@ class LQRDesign:
 
     def riccati_residual(self) -> float:
         """max |A'PA - P - A'PB (R + B'PB)^-1 B'PA + Q| / max |P| on the longitudinal states."""
-        a, b = self.A[np.ix_(LONGITUDINAL, LONGITUDINAL)], self.B[LONGITUDINAL]
+        a, b = self.A[np.ix_(self.acts_on, self.acts_on)], self.B[self.acts_on]
         P = self.P
         r = a.T @ P @ a - P - a.T @ P @ b @ np.linalg.solve(self.R + b.T @ P @ b, b.T @ P @ a) + self.Q
         return float(np.max(np.abs(r)) / np.max(np.abs(P)))
@@ -153,22 +198,42 @@ class LQRDesign:
     # -- the saturated correction ------------------------------------------------------
     def gait_params(self, s: np.ndarray) -> np.ndarray:
         """Gait parameter rows (N, 19) the controller flies for states s (N, 6):
-        nominal + (-K s) on the inputs, saturated into the admissible set."""
+        nominal + (-K s) on the inputs, saturated into the admissible set (the free body:
+        :meth:`raw_params`, not saturated; module docstring)."""
+        if self.body == "free":
+            return self.raw_params(s)
         m = self.settings["full_map"]
         return m(m.params_to_action(self.raw_params(s)))[0]
 
     def raw_params(self, s: np.ndarray) -> np.ndarray:
-        """Gait parameter rows (N, 19): nominal + (-K s) on the inputs, not saturated."""
+        """Gait parameter rows (N, 19): nominal + (-K s) on the inputs, not saturated
+        (the free body: (N, 23), the 19 and the wing differences of :data:`DIFF_NAMES`)."""
         s = np.atleast_2d(np.asarray(s, dtype=float))
-        P = np.tile(self.gait.params(), (s.shape[0], 1))
-        cols = [_IDX[n] for n in self.inputs]
+        P = np.tile(np.r_[self.gait.params(), self.gait.diffs()] if self.body == "free" else self.gait.params(),
+                    (s.shape[0], 1))
+        cols = [_COL[n] for n in self.inputs]
         P[:, cols] -= s @ self.K.T
         return P
 
     def closed_loop_map(self, S: np.ndarray) -> np.ndarray:
         """One closed-loop wingbeat from each state row S (N, 6) -> next states (N, 6),
-        through the simulator at rel :data:`LQR_RTOL`."""
+        through the simulator at rel :data:`LQR_RTOL` (the free body: tangent states (N, 12)
+        against the orbit, the corrections not saturated)."""
         S = np.atleast_2d(np.asarray(S, dtype=float))
+        if self.body == "free":
+            from flapgym.sim.free import difference, retract
+
+            fr = self.settings["free"]
+            sim, T = self.settings["simulator"], 1.0 / self.gait.f
+            P = self.raw_params(S)
+            out = np.empty_like(S)
+            for i, (s, p) in enumerate(zip(S, P)):
+                st, yT, _, _ = sim.flow(kin_rows(p[:19], p[19:]), retract(fr["y0"], s), 0.0, T, model="free")
+                if st != 0:
+                    raise FlapgymValueError("a closed-loop free wingbeat failed to simulate; the state is too far "
+                                            "from the orbit")
+                out[i] = difference(fr["y_T"], yT)
+            return out
         P = self.gait_params(S)
         kins = np.stack([Gait.from_params(p).kin() for p in P])
         r = self.settings["simulator"].run(kins, np.hstack([S[:, :3], S[:, 3:] + self.v_star]), objective=False)
@@ -178,10 +243,11 @@ class LQRDesign:
         return np.hstack([r.x_T - self.x_f, r.v_T - self.v_star])
 
     def measured_jacobian(self, step: float = STATE_STEP) -> np.ndarray:
-        """Central differences of :meth:`closed_loop_map` at s = 0 (6, 6)."""
-        E = np.eye(6) * step
+        """Central differences of :meth:`closed_loop_map` at s = 0 (6, 6; the free body 12, 12)."""
+        n = self.A.shape[0]
+        E = np.eye(n) * step
         Y = self.closed_loop_map(np.vstack([E, -E]))
-        return (Y[:6] - Y[6:]).T / (2.0 * step)
+        return (Y[:n] - Y[n:]).T / (2.0 * step)
 
     def measured_multipliers(self, step: float = STATE_STEP) -> np.ndarray:
         return np.linalg.eigvals(self.measured_jacobian(step))
@@ -190,8 +256,9 @@ class LQRDesign:
         d = {
             "gait": self.settings.get("gait_source", self.gait.name),
             "insect": str(getattr(self.insect, "name", self.insect)),
+            "body": self.body,
             "inputs": list(self.inputs),
-            "states": ["x", "y", "z", "xdot", "ydot", "zdot"],
+            "states": list(FREE_STATES) if self.body == "free" else ["x", "y", "z", "xdot", "ydot", "zdot"],
             "weights": {"position_scale": self.weights.position_scale,
                         "velocity_scale": self.weights.velocity_scale,
                         "input_scale": self.weights.input_scale},
@@ -202,6 +269,11 @@ class LQRDesign:
             "predicted_multipliers": multipliers_json(self.predicted_multipliers),
             "riccati_residual": self.riccati_residual(),
         }
+        if self.body == "free":
+            d["weights"].update(attitude_scale=self.weights.attitude_scale, rate_scale=self.weights.rate_scale)
+            d["controllability"] = self.settings["controllability"]
+            d["orbit"] = {k: self.settings["free"][k] for k in ("R0", "omega0", "drift_per_wingbeat",
+                                                                 "body_rate_frame", "thorax_row")}
         if measured is not None:
             d["measured_multipliers"] = multipliers_json(measured)
             d["max_multiplier_difference"] = _max_match(self.predicted_multipliers, measured)
@@ -225,34 +297,91 @@ def _max_match(a: np.ndarray, b: np.ndarray) -> float:
     return worst
 
 
-def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[str] = DEFAULT_INPUTS,
+#: the free thorax's tangent states grouped by the motion they describe (the labels of
+#: :data:`flapgym.stability.free_floquet.MODE_GROUPS`, and the three positions)
+FREE_GROUPS: dict[str, tuple[int, ...]] = {"x": (0,), "y": (1,), "z": (2,), "roll": (3, 9), "pitch": (4, 10),
+                                           "yaw": (5, 11), "surge": (6,), "sideslip": (7,), "heave": (8,)}
+
+
+def controllability(A: np.ndarray, B: np.ndarray, scales: np.ndarray | None = None, *,
+                    groups: dict[str, tuple[int, ...]] = FREE_GROUPS, tol: float = 1e-8) -> dict[str, Any]:
+    """Controllability of the map s' = A s + B u (n states, m inputs), in scaled states
+    ``scales * s`` (default 1).
+
+    ``rank``: rank r of the Kalman matrix C = [B, A B, ..., A^(n-1) B] (singular values above
+    ``tol`` times the largest). Its first r left singular vectors U1 span the controllable
+    subspace (A-invariant), the others U2 its complement; in the basis [U1, U2] the map is
+    block triangular, and ``uncontrollable`` lists the n - r multipliers of U2' A U2 (the
+    modes no input reaches), each with the direction w = U2 z (z its left eigenvector: w' s
+    evolves as rho w' s whatever the inputs) named by the group of ``groups`` holding most
+    of w's norm, and that share. ``stabilisable``: all of them inside the unit circle
+    (|rho| < 1 - 1e-9)."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    n = A.shape[0]
+    d = np.ones(n) if scales is None else np.asarray(scales, dtype=float)
+    As = (d[:, None] * A) / d[None, :]
+    Bs = d[:, None] * B
+    blocks, Ak = [], Bs
+    for _ in range(n):
+        blocks.append(Ak)
+        Ak = As @ Ak
+    U, sv, _ = np.linalg.svd(np.hstack(blocks))
+    rank = int(np.sum(sv > tol * sv[0])) if sv.size and sv[0] > 0 else 0
+    unc = []
+    if rank < n:
+        U2 = U[:, rank:]
+        rho, Z = np.linalg.eig((U2.T @ As @ U2).T)  # left eigenvectors of U2' A U2
+        for k in np.argsort(-np.abs(rho), kind="stable"):
+            w = np.abs(U2 @ Z[:, k]) ** 2
+            share = {name: float(w[list(idx)].sum()) for name, idx in groups.items()}
+            name = max(share, key=share.get)
+            unc.append({"multiplier": multipliers_json(np.array([rho[k]]))[0], "modulus": float(abs(rho[k])),
+                        "direction": name, "share": share[name] / float(w.sum())})
+    return {"rank": rank, "n": n, "uncontrollable": unc,
+            "stabilisable": all(u["modulus"] < 1.0 - 1e-9 for u in unc)}
+
+
+def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[str] | None = None,
                weights: LQRWeights = LQRWeights(), task: str = "monarch-hover",
-               param_step: float = PARAM_STEP, options: Any = None, allow_out_of_bounds: bool = False) -> LQRDesign:
+               param_step: float = PARAM_STEP, options: Any = None, allow_out_of_bounds: bool = False,
+               body: str = "prescribed") -> LQRDesign:
     """Linearise the wingbeat map at ``gait``'s periodic orbit and solve the LQR.
 
     ``gait``: a Gait, shipped name or file; None: ``task``'s shipped optimizer gait.
     The orbit velocity v* is found by Newton shooting (:func:`flapgym.find_orbit`), A is
     the variational monodromy (:func:`flapgym.floquet`), B central differences of the
-    end state over ``inputs`` with step ``param_step``. The insect-gait pair is validated as
-    everywhere (:func:`flapgym.sim.simulate.resolve`: Table 1 bounds for that insect) unless
-    ``allow_out_of_bounds``.
-    """
-    import scipy.linalg
+    end state over ``inputs`` (default :data:`DEFAULT_INPUTS`) with step ``param_step``.
+    The insect-gait pair is validated as everywhere (:func:`flapgym.sim.simulate.resolve`:
+    Table 1 bounds for that insect) unless ``allow_out_of_bounds``.
 
+    ``body="free"``: the free thorax's 12-state map about the gait's free orbit (module
+    docstring; ``gait`` None: :data:`FREE_GAIT`; ``inputs`` default :data:`FREE_INPUTS`, the
+    wing differences allowed among them); a FlapgymValueError when the inputs leave the
+    map unstabilisable (the message names the uncontrollable directions).
+    """
     from flapgym.envs.action import NominalGaitMap
     from flapgym.envs.gust import optimizer_gait
     from flapgym.sim import ModelOptions, Simulator
     from flapgym.stability import find_orbit, floquet
 
-    inputs = tuple(inputs)
+    if body not in BODIES:
+        raise FlapgymValueError(f"body must be one of {', '.join(BODIES)}, got {body!r}")
+    free = body == "free"
+    inputs = tuple((FREE_INPUTS if free else DEFAULT_INPUTS) if inputs is None else inputs)
     if not inputs:
         raise FlapgymValueError("inputs must name at least one gait parameter")
+    allowed = [p for p in PARAM_NAMES if p != "psi_N"] + (list(DIFF_NAMES) if free else [])
     for n in inputs:
-        if n not in _IDX or n == "psi_N":
-            raise FlapgymValueError(f"unknown LQR input {n!r}; allowed: {[p for p in PARAM_NAMES if p != 'psi_N']}")
+        if n not in allowed:
+            hint = " (the wing differences are inputs of the free body: body='free')" if n in DIFF_NAMES else ""
+            raise FlapgymValueError(f"unknown LQR input {n!r}; allowed: {allowed}{hint}")
     if len(set(inputs)) != len(inputs):
         raise FlapgymValueError(f"LQR inputs repeat: {list(inputs)}")
     from flapgym.sim.simulate import resolve
+
+    if free:
+        return _design_free(insect, gait, inputs, weights, param_step, options, allow_out_of_bounds)
 
     source = gait
     ins, g = resolve(insect, optimizer_gait(task) if gait is None else load_gait(gait),
@@ -284,11 +413,8 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
     B = (Y[0::2] - Y[1::2]).T / (2.0 * param_step)
     a, b = A[np.ix_(LONGITUDINAL, LONGITUDINAL)], B[LONGITUDINAL]
     Q, R = weights.Q(), weights.R(len(inputs))
-    try:
-        P = scipy.linalg.solve_discrete_are(a, b, Q, R)
-    except (np.linalg.LinAlgError, ValueError) as e:
-        raise FlapgymValueError(f"the LQR has no stabilising solution for inputs {list(inputs)}: {e}") from None
-    K4 = np.linalg.solve(R + b.T @ P @ b, b.T @ P @ a)
+    P = _riccati(a, b, Q, R, inputs)
+    K4 = _gains(a, b, P, R)
     K = np.zeros((len(inputs), 6))
     K[:, LONGITUDINAL] = K4
     return LQRDesign(insect=ins, gait=g, inputs=inputs, weights=weights, A=A, B=B, K=K, P=P, Q=Q, R=R,
@@ -296,6 +422,79 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
                      settings={"options": opts, "simulator": sim, "gait_source": str(source),
                                "full_map": NominalGaitMap(ins.f_n, inputs, g, scale=1.0),
                                "param_step": param_step})
+
+
+def _riccati(a: np.ndarray, b: np.ndarray, Q: np.ndarray, R: np.ndarray, inputs: Sequence[str]) -> np.ndarray:
+    """The stabilising solution P of the discrete algebraic Riccati equation."""
+    import scipy.linalg
+
+    try:
+        return scipy.linalg.solve_discrete_are(a, b, Q, R)
+    except (np.linalg.LinAlgError, ValueError) as e:
+        raise FlapgymValueError(f"the LQR has no stabilising solution for inputs {list(inputs)}: {e}") from None
+
+
+def _gains(a: np.ndarray, b: np.ndarray, P: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """K = (R + B' P B)^-1 B' P A."""
+    return np.linalg.solve(R + b.T @ P @ b, b.T @ P @ a)
+
+
+def _design_free(insect: Any, gait: Any, inputs: tuple[str, ...], weights: LQRWeights, param_step: float,
+                 options: Any, allow_out_of_bounds: bool) -> LQRDesign:
+    """:func:`design_lqr` of the free thorax (module docstring)."""
+    import dataclasses
+
+    from flapgym.sim import ModelOptions, Simulator
+    from flapgym.sim.free import difference, initial_free_state
+    from flapgym.sim.simulate import resolve
+    from flapgym.stability.free_floquet import FD_RTOL, _scales, free_monodromy, free_orbit
+
+    source = FREE_GAIT if gait is None else gait
+    ins, g = resolve(insect, load_gait(source), allow_out_of_bounds=allow_out_of_bounds)
+    opts = dataclasses.replace(options or ModelOptions(), body="free")
+    orb = free_orbit(ins, g, options=opts)
+    if not orb["converged"]:
+        raise FlapgymValueError(f"gait {str(source)!r}: no periodic free orbit to linearise at (shooting residual "
+                                f"{orb['residual']:.2g} after {orb['iterations']} iterations)")
+    kin = g.kin()
+    y0 = initial_free_state(kin, (0.0, 0.0, 0.0), orb["v0"], orb["R0"], orb["omega0"])
+    g = g.replace(v0=tuple(orb["v0"]))
+    sim = Simulator(ins, dataclasses.replace(opts, rtol=FD_RTOL))
+    A, yT, st, _ = free_monodromy(sim, kin, y0, 0.0)
+    if st != 0:
+        raise FlapgymValueError(f"gait {str(source)!r}: the free orbit's wingbeat failed to simulate")
+    T = 1.0 / g.f
+    p0 = np.r_[g.params(), g.diffs()]
+    cols = []
+    for n in inputs:
+        ends = []
+        for sgn in (1.0, -1.0):
+            p = p0.copy()
+            p[_COL[n]] += sgn * param_step
+            st, y1, _, _ = sim.flow(kin_rows(p[:19], p[19:]), y0, 0.0, T, model="free")
+            if st != 0:
+                raise FlapgymValueError(f"gait {str(source)!r}: a perturbed free wingbeat failed to simulate")
+            ends.append(difference(yT, y1))
+        cols.append((ends[0] - ends[1]) / (2.0 * param_step))
+    B = np.column_stack(cols)
+    scales = _scales(ins.l, g.f)
+    sym = [i for i, n in enumerate(inputs) if n not in DIFF_NAMES]
+    ctrl = {"symmetric_inputs": [inputs[i] for i in sym],
+            "symmetric": controllability(A, B[:, sym], scales) if sym else None,
+            "all_inputs": list(inputs), "all": controllability(A, B, scales)}
+    if not ctrl["all"]["stabilisable"]:
+        bad = ", ".join(f"{u['direction']} (|rho| {u['modulus']:.3g})" for u in ctrl["all"]["uncontrollable"]
+                        if u["modulus"] >= 1.0 - 1e-9)
+        raise FlapgymValueError(f"the free wingbeat map is not stabilisable with inputs {list(inputs)}: "
+                                f"rank {ctrl['all']['rank']}/12, uncontrollable unstable or neutral directions {bad}")
+    Q, R = weights.Q_free(), weights.R(len(inputs))
+    P = _riccati(A, B, Q, R, inputs)
+    K = _gains(A, B, P, R)
+    return LQRDesign(insect=ins, gait=g, inputs=inputs, weights=weights, A=A, B=B, K=K, P=P, Q=Q, R=R,
+                     orbit_residual=float(orb["residual"]), body="free",
+                     settings={"options": opts, "simulator": sim, "gait_source": str(source),
+                               "param_step": param_step, "controllability": ctrl,
+                               "free": {"y0": y0, "y_T": yT, "kin": kin, **orb}})
 
 
 class LQRController:
@@ -306,12 +505,15 @@ class LQRController:
     gait the saturated correction gives, in the env's action coordinates (corrections
     around the nominal gait for the gust task, absolute Table 1 coordinates otherwise).
     Without an env, ``predict`` takes the state s = (e, v - v*) in SI units and returns
-    the gait parameter rows (N, 19).
+    the gait parameter rows (N, 19) (the free body: the 12 tangent states and rows (N, 23)
+    of :meth:`LQRDesign.raw_params`).
     """
 
     def __init__(self, design: LQRDesign, env: Any = None):
         self.design = design
         self.engine = None
+        if env is not None and design.body == "free":
+            raise FlapgymValueError("the free-thorax LQR flies no env yet: call predict without one (tangent states)")
         if env is not None:
             eng = getattr(env, "engine", None) or getattr(getattr(env, "unwrapped", None), "engine", None)
             if eng is None:
@@ -329,7 +531,7 @@ class LQRController:
         o = np.atleast_2d(o)
         d = self.design
         if self.engine is None:
-            s = o[:, :6]
+            s = o[:, :d.A.shape[0]]
             out = d.gait_params(s)
         else:
             eng = self.engine

@@ -34,6 +34,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "(default: the gait's thorax pitch at t = 0)")
     p.add_argument("--omega0", type=float, nargs=3, default=None, metavar="W",
                    help="free thorax: initial angular velocity, rad/s, thorax frame (default: the gait's pitch rate at t = 0)")
+    for d, base in (("dphi_m", "stroke amplitude phi_m"), ("dphi_0", "stroke offset phi_0"),
+                    ("dtheta_0", "pitch offset theta_0"), ("dpsi_0", "deviation offset psi_0")):
+        p.add_argument(f"--{d.replace('_', '-')}", type=float, default=None, metavar="RAD", dest=d,
+                       help=f"left-right difference of the {base}, rad: the right wing flies value + d/2, the left "
+                            f"value - d/2 (default: the gait's, 0 in the shipped gaits; docs/model.md, Kinematics)")
     p.add_argument("--wing-centroid", choices=["paper", "physical"], default="paper",
                    help="the paper's halved spanwise wing centroid (default) or the physical one (docs/model.md, wing centroid)")
     p.add_argument("--samples", type=int, default=1001,
@@ -102,9 +107,24 @@ def run(args: argparse.Namespace) -> int:
     if args.omega0 is not None and not np.all(np.isfinite(args.omega0)):
         raise FlapgymValueError(f"--omega0 must be 3 finite numbers (rad/s), got {args.omega0}")
     opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid, body=args.body)
-    r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
-                         options=opts, n_samples=args.samples, check_bounds=not args.allow_out_of_bounds,
-                         R0=R0, omega0=args.omega0)
+    from flapgym.model.gait import DIFF_NAMES, load_gait
+
+    diffs = {k: getattr(args, k) for k in DIFF_NAMES if getattr(args, k) is not None}
+    gait = args.gait
+    if diffs:
+        for k, v in diffs.items():
+            if not np.isfinite(v):
+                raise FlapgymValueError(f"--{k.replace('_', '-')} must be a finite number (rad), got {v!r}")
+        gait = load_gait(args.gait).replace(**diffs)
+    try:
+        r = flapgym.simulate(args.insect, gait, periods=args.periods, abdomen=not args.no_abdomen,
+                             options=opts, n_samples=args.samples, check_bounds=not args.allow_out_of_bounds,
+                             R0=R0, omega0=args.omega0)
+    except FlapgymValueError as e:
+        msg = str(e)
+        for k in diffs:  # the field as the user typed it
+            msg = msg.replace(f"gait.{k} ", f"--{k.replace('_', '-')} ")
+        raise FlapgymValueError(msg) from None
     if args.out is not None:
         _write_series(args.out, r)
     if args.plot is not None:
