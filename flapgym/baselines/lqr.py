@@ -70,7 +70,7 @@ from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import DIFF_NAMES, PARAM_NAMES, Gait, kin_rows, load_gait
 
 __all__ = ["LQRWeights", "LQRDesign", "LQRController", "design_lqr", "DEFAULT_INPUTS", "LONGITUDINAL",
-           "multipliers_json", "FREE_INPUTS", "FREE_STATES", "FREE_GAIT", "FREE_GROUPS", "controllability", "BODIES"]
+           "multipliers_json", "FREE_INPUTS", "FREE_STATES", "FREE_GAIT", "controllability", "BODIES"]
 
 DEFAULT_INPUTS: tuple[str, ...] = ("beta", "phi_m", "theta_0")
 #: the free thorax's default inputs: the symmetric ones and the four left-right wing differences
@@ -297,25 +297,20 @@ def _max_match(a: np.ndarray, b: np.ndarray) -> float:
     return worst
 
 
-#: the free thorax's tangent states grouped by the motion they describe (the labels of
-#: :data:`flapgym.stability.free_floquet.MODE_GROUPS`, and the three positions)
-FREE_GROUPS: dict[str, tuple[int, ...]] = {"x": (0,), "y": (1,), "z": (2,), "roll": (3, 9), "pitch": (4, 10),
-                                           "yaw": (5, 11), "surge": (6,), "sideslip": (7,), "heave": (8,)}
-
-
 def controllability(A: np.ndarray, B: np.ndarray, scales: np.ndarray | None = None, *,
-                    groups: dict[str, tuple[int, ...]] = FREE_GROUPS, tol: float = 1e-8) -> dict[str, Any]:
+                    names: Sequence[str] = FREE_STATES, tol: float = 1e-8) -> dict[str, Any]:
     """Controllability of the map s' = A s + B u (n states, m inputs), in scaled states
     ``scales * s`` (default 1).
 
     ``rank``: rank r of the Kalman matrix C = [B, A B, ..., A^(n-1) B] (singular values above
-    ``tol`` times the largest). Its first r left singular vectors U1 span the controllable
-    subspace (A-invariant), the others U2 its complement; in the basis [U1, U2] the map is
-    block triangular, and ``uncontrollable`` lists the n - r multipliers of U2' A U2 (the
-    modes no input reaches), each with the direction w = U2 z (z its left eigenvector: w' s
-    evolves as rho w' s whatever the inputs) named by the group of ``groups`` holding most
-    of w's norm, and that share. ``stabilisable``: all of them inside the unit circle
-    (|rho| < 1 - 1e-9)."""
+    ``tol`` times the largest). Its first r left singular vectors U1 span the reachable
+    subspace (A-invariant), the others U2 its orthogonal complement; in the basis [U1, U2] the
+    map is block triangular. ``uncontrollable``: the n - r multipliers of U2' A U2 (the modes
+    no input reaches, by decreasing modulus), each ``{"multiplier", "modulus"}``;
+    ``unreachable``: the states (``names``) lying mostly outside the reachable subspace
+    (diag(U2 U2') > 1/2: the directions the inputs cannot move), with ``unreachable_share``
+    that diagonal per state; ``stabilisable``: every uncontrollable multiplier inside the unit
+    circle (|rho| < 1 - 1e-9)."""
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n = A.shape[0]
@@ -328,18 +323,15 @@ def controllability(A: np.ndarray, B: np.ndarray, scales: np.ndarray | None = No
         Ak = As @ Ak
     U, sv, _ = np.linalg.svd(np.hstack(blocks))
     rank = int(np.sum(sv > tol * sv[0])) if sv.size and sv[0] > 0 else 0
-    unc = []
-    if rank < n:
-        U2 = U[:, rank:]
-        rho, Z = np.linalg.eig((U2.T @ As @ U2).T)  # left eigenvectors of U2' A U2
-        for k in np.argsort(-np.abs(rho), kind="stable"):
-            w = np.abs(U2 @ Z[:, k]) ** 2
-            share = {name: float(w[list(idx)].sum()) for name, idx in groups.items()}
-            name = max(share, key=share.get)
-            unc.append({"multiplier": multipliers_json(np.array([rho[k]]))[0], "modulus": float(abs(rho[k])),
-                        "direction": name, "share": share[name] / float(w.sum())})
-    return {"rank": rank, "n": n, "uncontrollable": unc,
-            "stabilisable": all(u["modulus"] < 1.0 - 1e-9 for u in unc)}
+    U2 = U[:, rank:]
+    rho = np.linalg.eigvals(U2.T @ As @ U2) if rank < n else np.zeros(0)
+    rho = rho[np.argsort(-np.abs(rho), kind="stable")]
+    share = np.sum(U2 ** 2, axis=1)
+    return {"rank": rank, "n": n,
+            "uncontrollable": [{"multiplier": multipliers_json(np.array([z]))[0], "modulus": float(abs(z))} for z in rho],
+            "unreachable": [names[i] for i in range(n) if share[i] > 0.5],
+            "unreachable_share": {names[i]: float(share[i]) for i in range(n)},
+            "stabilisable": bool(np.all(np.abs(rho) < 1.0 - 1e-9))}
 
 
 def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[str] | None = None,
@@ -373,9 +365,11 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
         raise FlapgymValueError("inputs must name at least one gait parameter")
     allowed = [p for p in PARAM_NAMES if p != "psi_N"] + (list(DIFF_NAMES) if free else [])
     for n in inputs:
+        if n in DIFF_NAMES and not free:
+            raise FlapgymValueError(f"LQR input {n!r} is a wing difference, an input of the free thorax only "
+                                    "(--body free, body='free')")
         if n not in allowed:
-            hint = " (the wing differences are inputs of the free body: body='free')" if n in DIFF_NAMES else ""
-            raise FlapgymValueError(f"unknown LQR input {n!r}; allowed: {allowed}{hint}")
+            raise FlapgymValueError(f"unknown LQR input {n!r}; allowed: {allowed}")
     if len(set(inputs)) != len(inputs):
         raise FlapgymValueError(f"LQR inputs repeat: {list(inputs)}")
     from flapgym.sim.simulate import resolve
@@ -483,10 +477,11 @@ def _design_free(insect: Any, gait: Any, inputs: tuple[str, ...], weights: LQRWe
             "symmetric": controllability(A, B[:, sym], scales) if sym else None,
             "all_inputs": list(inputs), "all": controllability(A, B, scales)}
     if not ctrl["all"]["stabilisable"]:
-        bad = ", ".join(f"{u['direction']} (|rho| {u['modulus']:.3g})" for u in ctrl["all"]["uncontrollable"]
-                        if u["modulus"] >= 1.0 - 1e-9)
-        raise FlapgymValueError(f"the free wingbeat map is not stabilisable with inputs {list(inputs)}: "
-                                f"rank {ctrl['all']['rank']}/12, uncontrollable unstable or neutral directions {bad}")
+        c = ctrl["all"]
+        bad = ", ".join(f"{u['modulus']:.3g}" for u in c["uncontrollable"] if u["modulus"] >= 1.0 - 1e-9)
+        raise FlapgymValueError(f"the free wingbeat map is not stabilisable with inputs {list(inputs)}: rank "
+                                f"{c['rank']}/12, the inputs cannot move {', '.join(c['unreachable']) or 'a combination'}"
+                                f" and leave multipliers of modulus {bad}")
     Q, R = weights.Q_free(), weights.R(len(inputs))
     P = _riccati(A, B, Q, R, inputs)
     K = _gains(A, B, P, R)

@@ -111,9 +111,10 @@ def run(args: argparse.Namespace) -> int:
             r = c[key]
             if r is None:
                 continue
-            unc = ", ".join(f"{u['direction']} (|rho| {u['modulus']:.3g})" for u in r["uncontrollable"])
+            unc = ", ".join(f"{u['modulus']:.3g}" for u in r["uncontrollable"])
             print(f"controllability rank of the 12-state map, {label}: {r['rank']}/{r['n']}"
-                  + (f"; uncontrollable: {unc}" if unc else "") + ("" if r["stabilisable"] else "; not stabilisable"))
+                  + (f"; the inputs cannot move {' '.join(r['unreachable'])}, uncontrollable multipliers |rho| {unc}"
+                     if unc else "") + ("" if r["stabilisable"] else "; not stabilisable"))
         print("K (rows: inputs; columns: x y z [rad/m], dR1 dR2 dR3 [rad/rad], v1 v2 v3 [rad/(m/s)], "
               "W1 W2 W3 [rad/(rad/s)]):")
     else:

@@ -295,6 +295,13 @@ for c in ("simulate", "floquet", "lqr"):  # a monarch gait on a hawkmoth: the pa
 case("lqr-default-gait-pairing", ["lqr", "--insect", "hawkmoth"], ["for the hawkmoth", "f fits the monarch"])
 case("lqr-position-scale", ["lqr", "--position-scale", "-1"], ["--position-scale", "(0, 1000]"])
 case("lqr-inputs", ["lqr", "--inputs", "bogus"], ["--inputs", "unknown LQR input 'bogus'"])
+case("lqr-body", ["lqr", "--body", "tumbling"], ["--body must be one of prescribed, free", "'tumbling'"])
+case("lqr-attitude-scale-prescribed", ["lqr", "--attitude-scale", "0.1"], ["--attitude-scale", "needs --body free"])
+case("lqr-rate-scale", ["lqr", "--body", "free", "--rate-scale", "0"], ["--rate-scale", "(0, 1000]"])
+case("lqr-difference-prescribed", ["lqr", "--inputs", "dphi_m"], ["--inputs", "'dphi_m'", "--body free"])
+case("simulate-dphi-m", ["simulate", "--gait", "monarch-hover", "--dphi-m", "2"],
+     ["--dphi-m = 2", "dphi_m must lie in [-1.2146, 1.2146]"])
+case("simulate-dtheta-0-nan", ["simulate", "--gait", "monarch-hover", "--dtheta-0", "nan"], ["--dtheta-0", "finite"])
 case("floquet-rtol-above", ["floquet", "--rtol", "0.002"], ["--rtol", "(0, 0.001]"])
 # checks before the work
 case("robustness-plot-file", ["robustness", "--plot", "{plainfile}"], ["--plot", "not a directory"])
