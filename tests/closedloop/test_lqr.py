@@ -92,5 +92,8 @@ def test_cli_help_defaults_are_the_library_defaults():
     helps = {a.dest: a.help for a in sub._actions}
     w = LQRWeights()
     assert f"default {' '.join(DEFAULT_INPUTS)})" in helps["inputs"]
-    for k in ("position_scale", "velocity_scale", "input_scale"):
+    for k in ("position_scale", "velocity_scale", "input_scale", "attitude_scale", "rate_scale"):
         assert f"(default {getattr(w, k)})" in helps[k]
+    from flapgym.baselines.lqr import FREE_INPUTS
+
+    assert f"--body free adds the wing differences {' '.join(FREE_INPUTS[len(DEFAULT_INPUTS):])};" in helps["inputs"]

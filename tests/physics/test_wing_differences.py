@@ -20,7 +20,7 @@ from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import DIFF_NAMES, Gait, kin_rows, load_gait
 from flapgym.model.insect import load_insect
 from flapgym.physics import layout as L
-from flapgym.physics.kinematics import frames_of
+from flapgym.physics.kinematics import angles_of, frames_of
 from flapgym.physics.so3 import logm_so3
 from flapgym.sim.free import initial_free_state, state_parts
 from flapgym.sim.simulate import ModelOptions, Simulator
@@ -85,6 +85,8 @@ def test_each_wing_flies_its_own_symmetric_gait():
 def _fly(model, gait, y0, periods=1, rtol=None):
     sim = Simulator("monarch", ModelOptions(body="free") if model == "free" else ModelOptions(), rtol=rtol)
     kin = gait.kin()
+    if model == "passive":  # a soft spring on the free abdomen pitch (any law: the identities hold for each)
+        kin[L.K_SPRING_K] = 1e-4
     T = gait.T
     st, yT, ye, _ = sim.flow(kin, y0, 0.0, periods * T, model=model, t_eval=np.linspace(0.0, periods * T, 21))
     assert st == 0
@@ -94,10 +96,12 @@ def _fly(model, gait, y0, periods=1, rtol=None):
 def _start(model, gait):
     if model == "free":
         return initial_free_state(gait.kin(), (0.0, 0.0, 0.0), gait.v0)
+    if model == "passive":  # the abdomen starting on the gait's law
+        return np.r_[0.0, 0.0, 0.0, gait.v0, angles_of(gait.kin(), 0.0)[12:14]]
     return np.r_[0.0, 0.0, 0.0, gait.v0]
 
 
-@pytest.mark.parametrize("model", ["prescribed", "free"])
+@pytest.mark.parametrize("model", ["prescribed", "passive", "free"])
 def test_mirrored_gaits_fly_mirrored_flights(model):
     """d and -d: lateral position and velocity (and for the free thorax roll and yaw: M R M,
     W1, W3) opposite, longitudinal equal to round-off, along the whole flight."""
@@ -117,10 +121,12 @@ def test_mirrored_gaits_fly_mirrored_flights(model):
     else:
         s = np.abs(ya).max(axis=0)
         assert np.abs(ya[:, 4]).max() > 1e-4
-        assert np.allclose(ya * [1, -1, 1, 1, -1, 1], yb, rtol=0, atol=1e-10 * s.max())
+        odd = np.ones(ya.shape[1])
+        odd[[1, 4]] = -1.0  # y, ydot (the passive abdomen pitch is even)
+        assert np.allclose(ya * odd, yb, rtol=0, atol=1e-10 * s.max())
 
 
-@pytest.mark.parametrize("model", ["prescribed", "free"])
+@pytest.mark.parametrize("model", ["prescribed", "passive", "free"])
 def test_two_wing_path_equals_the_symmetric_shortcuts(model):
     """A difference of 1e-300 rad changes no angle, but switches the symmetric shortcuts off
     (both wings evaluated, all their lift switches watched and located): at rel 1e-10 the
