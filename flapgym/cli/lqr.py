@@ -40,8 +40,8 @@ def register(subparsers: Any) -> None:
                    help="task whose optimizer gait is the default (monarch-hover)")
     p.add_argument("--insect", default="monarch", help="insect name or file (default monarch)")
     p.add_argument("--inputs", nargs="+", default=None, metavar="PARAM",
-                   help="gait parameters the controller corrects (default beta phi_m theta_0; --body free adds "
-                        "the wing differences dphi_m dphi_0 dtheta_0 dpsi_0)")
+                   help="gait parameters the controller corrects (--body free adds the wing differences "
+                        "dphi_m dphi_0 dtheta_0 dpsi_0; default beta phi_m theta_0)")
     p.add_argument("--position-scale", type=float, default=None, metavar="M",
                    help="Bryson scale of the position error, m (default 0.005)")
     p.add_argument("--velocity-scale", type=float, default=None, metavar="M/S",

@@ -18,7 +18,7 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError, SimulationError
 from flapgym.sim.limits import MAX_PERIODS, MAX_SAMPLE_POINTS, MAX_SAMPLES
-from flapgym.model.gait import Gait, load_gait
+from flapgym.model.gait import DIFF_NAMES, Gait, load_gait
 from flapgym.model.insect import (
     BODY_RATE_FRAMES, WING_CENTROIDS, Insect, _check_choice, insect_names, load_insect, monarch,
 )
@@ -784,6 +784,8 @@ def simulate(
     settings = options.to_dict()
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
+    if isinstance(k, Gait) and not k.symmetric:  # the left-right differences flown (docs/model.md, Kinematics)
+        settings["wing_differences"] = {n: getattr(k, n) for n in DIFF_NAMES}
     if isinstance(k, Gait) and not check_bounds and k.violations(ins_obj.f_n):
         settings["out_of_bounds"] = k.violations(ins_obj.f_n)  # an experiment outside Table 1: said in the result
     thA = thAd = None

@@ -165,3 +165,18 @@ def test_larger_right_stroke_rolls_left():
         Rb, Rr = state_parts(y_b)["R"], state_parts(y_r)["R"]
         rot = logm_so3(Rr @ Rb.T)
         assert rot[0] < 0.0, (frac, rot)
+
+
+def test_cli_simulate_flies_the_differences(capsys):
+    """``flapgym simulate --dphi-m`` flies the gait with that difference (the API's numbers) and
+    says so in its settings."""
+    import json
+
+    from flapgym.cli import main
+
+    assert main(["simulate", "--gait", "monarch-hover", "--dphi-m", "0.05", "--samples", "11", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    api = flapgym.simulate("monarch", HOVER.replace(dphi_m=0.05), n_samples=11)
+    assert d["settings"]["wing_differences"] == {"dphi_m": 0.05, "dphi_0": 0.0, "dtheta_0": 0.0, "dpsi_0": 0.0}
+    assert d["v_T"] == api.v_T.tolist() and d["v_T"][1] != 0.0
+    assert "wing_differences" not in flapgym.simulate("monarch", "monarch-hover", n_samples=11).settings
