@@ -375,6 +375,9 @@ def design_lqr(insect: Any = "monarch", gait: Any = None, *, inputs: Sequence[st
     from flapgym.sim.simulate import resolve
 
     if free:
+        if gait is None and task != "monarch-hover":
+            raise FlapgymValueError(f"body='free' (--body free) has a default gait for the hover only ({FREE_GAIT}); "
+                                    f"for task {task!r} give the gait (--gait) whose free orbit to linearise at")
         return _design_free(insect, gait, inputs, weights, param_step, options, allow_out_of_bounds)
 
     source = gait

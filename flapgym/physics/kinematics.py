@@ -50,6 +50,18 @@ def _fourier(kin, j, t, f):
     return a0, a1, a2
 
 
+@njit(**_JIT, inline="always")
+def _stroke_wave(K, w, t):
+    """u = K cos(w t) of eq 4, its two derivatives, q = 1 - u^2 and sqrt(q)."""
+    c = np.cos(w * t)
+    s = np.sin(w * t)
+    u = K * c
+    u1 = -K * w * s
+    u2 = -K * w * w * c
+    q = 1.0 - u * u
+    return u, u1, u2, q, np.sqrt(q)
+
+
 @njit(**_JIT)
 def angles(kin, t):
     """Kinematic angles and their derivatives at time t (s).
@@ -63,13 +75,7 @@ def angles(kin, t):
         # flapping, eq 4
         K = kin[K_PHI_K]
         am = kin[K_PHI_M] / np.arcsin(K)
-        c = np.cos(w * t)
-        s = np.sin(w * t)
-        u = K * c
-        u1 = -K * w * s
-        u2 = -K * w * w * c
-        q = 1.0 - u * u
-        sq = np.sqrt(q)
+        u, u1, u2, q, sq = _stroke_wave(K, w, t)
         phi = am * np.arcsin(u) + kin[K_PHI_0]
         phi1 = am * u1 / sq
         phi2 = am * (u2 / sq + u * u1 * u1 / (q * sq))
@@ -152,16 +158,9 @@ def mirrored_wings(fr):
 def stroke_half_difference(kin, t):
     """Half the right-minus-left flapping angle of a parametric gait and its two derivatives
     (rad, rad/s, rad/s^2): from eq 4, ``(dphi_m asin(phi_K cos wt) / asin(phi_K) + dphi_0) / 2``."""
-    w = TWO_PI * kin[K_F]
     K = kin[K_PHI_K]
     am = 0.5 * kin[K_DPHI_M] / np.arcsin(K)
-    c = np.cos(w * t)
-    s = np.sin(w * t)
-    u = K * c
-    u1 = -K * w * s
-    u2 = -K * w * w * c
-    q = 1.0 - u * u
-    sq = np.sqrt(q)
+    u, u1, u2, q, sq = _stroke_wave(K, TWO_PI * kin[K_F], t)
     return (am * np.arcsin(u) + 0.5 * kin[K_DPHI_0], am * u1 / sq,
             am * (u2 / sq + u * u1 * u1 / (q * sq)))
 

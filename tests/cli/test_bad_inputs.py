@@ -297,6 +297,7 @@ case("lqr-position-scale", ["lqr", "--position-scale", "-1"], ["--position-scale
 case("lqr-inputs", ["lqr", "--inputs", "bogus"], ["--inputs", "unknown LQR input 'bogus'"])
 case("lqr-body", ["lqr", "--body", "tumbling"], ["--body must be one of prescribed, free", "'tumbling'"])
 case("lqr-attitude-scale-prescribed", ["lqr", "--attitude-scale", "0.1"], ["--attitude-scale", "needs --body free"])
+case("lqr-free-climb-default", ["lqr", "--body", "free", "--task", "monarch-climb"], ["--body free", "--gait"])
 case("lqr-rate-scale", ["lqr", "--body", "free", "--rate-scale", "0"], ["--rate-scale", "(0, 1000]"])
 case("lqr-difference-prescribed", ["lqr", "--inputs", "dphi_m"], ["--inputs", "'dphi_m'", "--body free"])
 case("simulate-dphi-m", ["simulate", "--gait", "monarch-hover", "--dphi-m", "2"],
