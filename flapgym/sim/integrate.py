@@ -19,7 +19,7 @@ from flapgym.physics.dynamics import switch_values
 from flapgym.sim import _aot
 from flapgym.sim.models import (
     classify_state, derivative_after_switches, end_saltation, is_variational, jacobian, jacobian_max_age,
-    jump_correction, jumps, MODEL_STATE_SIZE, model_accept, model_dense, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
+    jump_correction, jumps, MODEL_STATE_SIZE, N_VEL_MAX, model_accept, model_dense, model_rhs, n_active_switch, n_switch, node_at, partner, saltation_apply,
     switch_saltation,
 )
 
@@ -364,7 +364,7 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     sother = np.empty(cap)
     jwk = np.empty((9, 4 * cap))
     jmap = np.empty((4, 2, 4, n))
-    cwk = np.empty((4, 6))
+    cwk = np.empty((4, N_VEL_MAX))
     Dn = np.empty((cap, 4, n))
     y13 = np.empty(n)
     y23 = np.empty(n)
@@ -372,7 +372,7 @@ def dp5_kernel(model, kin, ins, t0, t1, y0, rtol, atol, h0, max_steps, t_eval, y
     sv = np.empty((4, ns))
     corr = np.zeros(n)
     cerr = np.zeros(n)
-    Ajac = np.zeros((6, 6))
+    Ajac = np.zeros((N_VEL_MAX, N_VEL_MAX))
     tjac = -np.inf
     jac_age = jacobian_max_age(model, kin)
     tmp2 = np.empty(n)

@@ -3,7 +3,8 @@
 ``MODEL_PRESCRIBED`` (0): 6 states (x, xdot), all attitudes prescribed (paper eq 18);
 ``MODEL_VARIATIONAL`` (1, 2): plus the fundamental matrix (Floquet); ``MODEL_PASSIVE`` (3):
 plus the free abdomen pitch; ``MODEL_FREE`` (4): the free thorax (attitude and angular
-velocity as state, integrated on SO(3); :mod:`flapgym.physics.free`). What differs between models are the hooks at the end of this
+velocity as state, integrated on SO(3); :mod:`flapgym.physics.free`); ``MODEL_FREE_PASSIVE`` (5):
+the free thorax with the passive abdomen's pitch as state (:mod:`flapgym.physics.free_passive`). What differs between models are the hooks at the end of this
 file (``model_rhs``, ``model_frames``, ``model_jump_accel``, ``jacobian``,
 ``saltation_terms``, ``sample_outputs_at``): each is a table from model code to a compiled
 function, and the choice is made when a kernel is compiled for one model (the code is a
@@ -30,6 +31,9 @@ from flapgym.physics.dynamics import classify, position_rhs, rhs_prescribed, sam
 from flapgym.physics.kinematics import frames
 from flapgym.physics.passive import passive_frames, passive_jump, rhs_passive, sample_outputs_passive
 from flapgym.physics.free import fold, free_frames, free_jump_map, rhs_free, sample_outputs_free, symmetric
+from flapgym.physics.free_passive import (
+    free_passive_frames, free_passive_jump_map, rhs_free_passive, sample_outputs_free_passive,
+)
 from flapgym.physics.layout import (
     I_BODYRATE, I_M, I_MUL, I_MUR, I_NST, I_RHO, I_ST,
 )
@@ -38,7 +42,7 @@ from flapgym.physics.so3 import add, cross, mm, mtv, mv
 __all__ = [
     "rhs", "n_switch", "classify_state", "node_at", "jumps", "partner", "jacobian_max_age", "derivative_after_switches", "jump_correction", "jacobian",
     "n_active_switch", "velocity_jacobian", "station_jacobian", "saltation_terms", "saltation_apply", "switch_saltation", "end_saltation",
-    "is_variational", "MODEL_FREE", "model_accept", "model_dense", "jump_map", "jump_combine", "model_rhs", "model_frames", "model_jump_accel", "sample_outputs_at", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
+    "is_variational", "MODEL_FREE", "MODEL_FREE_PASSIVE", "N_VEL_MAX", "is_free", "model_accept", "model_dense", "jump_map", "jump_combine", "model_rhs", "model_frames", "model_jump_accel", "sample_outputs_at", "MODEL_PASSIVE", "n_vel", "vel_index", "pos_index", "MODEL_PRESCRIBED", "MODEL_VARIATIONAL", "MODEL_VARIATIONAL_PLAIN", "MODEL_STATE_SIZE",
 ]
 
 MODEL_PRESCRIBED = 0
@@ -55,8 +59,13 @@ MODEL_PASSIVE = 3
 #: 21 states: (x, xdot, R (9), W, theta), the thorax free (``flapgym.physics.free``: layout
 #: there; theta the integrator's chart coordinate, folded into R after every step)
 MODEL_FREE = 4
+#: 23 states: the free thorax's 21, then theta_A, theta_A' (the abdomen's relative pitch free
+#: under the spring-damper in ``kin``; :mod:`flapgym.physics.free_passive`)
+MODEL_FREE_PASSIVE = 5
 MODEL_STATE_SIZE = {MODEL_PRESCRIBED: 6, MODEL_VARIATIONAL: 42, MODEL_VARIATIONAL_PLAIN: 42, MODEL_PASSIVE: 8,
-                    MODEL_FREE: 21}
+                    MODEL_FREE: 21, MODEL_FREE_PASSIVE: 23}
+#: the most velocity-like states of any model (:func:`n_vel`): the integrator's work arrays
+N_VEL_MAX = 7
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
@@ -107,8 +116,16 @@ def is_variational(model):
 
 
 @njit(**_JIT)
+def is_free(model):
+    """Whether ``model`` flies the free thorax (states 6..20 its attitude, rate and chart coordinate)."""
+    return model == MODEL_FREE or model == MODEL_FREE_PASSIVE
+
+
+@njit(**_JIT)
 def n_vel(model):
     """Number of velocity-like states (their derivatives jump at a switch)."""
+    if model == MODEL_FREE_PASSIVE:
+        return 7
     if model == MODEL_FREE:
         return 6
     return 4 if model == MODEL_PASSIVE else 3
@@ -116,10 +133,13 @@ def n_vel(model):
 
 @njit(**_JIT)
 def vel_index(model, i):
-    """State index of velocity-like state i: xdot_1..3 (3, 4, 5), theta_A' (7), W_1..3 (15..17)."""
+    """State index of velocity-like state i: xdot_1..3 (3, 4, 5), theta_A' (7; 22 with the free
+    thorax), W_1..3 (15..17)."""
     if i < 3:
         return 3 + i
-    return 12 + i if model == MODEL_FREE else 7
+    if is_free(model):
+        return 12 + i if i < 6 else 22
+    return 7
 
 
 @njit(**_JIT)
@@ -128,13 +148,15 @@ def pos_index(model, i):
     free thorax's chart coordinate theta, whose derivative is W to first order in theta)."""
     if i < 3:
         return i
-    return 15 + i if model == MODEL_FREE else 6
+    if is_free(model):
+        return 15 + i if i < 6 else 21
+    return 6
 
 
 @njit(**_JIT)
 def _lateral(model, i):
     """Whether velocity-like state i is lateral (odd under the mirror y -> -y): xdot_2, W_1, W_3."""
-    return i == 1 or (model == MODEL_FREE and (i == 3 or i == 5))
+    return i == 1 or (is_free(model) and (i == 3 or i == 5))
 
 
 def rhs(model, t, y, kin, ins, aux, dy):
@@ -166,7 +188,7 @@ def mirror_symmetric(model, y):
     """Whether the state's flight is mirror-symmetric (the left wing's airflow the right's
     mirror image): zero lateral velocity; the free thorax also only pitching
     (:func:`flapgym.physics.free.symmetric`)."""
-    if model == MODEL_FREE:
+    if is_free(model):
         return symmetric(y)
     return y[4] == 0.0
 
@@ -294,7 +316,7 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
     (new signs) and A times the velocity correction; positions' derivative is the
     corrected velocity itself. First order in the correction (~1e-5 m/s). Returns False
     (nothing written) for models where a fresh evaluation is needed instead."""
-    if model == MODEL_PASSIVE or model == MODEL_FREE or is_variational(model):
+    if model == MODEL_PASSIVE or is_free(model) or is_variational(model):
         return False
     for i in range(6):
         acc = K6[i]
@@ -691,6 +713,11 @@ def _frames_free(kin, t, y):
 
 
 @njit(**_JIT, inline="always")
+def _frames_free_passive(kin, t, y):
+    return free_passive_frames(kin, t, y)
+
+
+@njit(**_JIT, inline="always")
 def _jump_accel_plain(ins, fr, da, row):
     row[3] = da[0]
     row[4] = da[1]
@@ -717,6 +744,11 @@ def _sample_plain(t, x, v, y, kin, ins, aux, out):
 @njit(**_JIT, inline="always")
 def _sample_free(t, x, v, y, kin, ins, aux, out):
     sample_outputs_free(t, x, v, y, kin, ins, aux, out)
+
+
+@njit(**_JIT, inline="always")
+def _sample_free_passive(t, x, v, y, kin, ins, aux, out):
+    sample_outputs_free_passive(t, x, v, y, kin, ins, aux, out)
 
 
 @njit(**_JIT, inline="always")
@@ -762,27 +794,34 @@ def _sample_passive(t, x, v, y, kin, ins, aux, out):
 model_rhs = _by_model("model_rhs", 6, {
     MODEL_PRESCRIBED: rhs_prescribed, MODEL_VARIATIONAL: rhs_variational,
     MODEL_VARIATIONAL_PLAIN: rhs_variational, MODEL_PASSIVE: rhs_passive, MODEL_FREE: rhs_free,
+    MODEL_FREE_PASSIVE: rhs_free_passive,
 })
 #: The frames (attitudes and rates) at (t, y): the passive model takes the abdomen's from the state.
-model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive, MODEL_FREE: _frames_free},
+model_frames = _by_model("model_frames", 3, {MODEL_PASSIVE: _frames_passive, MODEL_FREE: _frames_free,
+                                             MODEL_FREE_PASSIVE: _frames_free_passive},
                          default=_frames_plain)
 #: Write the jump of the velocity-like derivatives for a jump ``da`` of the aerodynamic
 #: acceleration into ``row`` (n,) (the passive model through its mass matrix).
 model_jump_accel = _by_model("model_jump_accel", 4, {MODEL_PASSIVE: _jump_accel_passive}, default=_jump_accel_plain)
 #: The sampled outputs at one grid point ``y`` (the passive model's abdomen from the state;
 #: ``aux`` the true-sign aux of :func:`flapgym.physics.dynamics.live_aux`).
-sample_outputs_at = _by_model("sample_outputs_at", 8, {MODEL_PASSIVE: _sample_passive, MODEL_FREE: _sample_free},
+sample_outputs_at = _by_model("sample_outputs_at", 8, {MODEL_PASSIVE: _sample_passive, MODEL_FREE: _sample_free,
+                                                       MODEL_FREE_PASSIVE: _sample_free_passive},
                               default=_sample_plain)
 #: The jump map of :func:`jumps` at one node (``jump_map(model, ins, fr, sym, M)``, M (2, 4, n)):
 #: the free thorax's station forces also move its W row through their root moments.
-jump_map = _by_model("jump_map", 4, {MODEL_FREE: free_jump_map}, default=_jump_map, pass_model=True)
+jump_map = _by_model("jump_map", 4, {MODEL_FREE: free_jump_map, MODEL_FREE_PASSIVE: free_passive_jump_map},
+                     default=_jump_map, pass_model=True)
 #: One jump row from the map: ``jump_combine(model, M[wing], d1, d3, r, row)`` (r the station radius).
-jump_combine = _by_model("jump_combine", 5, {MODEL_FREE: _combine_free}, default=_combine_plain)
+jump_combine = _by_model("jump_combine", 5, {MODEL_FREE: _combine_free, MODEL_FREE_PASSIVE: _combine_free},
+                         default=_combine_plain)
 #: After an accepted step, in place on the new state ``y`` and its derivative ``k0`` (the free
 #: thorax folds its chart coordinate into R: the attitude stays on SO(3)); nothing for the others.
-model_accept = _by_model("model_accept", 2, {MODEL_FREE: _accept_free}, default=_no_accept)
+model_accept = _by_model("model_accept", 2, {MODEL_FREE: _accept_free, MODEL_FREE_PASSIVE: _accept_free},
+                         default=_no_accept)
 #: On a dense-output row in place (the free thorax folds its chart coordinate into R).
-model_dense = _by_model("model_dense", 1, {MODEL_FREE: _dense_free}, default=_no_dense)
+model_dense = _by_model("model_dense", 1, {MODEL_FREE: _dense_free, MODEL_FREE_PASSIVE: _dense_free},
+                        default=_no_dense)
 jacobian = _by_model("jacobian", 9, {
     MODEL_VARIATIONAL: _jacobian_analytic, MODEL_VARIATIONAL_PLAIN: _jacobian_analytic,
 }, default=_jacobian_fd, pass_model=True)

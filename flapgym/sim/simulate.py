@@ -30,7 +30,7 @@ from flapgym.sim.core import (
 from flapgym.sim.core import objective as _objective
 from flapgym.sim.integrate import STATUS_MESSAGES, dp5
 from flapgym.sim.models import (
-    MODEL_FREE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
+    MODEL_FREE, MODEL_FREE_PASSIVE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_STATE_SIZE, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN,
 )
 
 __all__ = [
@@ -65,6 +65,7 @@ MODELS = {
     "variational": MODEL_VARIATIONAL,
     "variational-plain": MODEL_VARIATIONAL_PLAIN,
     "free": MODEL_FREE,
+    "free-passive": MODEL_FREE_PASSIVE,
 }
 _L_MONARCH = monarch().l
 #: thorax models of :class:`ModelOptions`: ``"prescribed"`` (the paper's R(t)) or ``"free"``
@@ -353,10 +354,11 @@ def _model_atol(ins: np.ndarray, options: ModelOptions, model: int) -> np.ndarra
     """Absolute tolerances of ``model``'s state (positions scaled by wing length)."""
     if model == MODEL_PASSIVE:
         return np.r_[_atol(ins, options), options.atol_v * 1e-1, options.atol_v * 1e1]
-    if model == MODEL_FREE:
+    if model == MODEL_FREE or model == MODEL_FREE_PASSIVE:
         # R's entries never carry error (zero derivative: the step moves theta); W and theta
-        # as the passive model's theta_A' and theta_A
-        return np.r_[_atol(ins, options), np.ones(9), np.full(3, options.atol_v * 1e1), np.full(3, options.atol_v * 1e-1)]
+        # as the passive model's theta_A' and theta_A (and so the free passive abdomen's)
+        a = np.r_[_atol(ins, options), np.ones(9), np.full(3, options.atol_v * 1e1), np.full(3, options.atol_v * 1e-1)]
+        return a if model == MODEL_FREE else np.r_[a, options.atol_v * 1e-1, options.atol_v * 1e1]
     return _atol(ins, options, MODEL_STATE_SIZE[model])
 
 
@@ -514,7 +516,8 @@ class Simulator:
         ``states``: (N, 6) or (6,) = (x, xdot) inertial; (N, 8) = (x, xdot, theta_A,
         theta_A') for ``model="passive"`` (the kinematics carry the spring-damper law);
         (N, 21) = (x, xdot, R, W, theta) for ``model="free"`` (:mod:`flapgym.sim.free` builds
-        them; theta zero; no wind);
+        them; theta zero; no wind); (N, 23) = the same and theta_A, theta_A' for
+        ``model="free-passive"`` (the kinematics carry the spring-damper law);
         (N, 42) = (x, xdot, Psi) for ``model="variational"`` (or ``"variational-plain"``,
         without saltation), which gives ``y_T`` only (no objective). ``n_samples``
         points per wingbeat for the objective's trapezoid (default: the simulator's).
@@ -552,7 +555,7 @@ class Simulator:
             periods = _check_periods(periods, n_samples)
         want = bool(objective) and mid != MODEL_VARIATIONAL and mid != MODEL_VARIATIONAL_PLAIN
         outputs = bool(outputs)
-        if wind is not None and mid == MODEL_FREE:
+        if wind is not None and (mid == MODEL_FREE or mid == MODEL_FREE_PASSIVE):
             # the energy's frame change below assumes body-relative parts periodic in time
             raise FlapgymValueError("wind is not supported with model='free' (give the air-relative velocity instead)")
         if wind is not None:

@@ -50,10 +50,14 @@ def _parts(ins):
 
 def _momenta(ins, kin, t, y):
     """Total linear momentum and angular momentum about the inertial origin of the four bodies
-    (inertial frame), computed from the body velocities directly (not from the model's rows)."""
+    (inertial frame), computed from the body velocities directly (not from the model's rows).
+    A 23-number state carries the passive abdomen's pitch: the abdomen's attitude and rate from it."""
     p = state_parts(y)
     x, R, v, W = p["x"], p["R"], p["v"], p["omega"]
     fr = frames_of(kin, t)
+    if "theta_A" in p:
+        c, s = np.cos(p["theta_A"]), np.sin(p["theta_A"])
+        fr = tuple(fr[:9]) + ((c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c), (0.0, float(p["theta_A_dot"]), 0.0), (0.0, 0.0, 0.0))
     mB, JB = ins[L.I_MB], ins[L.I_JB:L.I_JB + 9].reshape(3, 3)
     P = mB * v
     H = np.cross(x, mB * v) + R @ JB @ W
