@@ -5,7 +5,32 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "add_spring_args", "spring_from_args"]
+
+
+def add_spring_args(p: argparse.ArgumentParser, default: str = "the paper's fit for the gait") -> None:
+    """The spring-damper flags of the passive abdomen (``flapgym passive``, ``simulate``, ``floquet``)."""
+    p.add_argument("--k", type=float, default=None, help=f"spring constant (N m/rad), >= 0 (default: {default})")
+    p.add_argument("--c", type=float, default=None,
+                   help=f"damping (N m s/rad), >= 0 (default: {default}, negative for the climb)")
+    p.add_argument("--tau0", type=float, default=None, help="preload torque (N m)")
+    p.add_argument("--allow-negative", action="store_true",
+                   help="accept a negative --k or --c (an energy-injecting joint, as the paper's climb fit)")
+
+
+def spring_from_args(args: argparse.Namespace, fitted: tuple[float, float, float]) -> tuple[float, float, float]:
+    """(k, c, tau_0) from the flags of :func:`add_spring_args`, each defaulting to ``fitted``;
+    checked (a negative k or c only with --allow-negative)."""
+    from flapgym.cli._checks import check_float
+    from flapgym.errors import FlapgymValueError
+
+    for flag, v in (("--k", args.k), ("--c", args.c), ("--tau0", args.tau0)):
+        check_float(flag, v, -1.0, 1.0)  # N m per rad (or rad/s): the paper's fits are ~1e-4 and smaller
+        if flag != "--tau0" and v is not None and v < 0 and not args.allow_negative:
+            raise FlapgymValueError(f"{flag} must be >= 0 (a spring or damper that injects energy), got {v:g}; "
+                                    "add --allow-negative to fly it anyway")
+    k0, c0, t0 = fitted
+    return (k0 if args.k is None else args.k, c0 if args.c is None else args.c, t0 if args.tau0 is None else args.tau0)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -13,12 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Let theta_A move freely under tau_A2 = -k theta_A - c theta_A' + tau_0 (default: the "
                                    "paper's fit for the gait) and compare with the prescribed undulation.")
     p.add_argument("--gait", choices=["monarch-hover", "monarch-climb"], default="monarch-hover")
-    p.add_argument("--k", type=float, default=None, help="spring constant (N m/rad), >= 0 (default: the paper's fit)")
-    p.add_argument("--c", type=float, default=None,
-                   help="damping (N m s/rad), >= 0 (default: the paper's fit, negative for the climb)")
-    p.add_argument("--tau0", type=float, default=None, help="preload torque (N m)")
-    p.add_argument("--allow-negative", action="store_true",
-                   help="accept a negative --k or --c (an energy-injecting joint, as the paper's climb fit)")
+    add_spring_args(p, "the paper's fit")
     p.add_argument("--wingbeats", type=int, default=30, help="wingbeats to fly, 2 to 2000 (default 30)")
     p.add_argument("--plot", type=Path, default=None, help="PNG of theta_A, passive vs prescribed")
     p.add_argument("--json", action="store_true")
@@ -29,23 +49,15 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from flapgym.cli import print_json
-    from flapgym.errors import FlapgymValueError
     from flapgym.passive import FITTED, SpringDamperLaw, fly_until_diverged, passive_study
 
-    from flapgym.cli._checks import check_float, check_int, check_out_file
+    from flapgym.cli._checks import check_int, check_out_file
 
     check_int("--wingbeats", args.wingbeats, 2, 2000)
-    for flag, v in (("--k", args.k), ("--c", args.c), ("--tau0", args.tau0)):
-        check_float(flag, v, -1.0, 1.0)  # N m per rad (or rad/s): the paper's fits are ~1e-4 and smaller
-        if flag != "--tau0" and v is not None and v < 0 and not args.allow_negative:
-            raise FlapgymValueError(f"{flag} must be >= 0 (a spring or damper that injects energy), got {v:g}; "
-                                    "add --allow-negative to fly it anyway")
-    args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{args.gait}-passive.png")
     case = args.gait.split("-")[1]
-    k0, c0, t0 = FITTED[case]
-    law = SpringDamperLaw(k0 if args.k is None else args.k, c0 if args.c is None else args.c,
-                          t0 if args.tau0 is None else args.tau0,
-                          allow_negative=True)  # user values were checked above; the paper's climb c < 0
+    spring = spring_from_args(args, FITTED[case])
+    args.plot = check_out_file("--plot", args.plot, (".png", ".pdf", ".svg"), default_name=f"{args.gait}-passive.png")
+    law = SpringDamperLaw(*spring, allow_negative=True)  # user values were checked above; the paper's climb c < 0
     s = passive_study(case, law, wingbeats=args.wingbeats)
     if args.plot is not None:
         import flapgym

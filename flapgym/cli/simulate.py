@@ -23,6 +23,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--insect", default=None, help="monarch, hawkmoth, bumblebee, fruitfly or an insect YAML file (default: the gait's insect)")
     p.add_argument("--gait", required=True, help="shipped gait name or gait file")
     p.add_argument("--no-abdomen", action="store_true", help="hold theta_A at theta_A0 (no undulation)")
+    p.add_argument("--passive-abdomen", action="store_true",
+                   help="the abdomen's pitch free under the spring-damper tau_A2 = -k theta_A - c theta_A' + tau_0 "
+                        "(flapgym passive; docs/passive.md), from the gait's theta_A(0), theta_A'(0); with either --body")
+    from flapgym.cli.passive import add_spring_args
+
+    add_spring_args(p, "with --passive-abdomen, the paper's fit for monarch-hover/monarch-climb")
     p.add_argument("--periods", type=int, default=1, help=f"number of wingbeats, 1 to {MAX_PERIODS} (default 1)")
     p.add_argument("--body-rate-frame", choices=["paper", "consistent"], default="paper",
                    help="eq 14 as printed (paper, default) or frame-consistent (docs/model.md, body angular velocity)")
@@ -75,6 +81,31 @@ def _write_series(path: Path, r) -> None:
         raise FlapgymValueError(f"--out must end in .npz or .csv, got {path.name!r}")
 
 
+def _abdomen_args(args: argparse.Namespace) -> tuple[bool | str, tuple[float, float, float] | None]:
+    """(abdomen, spring) of :func:`flapgym.simulate` from --no-abdomen, --passive-abdomen and the
+    spring flags (shared with ``flapgym floquet``)."""
+    from flapgym.cli.passive import spring_from_args
+    from flapgym.sim.simulate import fitted_spring
+
+    given = [f for f, v in (("--k", args.k), ("--c", args.c), ("--tau0", args.tau0)) if v is not None]
+    if not args.passive_abdomen:
+        if given or args.allow_negative:
+            raise FlapgymValueError(f"{', '.join(given) or '--allow-negative'} set the passive abdomen's spring: "
+                                    "they need --passive-abdomen")
+        return not args.no_abdomen, None
+    if args.no_abdomen:
+        raise FlapgymValueError("--no-abdomen and --passive-abdomen exclude each other")
+    gait = args.gait or "monarch-hover"
+    if len(given) == 3:
+        fitted = (args.k, args.c, args.tau0)
+    elif gait in ("monarch-hover", "monarch-climb"):
+        fitted = fitted_spring(gait)  # the paper's own fit (the climb's c < 0), as flapgym passive flies it
+    else:
+        raise FlapgymValueError(f"--passive-abdomen on gait {gait!r} needs --k, --c and --tau0 (the paper fits a "
+                                "spring-damper for monarch-hover and monarch-climb only)")
+    return "passive", spring_from_args(args, fitted)
+
+
 def run(args: argparse.Namespace) -> int:
     import flapgym
     from flapgym.cli import print_json
@@ -101,10 +132,11 @@ def run(args: argparse.Namespace) -> int:
         R0 = check_attitude("--R0", args.R0)
     if args.omega0 is not None and not np.all(np.isfinite(args.omega0)):
         raise FlapgymValueError(f"--omega0 must be 3 finite numbers (rad/s), got {args.omega0}")
+    abdomen, spring = _abdomen_args(args)
     opts = ModelOptions(body_rate_frame=args.body_rate_frame, wing_centroid=args.wing_centroid, body=args.body)
-    r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=not args.no_abdomen,
+    r = flapgym.simulate(args.insect, args.gait, periods=args.periods, abdomen=abdomen,
                          options=opts, n_samples=args.samples, check_bounds=not args.allow_out_of_bounds,
-                         R0=R0, omega0=args.omega0)
+                         R0=R0, omega0=args.omega0, spring=spring)
     if args.out is not None:
         _write_series(args.out, r)
     if args.plot is not None:
@@ -116,8 +148,12 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0
     s = r.settings
+    ab = s["abdomen"] if isinstance(s["abdomen"], str) else ("undulating" if s["abdomen"] else "fixed")
+    if ab == "passive":
+        sp = s["spring"]
+        ab += f" (k={sp['k']:.5g} N m/rad, c={sp['c']:.5g} N m s/rad, tau_0={sp['tau_0']:.5g} N m)"
     print(f"flapgym {d['flapgym_version']}: {s['insect']} / {s['gait'] or args.gait}, {r.periods} wingbeat(s), "
-          f"abdomen {'undulating' if s['abdomen'] else 'fixed'}, body={s['body']}, body_rate_frame={s['body_rate_frame']}, "
+          f"abdomen {ab}, body={s['body']}, body_rate_frame={s['body_rate_frame']}, "
           f"wing_centroid={s['wing_centroid']}")
     for v in s.get("out_of_bounds") or ():
         print(f"  out of bounds (--allow-out-of-bounds): {v}")
@@ -133,6 +169,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"  thorax pitch after {r.periods} wingbeat(s) {np.degrees(np.arctan2(R[0, 2], R[0, 0])):+.2f} deg "
               f"(from {np.degrees(np.arctan2(r.R[0][0, 2], r.R[0][0, 0])):+.2f}), omega (rad/s) "
               f"{np.array2string(r.omega[-1], precision=4)}")
+    if s["abdomen"] == "passive":
+        print(f"  abdomen pitch theta_A after {r.periods} wingbeat(s) {np.degrees(r.theta_A[-1]):+.2f} deg "
+              f"(from {np.degrees(r.theta_A[0]):+.2f}), theta_A' {r.theta_A_dot[-1]:+.4g} rad/s")
     print(f"  mean power (W)                 {r.mean_power:.6g}")
     print(f"  mean energy (J)                {r.mean_energy:.6g}")
     sd = d.get("spring_damper")

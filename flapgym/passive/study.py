@@ -30,7 +30,7 @@ from flapgym import paper
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
 from flapgym.physics.kinematics import abdomen_angle, angles_of
-from flapgym.sim.simulate import REFERENCE_SAMPLES, STATUS_MESSAGES, ModelOptions, Simulator, resolve
+from flapgym.sim.simulate import REFERENCE_SAMPLES, STATUS_MESSAGES, ModelOptions, Simulator, resolve, with_spring
 
 __all__ = ["SpringDamperLaw", "PassiveFlight", "simulate_passive", "passive_orbit", "passive_study", "FITTED",
            "passive_report"]
@@ -104,11 +104,7 @@ class PassiveFlight:
 
 
 def _kin_with_law(gait, law: SpringDamperLaw) -> np.ndarray:
-    kin = gait.kin()
-    if kin[L.K_KIND] != L.KIND_PARAMETRIC:
-        raise FlapgymValueError("the passive abdomen needs parametric (Table 1 style) kinematics")
-    kin[L.K_SPRING_K], kin[L.K_SPRING_C], kin[L.K_SPRING_T0] = law.k, law.c, law.tau_0
-    return kin
+    return with_spring(gait.kin(), law)
 
 
 def prescribed_abdomen_start(gait) -> tuple[float, float]:

@@ -54,6 +54,9 @@ __all__ = [
     "REFERENCE_SAMPLES",
     "BODIES",
     "THORAX_ROWS",
+    "with_spring",
+    "fitted_spring",
+    "ABDOMENS",
 ]
 
 REFERENCE_SAMPLES = 1001
@@ -75,6 +78,37 @@ BODIES = ("prescribed", "free")
 #: generalized force as the paper's f_a prints it (the wing forces' moments about x, without the
 #: wings' root moments), ``"virtual-work"`` adds the root moments Q_i M_i (momentum-consistent)
 THORAX_ROWS = ("paper", "virtual-work")
+#: abdomen models of :func:`simulate`: on the gait's law (eq 8), held at theta_A0, or passive (its
+#: pitch a degree of freedom under a spring-damper, paper section 3.2; docs/passive.md)
+ABDOMENS = ("undulating", "fixed", "passive")
+
+
+def fitted_spring(gait: Any) -> tuple[float, float, float]:
+    """The paper's fitted spring-damper (k N m/rad, c N m s/rad, tau_0 N m; section 3.2) of a
+    published monarch gait (``monarch-hover``, ``monarch-climb``, by name or its Gait)."""
+    from flapgym import paper
+
+    name = gait if isinstance(gait, str) else (getattr(gait, "name", "") or "")
+    case = name[len("monarch-"):] if name.startswith("monarch-") else ""
+    if case not in paper.SPRING_DAMPER:
+        raise FlapgymValueError(f"the paper fits a spring-damper for monarch-hover and monarch-climb only; "
+                                f"give spring=(k, c, tau_0) for gait {name or gait!r}")
+    return paper.SPRING_DAMPER[case]
+
+
+def with_spring(kin: np.ndarray, spring: Any) -> np.ndarray:
+    """A copy of parametric kinematics ``kin`` carrying the passive abdomen's spring-damper
+    ``tau_A2 = -k theta_A - c theta_A' + tau_0``: ``spring`` is (k, c, tau_0) in SI or anything
+    with those attributes (:class:`flapgym.passive.SpringDamperLaw`), finite numbers."""
+    kin = np.array(kin, dtype=float)
+    if kin[L.K_KIND] != L.KIND_PARAMETRIC:
+        raise FlapgymValueError("the passive abdomen needs parametric (Table 1 style) kinematics")
+    vals = (spring.k, spring.c, spring.tau_0) if hasattr(spring, "tau_0") else tuple(spring)
+    if len(vals) != 3 or not all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool)
+                                 and math.isfinite(v) for v in vals):
+        raise FlapgymValueError(f"spring must be 3 finite numbers (k N m/rad, c N m s/rad, tau_0 N m), got {spring!r}")
+    kin[L.K_SPRING_K], kin[L.K_SPRING_C], kin[L.K_SPRING_T0] = (float(v) for v in vals)
+    return kin
 
 
 @dataclass(frozen=True)
@@ -284,13 +318,16 @@ class WingbeatResult:
 
     def state_at(self, k: int) -> dict[str, Any]:
         """The thorax state at sample ``k`` as JSON-ready lists: ``x`` (m), ``R`` (3x3, thorax
-        to inertial, rows), ``v`` (m/s), ``omega`` (rad/s, thorax frame)."""
+        to inertial, rows), ``v`` (m/s), ``omega`` (rad/s, thorax frame); with the passive abdomen
+        also ``theta_A`` (rad) and ``theta_A_dot`` (rad/s)."""
         d: dict[str, Any] = {"x": self.x[k].tolist()}
         if self.R is not None:
             d["R"] = self.R[k].tolist()
         d["v"] = self.v[k].tolist()
         if self.omega is not None:
             d["omega"] = self.omega[k].tolist()
+        if self.settings.get("abdomen") == "passive" and self.theta_A is not None:
+            d["theta_A"], d["theta_A_dot"] = float(self.theta_A[k]), float(self.theta_A_dot[k])
         return d
 
     def to_dict(self) -> dict[str, Any]:
@@ -731,7 +768,7 @@ def simulate(
     gait: Any,
     *,
     periods: int = 1,
-    abdomen: bool = True,
+    abdomen: bool | str = True,
     n_samples: int = REFERENCE_SAMPLES,
     options: ModelOptions = ModelOptions(),
     v0: Sequence[float] | None = None,
@@ -742,11 +779,17 @@ def simulate(
     body: str | None = None,
     R0: Any = None,
     omega0: Sequence[float] | None = None,
+    spring: Any = None,
+    abdomen0: Sequence[float] | None = None,
 ) -> WingbeatResult:
     """Simulate ``periods`` wingbeats of ``gait`` flown by ``insect``.
 
     ``gait`` is a :class:`Gait`, any :class:`Kinematics`, a shipped name or a file.
-    ``abdomen=False`` holds theta_A at theta_A0. ``v0`` overrides the gait's initial
+    ``abdomen=False`` (or ``"fixed"``) holds theta_A at theta_A0; ``"passive"`` makes the abdomen's
+    pitch a degree of freedom under the spring-damper ``spring`` = (k, c, tau_0) (default: the
+    paper's fit of a published monarch gait, :func:`fitted_spring`; docs/passive.md), from
+    ``abdomen0`` = (theta_A, theta_A') or the gait's abdomen law at t = 0, with either thorax
+    model (``model="passive"`` or ``"free-passive"``). ``v0`` overrides the gait's initial
     velocity. ``n_samples`` points per wingbeat (1001 is the paper's reference grid).
     ``outputs=False`` skips the sampled torques and energy (trajectory only, faster).
     ``body`` (``"prescribed"`` or ``"free"``; None: ``options.body``) chooses the thorax model;
@@ -760,25 +803,44 @@ def simulate(
     free = options.body == "free"
     if not free and (R0 is not None or omega0 is not None):
         raise FlapgymValueError("R0 and omega0 set the free thorax's initial state: they need body='free'")
+    if isinstance(abdomen, str):
+        _check_choice("abdomen", abdomen, ABDOMENS)
+    elif not isinstance(abdomen, (bool, np.bool_)):
+        raise FlapgymValueError(f"abdomen must be True, False or one of {', '.join(ABDOMENS)}, got {abdomen!r}")
+    passive = abdomen == "passive"
+    if not passive and (spring is not None or abdomen0 is not None):
+        raise FlapgymValueError("spring and abdomen0 set the passive abdomen: they need abdomen='passive'")
     ins_obj, k = resolve(insect, gait, allow_out_of_bounds=not check_bounds)
     if not (isinstance(n_samples, (int, np.integer)) and 3 <= n_samples <= MAX_SAMPLES):
         raise FlapgymValueError(f"n_samples must be an integer in [3, {MAX_SAMPLES}], got {n_samples!r}")
     _check_periods(periods, int(n_samples))
-    if not abdomen:
+    if (abdomen == "fixed") if isinstance(abdomen, str) else not abdomen:
         k = k.without_abdomen()
     kin = k.kin()
+    if passive:
+        kin = with_spring(kin, fitted_spring(gait if isinstance(gait, str) else k) if spring is None else spring)
+        spring = tuple(float(kin[i]) for i in (L.K_SPRING_K, L.K_SPRING_C, L.K_SPRING_T0))
+        if abdomen0 is None:
+            from flapgym.physics.kinematics import angles_of
+
+            a = angles_of(kin, 0.0)
+            abdomen0 = (float(a[12]), float(a[13]))
+        a0 = np.asarray(abdomen0, dtype=float)
+        if a0.shape != (2,) or not np.all(np.isfinite(a0)):
+            raise FlapgymValueError(f"abdomen0 must be 2 finite numbers (theta_A rad, theta_A' rad/s), got {abdomen0!r}")
     v0a = np.asarray(k.v0 if v0 is None else v0, dtype=float)
     if v0a.shape != (3,) or not np.all(np.isfinite(v0a)):
         raise FlapgymValueError(f"v0 must be 3 finite numbers (m/s), got {v0!r}")
     if free:
         from flapgym.sim.free import initial_free_state
 
-        y0 = initial_free_state(kin, x0, v0a, R0, omega0)
+        y0 = initial_free_state(kin, x0, v0a, R0, omega0, passive=passive, abdomen0=abdomen0)
     else:
-        y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
+        y0 = np.concatenate([np.asarray(x0, dtype=float), v0a] + ([a0] if passive else []))
     periods = int(periods)
+    model = ("free-passive" if passive else "free") if free else ("passive" if passive else "prescribed")
     res = Simulator(ins_obj, options).run(kin, y0, periods=periods, n_samples=int(n_samples),
-                                          objective=outputs, outputs=True)
+                                          objective=outputs, outputs=True, model=model)
     status = int(res.status[0])
     if status != 0 and raise_on_failure:
         raise SimulationError(f"simulation failed: {STATUS_MESSAGES[status]}")
@@ -787,6 +849,8 @@ def simulate(
     settings = options.to_dict()
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
+    if passive:
+        settings["spring"] = dict(zip(("k", "c", "tau_0"), spring))
     if isinstance(k, Gait) and not check_bounds and k.violations(ins_obj.f_n):
         settings["out_of_bounds"] = k.violations(ins_obj.f_n)  # an experiment outside Table 1: said in the result
     thA = thAd = None
@@ -795,6 +859,8 @@ def simulate(
         from flapgym.physics.kinematics import abdomen_angle
 
         thA, thAd = abdomen_angle(kin, t_grid)
+        if passive:
+            thA, thAd = y_grid[:, -2].copy(), y_grid[:, -1].copy()  # the state's (theta_A, theta_A' last)
     if free:
         from flapgym.sim.free import state_parts
 
@@ -813,7 +879,7 @@ def simulate(
         energy_integral=float(res.energy_integral[0]),
         torque_integral=float(res.torque_integral[0]),
         dx=y_grid[iT, :3] - y_grid[0, :3] - x_f,
-        dv=y_grid[iT, 3:] - y_grid[0, 3:],
+        dv=y_grid[iT, 3:6] - y_grid[0, 3:6],
         mean_power=float(res.mean_power[0]),
         mean_energy=float(res.mean_energy[0]),
         periods=periods,
