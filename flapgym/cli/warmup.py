@@ -7,7 +7,7 @@ import time
 
 __all__ = ["register", "run"]
 
-_GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free")  # flapgym.sim.warmup.GROUPS
+_GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free", "free-passive")  # flapgym.sim.warmup.GROUPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:

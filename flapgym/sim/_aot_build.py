@@ -29,7 +29,7 @@ from pathlib import Path
 from numba import njit, types
 
 from flapgym.sim import _aot
-from flapgym.sim.models import MODEL_FREE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
+from flapgym.sim.models import MODEL_FREE, MODEL_FREE_PASSIVE, MODEL_PASSIVE, MODEL_PRESCRIBED, MODEL_VARIATIONAL, MODEL_VARIATIONAL_PLAIN
 
 __all__ = ["ENTRIES", "SIG_WINGBEATS", "SIG_ROWS", "SIG_DP5", "build", "main"]
 
@@ -71,6 +71,8 @@ ENTRIES = (
     ("wingbeats", MODEL_FREE, SIG_WINGBEATS),         # the free thorax (flapgym simulate --body free)
     ("rows", MODEL_FREE, SIG_ROWS),                   # free-thorax batches
     ("dp5", MODEL_FREE, SIG_DP5),                     # free-flight Floquet (central differences), orbits
+    ("wingbeats", MODEL_FREE_PASSIVE, SIG_WINGBEATS),  # free thorax, passive abdomen (simulate --body free --passive-abdomen)
+    ("dp5", MODEL_FREE_PASSIVE, SIG_DP5),              # its Floquet (14 coordinates) and orbits
 )
 
 

@@ -20,7 +20,7 @@ __all__ = ["warmup", "GROUPS"]
 
 #: the kernel groups, in the order warmup compiles them (``variational-plain``: the variational
 #: equation without saltation, which only shows what the saltation is worth)
-GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free")
+GROUPS = ("prescribed", "batch", "variational", "variational-plain", "passive", "free", "free-passive")
 
 
 def warmup(models: tuple[str, ...] = GROUPS, *,
@@ -57,6 +57,14 @@ def warmup(models: tuple[str, ...] = GROUPS, *,
             yf = initial_free_state(kin, v0=g.v0)
             sim.run(kin, yf, n_samples=5, model="free")
             sim.run(np.tile(kin, (2, 1)), np.tile(yf, (2, 1)), n_samples=5, model="free")
+        elif name == "free-passive":
+            from flapgym.sim.free import initial_free_state
+
+            pk = kin.copy()
+            pk[L.K_SPRING_K] = 1e-4
+            yp = initial_free_state(pk, v0=g.v0, passive=True)
+            sim.run(pk, yp, n_samples=5, model="free-passive")
+            sim.flow(pk, yp, 0.0, T, model="free-passive")  # its Floquet and orbits (central differences)
         else:
             raise ValueError(f"unknown kernel group {name!r}")
         took[name] = time.process_time() - t0

@@ -26,6 +26,12 @@ multipliers are exactly 1: free flight is translation invariant): scaled by wing
 flapping frequency f (v / (l f), W / f, dR in rad), each eigenvector is labelled by the group
 holding most of its norm: longitudinal ``surge`` (v1), ``heave`` (v3), ``pitch`` (dR2, W2);
 lateral ``sideslip`` (v2), ``roll`` (dR1, W1), ``yaw`` (dR3, W3).
+
+With the passive abdomen (``abdomen="passive"``: its relative pitch under the spring-damper,
+``model="free-passive"``) the state has theta_A, theta_A' appended and the tangent coordinates
+are 14 (dtheta_A, dtheta_A' after the thorax's 12; theta_A' scaled by 1/f): everything here
+takes its sizes from the state, and an eigenvector whose largest share is the abdomen's is
+labelled ``abdomen``.
 """
 
 from __future__ import annotations
@@ -39,10 +45,10 @@ import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.physics import layout as L
-from flapgym.sim.free import TANGENT_SIZE, difference, initial_free_state, retract
-from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator, resolve
+from flapgym.sim.free import TANGENT_SIZE, difference, initial_free_state, retract, tangent_size
+from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator, fitted_spring, resolve, with_spring
 
-__all__ = ["FD_RTOL", "FD_STEP", "MODE_GROUPS", "FreeFloquetResult", "free_monodromy", "label_modes", "free_floquet",
+__all__ = ["FD_RTOL", "FD_STEP", "MODE_GROUPS", "ABDOMEN_GROUP", "FreeFloquetResult", "free_monodromy", "label_modes", "free_floquet",
            "published_free_floquet", "floquet_table",
            "LONGITUDINAL_TANGENT", "ORBIT_CASES", "free_orbit", "published_free_orbits", "orbit_table"]
 
@@ -51,17 +57,20 @@ FD_STEP = 1e-5
 #: mode name -> tangent indices (dx 0:3, dR 3:6, dv 6:9, dW 9:12), positions left out
 MODE_GROUPS: dict[str, tuple[int, ...]] = {
     "surge": (6,), "heave": (8,), "pitch": (4, 10), "sideslip": (7,), "roll": (3, 9), "yaw": (5, 11)}
+#: the passive abdomen's tangent indices (dtheta_A, dtheta_A'), with 14 coordinates
+ABDOMEN_GROUP: tuple[int, ...] = (12, 13)
 LONGITUDINAL = ("surge", "heave", "pitch")
 
 
 @dataclass(frozen=True, eq=False)
 class FreeFloquetResult:
-    """Floquet analysis of one free-thorax wingbeat [t0, t0 + T] in the 12 tangent coordinates.
+    """Floquet analysis of one free-thorax wingbeat [t0, t0 + T] in the 12 tangent coordinates
+    (n = 14 with the passive abdomen, ``abdomen == "passive"``; its ``spring`` (k, c, tau_0)).
 
-    ``monodromy`` (12, 12); ``multipliers`` (9,) complex of the (dR, dv, dW) block by
-    decreasing modulus (the three position multipliers are exactly 1 and left out), their
-    ``exponents`` ln(rho)/T (1/s), ``eigenvectors`` (12, 9) (unit, scaled coordinates, position
-    rows zero), ``labels`` (9,) (:data:`MODE_GROUPS` names), ``shares`` (9,) the share of the
+    ``monodromy`` (n, n); ``multipliers`` (n - 3,) complex of the (dR, dv, dW[, dtheta_A, dtheta_A'])
+    block by decreasing modulus (the three position multipliers are exactly 1 and left out), their
+    ``exponents`` ln(rho)/T (1/s), ``eigenvectors`` (n, n - 3) (unit, scaled coordinates, position
+    rows zero), ``labels`` (:data:`MODE_GROUPS` names, ``abdomen``), ``shares`` the share of the
     named group in the scaled eigenvector's norm squared; ``stable`` all |rho| < 1 but the
     neutral yaw about gravity of a periodic orbit; ``periodicity_residual`` |difference(y0, y_T)|
     over the non-position coordinates (0 for a periodic orbit: the map's linearisation is then a
@@ -87,6 +96,8 @@ class FreeFloquetResult:
     thorax_row: str
     method: str
     body: str = "free"
+    abdomen: str = "undulating"
+    spring: tuple[float, float, float] | None = None
 
     @property
     def stable(self) -> bool:
@@ -94,7 +105,9 @@ class FreeFloquetResult:
 
     def to_dict(self) -> dict[str, Any]:
         return {
-            "body": self.body, "body_rate_frame": self.body_rate_frame, "thorax_row": self.thorax_row,
+            "body": self.body, "abdomen": self.abdomen,
+            "spring": None if self.spring is None else dict(zip(("k", "c", "tau_0"), self.spring)),
+            "body_rate_frame": self.body_rate_frame, "thorax_row": self.thorax_row,
             "method": self.method, "T": self.T, "t0": self.t0, "status": self.status, "message": self.message,
             "nfev": self.nfev, "periodicity_residual": self.periodicity_residual,
             "multipliers": [[float(z.real), float(z.imag)] for z in self.multipliers],
@@ -105,81 +118,107 @@ class FreeFloquetResult:
         }
 
 
-def _steps(step: float) -> np.ndarray:
-    return np.full(TANGENT_SIZE, float(step))
+def _model(y: np.ndarray) -> str:
+    """The simulator model that flies free state ``y``: 21 numbers the free thorax, 23 with the passive abdomen."""
+    return "free" if tangent_size(y) == TANGENT_SIZE else "free-passive"
 
 
 def free_monodromy(sim: Simulator, kin: np.ndarray, y0: np.ndarray, t0: float = 0.0, *, segments: int = 4,
                    step: float = FD_STEP) -> tuple[np.ndarray, np.ndarray, int, int]:
-    """(M (12, 12), y_T (21,), status, nfev): the wingbeat map's linearisation from (t0, y0) in
-    the tangent coordinates, by central differences over ``segments`` equal pieces of the
+    """(M (n, n), y_T, status, nfev): the wingbeat map's linearisation from (t0, y0) in the n
+    tangent coordinates (12 for a 21-number state; 14 for the passive abdomen's 23, ``kin``
+    carrying its spring-damper), by central differences over ``segments`` equal pieces of the
     wingbeat (module docstring) with ``sim``'s options (use rel 1e-12: :data:`FD_RTOL`)."""
     if not (isinstance(segments, (int, np.integer)) and 1 <= segments <= 64):
         raise FlapgymValueError(f"segments must be an integer in [1, 64], got {segments!r}")
     T = 1.0 / float(kin[L.K_F])
     h = T / segments
     y = np.asarray(y0, dtype=float).copy()
-    M = np.eye(TANGENT_SIZE)
+    nt = tangent_size(y)
+    model = _model(y)
+    M = np.eye(nt)
     nfev = 0
     worst = 0
-    d = _steps(step)
     for k in range(segments):
         ta = t0 + k * h
-        st, yb, _, n = sim.flow(kin, y, ta, h, model="free")
+        st, yb, _, n = sim.flow(kin, y, ta, h, model=model)
         nfev += n
         worst = max(worst, st)
-        D = np.empty((TANGENT_SIZE, TANGENT_SIZE))
-        for j in range(TANGENT_SIZE):
-            e = np.zeros(TANGENT_SIZE)
-            e[j] = d[j]
-            sp, yp, _, n1 = sim.flow(kin, retract(y, e), ta, h, model="free")
-            sm, ym, _, n2 = sim.flow(kin, retract(y, -e), ta, h, model="free")
+        D = np.empty((nt, nt))
+        for j in range(nt):
+            e = np.zeros(nt)
+            e[j] = step
+            sp, yp, _, n1 = sim.flow(kin, retract(y, e), ta, h, model=model)
+            sm, ym, _, n2 = sim.flow(kin, retract(y, -e), ta, h, model=model)
             nfev += n1 + n2
             worst = max(worst, sp, sm)
-            D[:, j] = (difference(yb, yp) - difference(yb, ym)) / (2.0 * d[j])
+            D[:, j] = (difference(yb, yp) - difference(yb, ym)) / (2.0 * step)
         M = D @ M
-        y = retract(yb, np.zeros(TANGENT_SIZE))  # folded onto the group
+        y = retract(yb, np.zeros(nt))  # folded onto the group
     return M, y, int(worst), nfev
 
 
-def _scales(l: float, f: float) -> np.ndarray:
-    return np.r_[np.full(3, 1.0 / l), np.ones(3), np.full(3, 1.0 / (l * f)), np.full(3, 1.0 / f)]
+def _scales(l: float, f: float, n: int = TANGENT_SIZE) -> np.ndarray:
+    s = np.r_[np.full(3, 1.0 / l), np.ones(3), np.full(3, 1.0 / (l * f)), np.full(3, 1.0 / f)]
+    return s if n == TANGENT_SIZE else np.r_[s, 1.0, 1.0 / f]  # theta_A (rad), theta_A' (rad/s)
 
 
 def label_modes(M: np.ndarray, l: float, f: float) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray]:
-    """(multipliers (9,), eigenvectors (12, 9) in scaled coordinates, labels, shares) of the
-    (dR, dv, dW) block of a free monodromy ``M`` (12, 12); wing length ``l`` (m), frequency ``f`` (Hz)."""
-    s = _scales(l, f)
+    """(multipliers (n - 3,), eigenvectors (n, n - 3) in scaled coordinates, labels, shares) of the
+    (dR, dv, dW[, dtheta_A, dtheta_A']) block of a free monodromy ``M`` (n, n), n = 12 or 14 (the
+    passive abdomen); wing length ``l`` (m), frequency ``f`` (Hz)."""
+    n = M.shape[0]
+    s = _scales(l, f, n)
     Ms = (s[:, None] * M) / s[None, :]
     A = Ms[3:, 3:]
     w, Q = np.linalg.eig(A)
     order = np.argsort(-np.abs(w), kind="stable")
     w, Q = w[order], Q[:, order]
-    vec = np.zeros((TANGENT_SIZE, 9), dtype=complex)
+    vec = np.zeros((n, n - 3), dtype=complex)
     vec[3:] = Q / np.linalg.norm(Q, axis=0)
+    groups = dict(MODE_GROUPS, abdomen=ABDOMEN_GROUP) if n > TANGENT_SIZE else MODE_GROUPS
     labels, shares = [], []
-    for i in range(9):
+    for i in range(n - 3):
         e = np.abs(vec[:, i]) ** 2
-        sh = {name: float(sum(e[j] for j in idx)) for name, idx in MODE_GROUPS.items()}
+        sh = {name: float(sum(e[j] for j in idx)) for name, idx in groups.items()}
         name = max(sh, key=sh.get)
         labels.append(name)
         shares.append(sh[name] / max(float(e.sum()), 1e-300))
     return w.astype(complex), vec, tuple(labels), np.asarray(shares)
 
 
-def free_floquet(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool = True,
-                 options: ModelOptions = ModelOptions(), v0: Sequence[float] | None = None, R0: Any = None,
-                 omega0: Sequence[float] | None = None, segments: int = 4, step: float = FD_STEP,
-                 rtol: float = FD_RTOL) -> FreeFloquetResult:
-    """Floquet analysis of the first free-thorax wingbeat of ``gait`` from its v0 (or ``v0``) and
-    its thorax law at t = 0 (or ``R0``, ``omega0``): :func:`free_monodromy` at ``rtol``, modes
-    by :func:`label_modes`. The options' eq 14 frame and thorax row are used and stated."""
+def _abdomen_setup(insect: Any, gait: Any, abdomen: bool | str, spring: Any) -> tuple[Any, Any, np.ndarray, str, Any]:
+    """(insect, kinematics, kin, abdomen name, spring) of a free flight: ``abdomen`` True
+    (``"undulating"``, the gait's law), False (``"fixed"``) or ``"passive"`` (the spring-damper
+    ``spring`` = (k, c, tau_0) in ``kin``; default the paper's fit of the gait)."""
     ins, k = resolve(insect, gait)
-    if not abdomen:
+    name = abdomen if isinstance(abdomen, str) else ("undulating" if abdomen else "fixed")
+    if name not in ("undulating", "fixed", "passive"):
+        raise FlapgymValueError(f"abdomen must be True, False, 'undulating', 'fixed' or 'passive', got {abdomen!r}")
+    if name != "passive" and spring is not None:
+        raise FlapgymValueError("spring sets the passive abdomen: it needs abdomen='passive'")
+    if name == "fixed":
         k = k.without_abdomen()
     kin = k.kin()
+    if name == "passive":
+        kin = with_spring(kin, fitted_spring(gait if isinstance(gait, str) else k) if spring is None else spring)
+        spring = tuple(float(kin[i]) for i in (L.K_SPRING_K, L.K_SPRING_C, L.K_SPRING_T0))
+    return ins, k, kin, name, spring
+
+
+def free_floquet(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool | str = True,
+                 options: ModelOptions = ModelOptions(), v0: Sequence[float] | None = None, R0: Any = None,
+                 omega0: Sequence[float] | None = None, segments: int = 4, step: float = FD_STEP,
+                 rtol: float = FD_RTOL, spring: Any = None,
+                 abdomen0: Sequence[float] | None = None) -> FreeFloquetResult:
+    """Floquet analysis of the first free-thorax wingbeat of ``gait`` from its v0 (or ``v0``) and
+    its thorax law at t = 0 (or ``R0``, ``omega0``): :func:`free_monodromy` at ``rtol``, modes
+    by :func:`label_modes`. The options' eq 14 frame and thorax row are used and stated.
+    ``abdomen="passive"``: the abdomen's pitch free under ``spring`` (default the paper's fit),
+    from ``abdomen0`` = (theta_A, theta_A') or the gait's abdomen law at t = 0; 14 coordinates."""
+    ins, k, kin, ab, spring = _abdomen_setup(insect, gait, abdomen, spring)
     v = np.asarray(k.v0 if v0 is None else v0, dtype=float)
-    y0 = initial_free_state(kin, (0.0, 0.0, 0.0), v, R0, omega0)
+    y0 = initial_free_state(kin, (0.0, 0.0, 0.0), v, R0, omega0, passive=ab == "passive", abdomen0=abdomen0)
     opts = dataclasses.replace(options, body="free", rtol=rtol)
     sim = Simulator(ins, opts)
     M, yT, status, nfev = free_monodromy(sim, kin, y0, 0.0, segments=segments, step=step)
@@ -191,7 +230,7 @@ def free_floquet(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bo
     return FreeFloquetResult(T=T, t0=0.0, monodromy=M, multipliers=w, exponents=mu, eigenvectors=vec, labels=labels,
                              shares=shares, periodicity_residual=res, y0=y0, y_T=yT, status=status,
                              message=STATUS_MESSAGES[status], nfev=nfev, body_rate_frame=opts.body_rate_frame,
-                             thorax_row=opts.thorax_row,
+                             thorax_row=opts.thorax_row, abdomen=ab, spring=spring,
                              method=f"central differences of the flow in tangent coordinates, {segments} segments, "
                                     f"step {step:g}, rtol {rtol:g}")
 
@@ -226,9 +265,9 @@ def floquet_table(rows: Sequence[dict[str, Any]]) -> str:
 LONGITUDINAL_TANGENT = (4, 6, 8, 10)
 
 
-def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool = True,
+def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool | str = True,
                options: ModelOptions = ModelOptions(), rtol: float = 1e-10, tol: float = 1e-10,
-               max_iter: int = 40) -> dict[str, Any]:
+               max_iter: int = 40, spring: Any = None, y0: Any = None) -> dict[str, Any]:
     """A periodic free-thorax orbit of ``gait``'s wing and abdomen motion: Newton shooting on the
     initial pitch, v1, v3 and W2 (the longitudinal tangent coordinates; a symmetric gait keeps
     the lateral ones zero) from the gait's v0 and thorax law at t = 0, so that the wingbeat map
@@ -236,19 +275,24 @@ def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool
     Jacobians by :func:`free_monodromy` (2 segments, step 1e-6), steps halved until the
     residual falls. Returns a JSON-ready dict: ``converged``, ``residual`` (norm of the
     longitudinal tangent residual), ``iterations``, ``pitch_0`` (rad), ``v0`` (m/s), ``omega0``
-    (rad/s, thorax frame), ``R0`` (rows), ``drift_per_wingbeat`` (m, x(T) - x(0)), the options used."""
-    ins, k = resolve(insect, gait)
-    if not abdomen:
-        k = k.without_abdomen()
-    kin = k.kin()
+    (rad/s, thorax frame), ``R0`` (rows), ``drift_per_wingbeat`` (m, x(T) - x(0)), the options used.
+    ``abdomen="passive"`` (the spring-damper ``spring``, default the paper's fit): the abdomen's
+    (theta_A, theta_A') are shooting unknowns too, periodic with the rest, and returned as
+    ``abdomen0``. ``y0`` (a free state of the model's size) replaces the start."""
+    ins, k, kin, ab, spring = _abdomen_setup(insect, gait, abdomen, spring)
+    passive = ab == "passive"
     opts = dataclasses.replace(options, body="free", rtol=rtol)
     sim = Simulator(ins, opts)
     T = 1.0 / float(kin[L.K_F])
-    lon = list(LONGITUDINAL_TANGENT)
-    y = initial_free_state(kin, (0.0, 0.0, 0.0), k.v0)
+    lon = list(LONGITUDINAL_TANGENT) + (list(ABDOMEN_GROUP) if passive else [])
+    y = initial_free_state(kin, (0.0, 0.0, 0.0), k.v0, passive=passive) if y0 is None else np.asarray(y0, dtype=float)
+    nt = tangent_size(y)
+    if (nt > TANGENT_SIZE) != passive:
+        raise FlapgymValueError(f"y0 must have {23 if passive else 21} numbers for abdomen={ab!r}, got {y.shape[-1]}")
+    model = _model(y)
 
     def resid(yy):
-        st, yT, _, _ = sim.flow(kin, yy, 0.0, T, model="free")
+        st, yT, _, _ = sim.flow(kin, yy, 0.0, T, model=model)
         return difference(yy, yT)[lon], yT, st
 
     r, yT, st = resid(y)
@@ -258,7 +302,7 @@ def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool
         d = np.linalg.solve(M[np.ix_(lon, lon)] - np.eye(len(lon)), -r)
         s = 1.0
         while True:
-            e = np.zeros(TANGENT_SIZE)
+            e = np.zeros(nt)
             e[lon] = s * d
             yn = retract(y, e)
             rn, yTn, stn = resid(yn)
@@ -268,9 +312,13 @@ def free_orbit(insect: Any = None, gait: Any = "monarch-hover", *, abdomen: bool
         y, r, yT, st = yn, rn, yTn, stn
         it += 1
     R0 = y[6:15].reshape(3, 3)
-    _, _, ye, _ = sim.flow(kin, y, 0.0, T, model="free", t_eval=np.linspace(0.0, T, 201))
+    _, _, ye, _ = sim.flow(kin, y, 0.0, T, model=model, t_eval=np.linspace(0.0, T, 201))
     p = np.unwrap(np.arctan2(-ye[:, 12], ye[:, 6]))  # R_31, R_11 of the row-major R at 6:15
-    return {"gait": gait if isinstance(gait, str) else "gait", "abdomen": "undulating" if abdomen else "fixed",
+    extra: dict[str, Any] = {}
+    if passive:
+        extra = {"spring": dict(zip(("k", "c", "tau_0"), spring)), "abdomen0": y[21:23].tolist(),
+                 "theta_A_mean": float(np.mean(ye[:-1, 21])), "theta_A_amplitude": float(0.5 * np.ptp(ye[:, 21]))}
+    return {"gait": gait if isinstance(gait, str) else "gait", "abdomen": ab, **extra,
             "body": "free", "body_rate_frame": opts.body_rate_frame, "thorax_row": opts.thorax_row,
             "converged": bool(np.linalg.norm(r) <= tol and st == 0), "residual": float(np.linalg.norm(r)),
             "iterations": it, "status": int(st), "pitch_0": float(math.atan2(-R0[2, 0], R0[0, 0])),

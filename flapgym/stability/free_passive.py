@@ -1,0 +1,225 @@
+"""The paper's question with a free body: is the thorax's pitch stable with a passive abdomen?
+
+The paper prescribes the thorax's attitude and asks, as future work, how abdomen undulation
+affects the attitude's stability; ``flapgym passive`` (docs/passive.md) showed that with the
+thorax prescribed the fitted spring-damper (section 3.2) reproduces the hover undulation. Here
+both are free: the thorax unactuated (docs/model.md, Free thorax) and the abdomen's relative
+pitch driven by the spring-damper alone (``abdomen="passive"``, ``model="free-passive"``).
+
+- :func:`fly_free_passive`: the published gait flown so, from its v0, thorax law and abdomen law
+  at t = 0: thorax pitch after 1, 2 and 5 wingbeats (unwrapped, as
+  :func:`flapgym.stability.free_flight.thorax_pitch`) and the abdomen's pitch.
+- :func:`free_passive_rows`: for each case, that flight, the first wingbeat's multipliers
+  (14 tangent coordinates, like-for-like with the undulating and fixed rows of the first-wingbeat
+  Floquet table) and the periodic free orbit (Newton shooting with theta_A, theta_A' periodic too,
+  :func:`flapgym.stability.free_floquet.free_orbit`) with its multipliers and modes.
+- :data:`SPRINGS`: the fitted law, and the law scaled by a stiffness factor s (k, c and tau_0 all
+  times s: the same rest angle tau_0/k and the same ratio c/k; s -> infinity holds the abdomen at
+  its rest angle, the fixed abdomen's limit). :func:`best_spring` picks, from a sweep of s, the
+  law whose free hover orbit has the smallest largest pitch multiplier: the best spring for the
+  body's pitch.
+- :func:`passive_table` and :func:`passive_verdict`: the markdown rows and the answer, side by side
+  with the undulating and fixed abdomen's orbits.
+
+Every row states the eq 14 body-rate frame and the thorax row it used.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from flapgym.errors import FlapgymValueError
+from flapgym.sim.simulate import ModelOptions, fitted_spring, simulate
+
+__all__ = ["STIFFNESS_SWEEP", "PASSIVE_CASES", "scaled_spring", "fly_free_passive", "free_passive_case",
+           "best_spring", "free_passive_rows", "largest_pitch_multiplier", "passive_table", "passive_verdict"]
+
+#: stiffness factors s of the sweep (the law (k, c, tau_0) times s; 1 is the paper's fit)
+STIFFNESS_SWEEP: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+#: (gait, stiffness factor) of the published cases flown with the fitted law
+PASSIVE_CASES: tuple[tuple[str, float], ...] = (("monarch-hover", 1.0), ("monarch-climb", 1.0))
+_WINGBEATS = (1, 2, 5)
+
+
+def scaled_spring(gait: str, s: float = 1.0) -> tuple[float, float, float]:
+    """The paper's fitted (k, c, tau_0) of ``gait`` times the stiffness factor ``s`` > 0."""
+    if not (isinstance(s, (int, float)) and math.isfinite(s) and s > 0):
+        raise FlapgymValueError(f"stiffness factor must be a finite number > 0, got {s!r}")
+    return tuple(float(s * x) for x in fitted_spring(gait))
+
+
+def fly_free_passive(gait: str = "monarch-hover", spring: Sequence[float] | None = None, *, periods: int = 5,
+                     options: ModelOptions = ModelOptions()) -> dict[str, Any]:
+    """``gait`` flown ``periods`` wingbeats with the thorax free and the abdomen passive under
+    ``spring`` (default the paper's fit), from the gait's v0 and laws at t = 0. Returns a
+    JSON-ready dict: ``pitch_0``, ``pitch_after`` (wingbeats -> rad, unwrapped), ``theta_A_0`` and
+    ``theta_A_after`` (rad), ``status``, ``message``, the options used."""
+    from flapgym.sim.free import initial_free_state, state_parts
+    from flapgym.sim.simulate import STATUS_MESSAGES, Simulator, resolve, with_spring
+    from flapgym.stability.free_flight import thorax_pitch
+
+    ins, k = resolve(None, gait)
+    spring = fitted_spring(gait) if spring is None else tuple(float(x) for x in spring)
+    kin = with_spring(k.kin(), spring)
+    n = 201
+    r = Simulator(ins, dataclasses.replace(options, body="free")).run(
+        kin, initial_free_state(kin, v0=k.v0, passive=True), periods=periods, n_samples=n, objective=False,
+        outputs=True, model="free-passive")
+    st = int(r.status[0])
+    p = state_parts(r.y[0])
+    pitch = thorax_pitch(p["R"])
+    thA = p["theta_A"]
+    m = n - 1
+    done = [w for w in _WINGBEATS if w <= periods and st == 0]
+    return {"gait": gait, "abdomen": "passive", "spring": dict(zip(("k", "c", "tau_0"), spring)),
+            "body": "free", "body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row,
+            "status": st, "message": STATUS_MESSAGES[st], "pitch_0": float(pitch[0]),
+            "pitch_after": {str(w): float(pitch[w * m]) for w in done},
+            "theta_A_0": float(thA[0]), "theta_A_after": {str(w): float(thA[w * m]) for w in done}}
+
+
+def largest_pitch_multiplier(floquet: dict[str, Any] | None) -> float | None:
+    """The largest |rho| among the modes labelled ``pitch`` of a JSON-ready Floquet result, or None."""
+    if not floquet:
+        return None
+    m = [mod for mod, lab in zip(floquet["moduli"], floquet["labels"]) if lab == "pitch"]
+    return float(max(m)) if m else None
+
+
+def free_passive_case(gait: str, s: float = 1.0, *, options: ModelOptions = ModelOptions(),
+                      fly: bool = True) -> dict[str, Any]:
+    """One row: ``gait`` with the fitted law times ``s`` (:func:`scaled_spring`): the free flight
+    (``flight``, with ``fly``), the first wingbeat's Floquet analysis from the gait's state
+    (``first_wingbeat``, 14 coordinates, without the monodromy) and the periodic free orbit
+    (``orbit``, with its ``floquet`` when converged), ``pitch_multiplier`` the orbit's largest
+    pitch |rho|."""
+    from flapgym.stability.free_floquet import free_floquet, free_orbit
+
+    spring = scaled_spring(gait, s)
+    row: dict[str, Any] = {"gait": gait, "stiffness_factor": float(s), "spring": dict(zip(("k", "c", "tau_0"), spring)),
+                           "body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row}
+    if fly:
+        row["flight"] = fly_free_passive(gait, spring, options=options)
+    f = free_floquet(None, gait, abdomen="passive", spring=spring, options=options).to_dict()
+    f.pop("monodromy")
+    row["first_wingbeat"] = f
+    o = free_orbit(None, gait, abdomen="passive", spring=spring, options=options)
+    if o["converged"]:
+        fo = free_floquet(None, gait, abdomen="passive", spring=spring, options=options, v0=o["v0"], R0=o["R0"],
+                          omega0=o["omega0"], abdomen0=o["abdomen0"]).to_dict()
+        fo.pop("monodromy")
+        o["floquet"] = fo
+    row["orbit"] = o
+    row["pitch_multiplier"] = largest_pitch_multiplier(o.get("floquet"))
+    return row
+
+
+def best_spring(gait: str = "monarch-hover", factors: Sequence[float] = STIFFNESS_SWEEP, *,
+                options: ModelOptions = ModelOptions()) -> tuple[dict[str, Any] | None, list[dict[str, Any]]]:
+    """(best row, all rows) of a stiffness sweep: :func:`free_passive_case` for each factor (no
+    flight), the best the converged orbit with the smallest largest pitch multiplier (None if
+    no orbit converged)."""
+    rows = [free_passive_case(gait, s, options=options, fly=False) for s in factors]
+    ok = [r for r in rows if r["pitch_multiplier"] is not None]
+    return (min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None), rows
+
+
+def free_passive_rows(options: ModelOptions = ModelOptions(), factors: Sequence[float] = STIFFNESS_SWEEP,
+                      on_row=None) -> dict[str, Any]:
+    """Everything of docs/free_flight.md's passive rows: the published cases with the fitted law
+    (:data:`PASSIVE_CASES`), the hover and climb stiffness sweeps and their best springs (each
+    flown too). ``on_row(part, rows)`` is called as each part is done (to store it)."""
+    out: dict[str, Any] = {"body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row}
+    out["fitted"] = [free_passive_case(g, s, options=options) for g, s in PASSIVE_CASES]
+    if on_row:
+        on_row("fitted", out["fitted"])
+    for gait in ("monarch-hover", "monarch-climb"):
+        best, rows = best_spring(gait, factors, options=options)
+        if best is not None:
+            best = free_passive_case(gait, best["stiffness_factor"], options=options)
+        key = gait.split("-")[1]
+        out[f"sweep_{key}"] = rows
+        out[f"best_{key}"] = best
+        if on_row:
+            on_row(key, [best] + rows)
+    return out
+
+
+def _deg(x: float | None) -> str:
+    return "n/a" if x is None else f"{math.degrees(x):.1f}"
+
+
+def passive_table(rows: Sequence[dict[str, Any]], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
+    """Markdown: one line per passive row (:func:`free_passive_case`), then the undulating and
+    fixed abdomen's orbits of the same gaits and thorax row (``reference_orbits``, rows of
+    :func:`flapgym.stability.free_floquet.published_free_orbits`) for comparison."""
+    out = ["| gait | abdomen | spring (k, c, tau_0) | pitch after 1, 2, 5 wingbeats (deg) | first wingbeat: largest "
+           "multiplier moduli (label) | orbit converged (residual) | orbit multiplier moduli (label) | largest pitch "
+           "multiplier | stable |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r is None:
+            continue
+        sp = r["spring"]
+        fl = r.get("flight")
+        pa = ("n/a" if fl is None else ", ".join(_deg(fl["pitch_after"].get(str(w))) for w in _WINGBEATS))
+        fw = r["first_wingbeat"]
+        fwm = ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(fw["moduli"][:3], fw["labels"][:3]))
+        o = r["orbit"]
+        f = o.get("floquet")
+        om = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
+        pm = r["pitch_multiplier"]
+        st = "n/a" if f is None else ("yes" if f["stable"] else "no")
+        out.append(f"| {r['gait']} | passive, {r['stiffness_factor']:g} x fit | ({sp['k']:.4g}, {sp['c']:.4g}, "
+                   f"{sp['tau_0']:.4g}) | {pa} | {fwm} | {'yes' if o['converged'] else 'no'} ({o['residual']:.1e}) | "
+                   f"{om} | {'n/a' if pm is None else f'{pm:.3g}'} | {st} |")
+    for o in reference_orbits:
+        f = o.get("floquet")
+        om = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
+        pm = largest_pitch_multiplier(f)
+        st = "n/a" if f is None else ("yes" if f["stable"] else "no")
+        out.append(f"| {o['gait']} | {o['abdomen']} | - | - | - | {'yes' if o['converged'] else 'no'} "
+                   f"({o['residual']:.1e}) | {om} | {'n/a' if pm is None else f'{pm:.3g}'} | {st} |")
+    return "\n".join(out)
+
+
+def passive_verdict(result: dict[str, Any], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
+    """The paper's question answered in words: for each gait, whether a passive abdomen (the fitted
+    law, the best spring of the sweep) leaves the free body's pitch stable, and its largest pitch
+    multiplier against the undulating and fixed abdomen's orbits (same thorax row)."""
+    row = result.get("thorax_row", "paper")
+    ref = {(o["gait"], o["abdomen"]): largest_pitch_multiplier(o.get("floquet")) for o in reference_orbits
+           if o.get("thorax_row", "paper") == row}
+    lines = []
+    for gait in ("monarch-hover", "monarch-climb"):
+        key = gait.split("-")[1]
+        fit = next((r for r in result.get("fitted", []) if r["gait"] == gait), None)
+        best = result.get(f"best_{key}")
+        sweep = result.get(f"sweep_{key}", [])
+        parts = []
+        for name, r in (("the fitted law", fit), ("the best spring of the sweep", best)):
+            if r is None:
+                parts.append(f"{name}: no periodic free orbit found")
+                continue
+            pm = r["pitch_multiplier"]
+            if pm is None:
+                parts.append(f"{name} ({r['stiffness_factor']:g} x fit): no periodic free orbit "
+                             f"(residual {r['orbit']['residual']:.1e})")
+            else:
+                parts.append(f"{name} ({r['stiffness_factor']:g} x fit): largest pitch multiplier {pm:.3g} "
+                             f"({'stable' if pm < 1 else 'unstable'})")
+        conv = [r for r in sweep if r["pitch_multiplier"] is not None]
+        rng = ""
+        if conv:
+            fs = ", ".join(f"{r['stiffness_factor']:g}" for r in sweep)
+            lo = min(r["pitch_multiplier"] for r in conv)
+            hi = max(r["pitch_multiplier"] for r in conv)
+            rng = (f"; over the sweep s = {fs} the pitch multiplier ranges {lo:.3g} to {hi:.3g} "
+                   f"({len(conv)} of {len(sweep)} orbits converged)")
+        cmp = ", ".join(f"{ab} {v:.3g}" for ab in ("undulating", "fixed") if (v := ref.get((gait, ab))) is not None)
+        lines.append(f"**{gait}** (eq 14 {result.get('body_rate_frame', 'paper')}, thorax row {row}): "
+                     + "; ".join(parts) + rng + (f". The same wing motion's orbits: {cmp}." if cmp else "."))
+    return "\n\n".join(lines)
