@@ -30,6 +30,12 @@ def register(subparsers: Any) -> None:
     p.add_argument("--insect", default=None, help="insect name or file (default: the gait's own insect)")
     p.add_argument("--gait", default=None, help="shipped gait name or gait file (default monarch-hover)")
     p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
+    p.add_argument("--passive-abdomen", action="store_true",
+                   help="with --body free: the abdomen's pitch free under the spring-damper (flapgym passive; "
+                        "14 tangent coordinates, the abdomen's modes named)")
+    from flapgym.cli.passive import add_spring_args
+
+    add_spring_args(p, "with --passive-abdomen, the paper's fit for monarch-hover/monarch-climb")
     p.add_argument("--find-orbit", action="store_true", help="find the periodic orbit's v0 first (Newton shooting)")
     p.add_argument("--method", default="variational", choices=("variational", "fd"),
                    help="variational equation with saltation (default) or central finite differences")
@@ -64,14 +70,21 @@ def _run_free(args: argparse.Namespace) -> int:
     if args.compare_insects or args.find_orbit or args.start_periods or args.plot or args.method != "variational":
         raise FlapgymValueError("--body free analyses the first wingbeat from the gait's state by central differences; "
                                 "it takes no --compare-insects/--find-orbit/--start-periods/--plot/--method")
+    from flapgym.cli.simulate import _abdomen_args
+
     gait = args.gait or "monarch-hover"
-    res = free_floquet(args.insect, gait, abdomen=not args.no_abdomen, v0=args.v0,
+    abdomen, spring = _abdomen_args(args)
+    res = free_floquet(args.insect, gait, abdomen=abdomen, v0=args.v0, spring=spring,
                        options=ModelOptions(thorax_row=args.thorax_row),
                        rtol=FD_RTOL if args.rtol is None else args.rtol)
     if args.json:
         print_json(res.to_dict())
         return 0 if res.status == 0 else 1
-    print(f"{gait}{' (abdomen fixed)' if args.no_abdomen else ''}, body free: {res.message}")
+    ab = {"fixed": " (abdomen fixed)", "undulating": ""}.get(res.abdomen, "")
+    if res.abdomen == "passive":
+        k, c, t0 = res.spring
+        ab = f" (abdomen passive: k={k:.5g} N m/rad, c={c:.5g} N m s/rad, tau_0={t0:.5g} N m)"
+    print(f"{gait}{ab}, body free: {res.message}")
     print(f"eq 14 frame {res.body_rate_frame}, thorax row {res.thorax_row}; {res.method}")
     print(f"T = {res.T:.6f} s, periodicity residual |difference(y0, y_T)| (dR, dv, dW) = {res.periodicity_residual:.3g}"
           f"{' (not a periodic orbit: the first wingbeat linearised)' if res.periodicity_residual > 1e-6 else ''}")
@@ -79,7 +92,7 @@ def _run_free(args: argparse.Namespace) -> int:
     for i, z in enumerate(res.multipliers):
         print(f"{i + 1:4d} {res.labels[i]:>9s} {res.shares[i]:6.2f} {_fmt_c(z):>18s} {abs(z):8.4f} "
               f"{res.exponents[i].real:10.4f}")
-    print("plus three position multipliers exactly 1 (translation); "
+    print(f"{res.monodromy.shape[0]} tangent coordinates; plus three position multipliers exactly 1 (translation); "
           f"{'stable' if res.stable else 'unstable'}")
     return 0 if res.status == 0 else 1
 
@@ -101,6 +114,12 @@ def run(args: argparse.Namespace) -> int:
     check_out_dir("--plot", args.plot)
     if args.body == "free":
         return _run_free(args)
+    if args.passive_abdomen:
+        raise FlapgymValueError("--passive-abdomen needs --body free here (flapgym passive analyses the passive "
+                                "abdomen with the thorax prescribed)")
+    from flapgym.cli.simulate import _abdomen_args
+
+    _abdomen_args(args)  # spring flags without --passive-abdomen: one line, exit 2
     if args.compare_insects:
         if args.gait is not None or args.insect is not None or args.v0 is not None or args.start_periods:
             raise FlapgymValueError("--compare-insects uses the four insects' Table 3 gaits; it takes no --insect/--gait/--v0/--start-periods")

@@ -108,6 +108,16 @@ def free_passive_case(gait: str, s: float = 1.0, *, options: ModelOptions = Mode
     f.pop("monodromy")
     row["first_wingbeat"] = f
     o = free_orbit(None, gait, abdomen="passive", spring=spring, options=options)
+    if not o["converged"]:
+        # Newton from the gait's state can lose the orbit (the climb's abdomen folds over in its
+        # first wingbeats): again from the fixed abdomen's free orbit, the abdomen on its law at t = 0
+        y0 = _fixed_orbit_start(gait, options)
+        if y0 is not None:
+            o2 = free_orbit(None, gait, abdomen="passive", spring=spring, options=options, y0=y0)
+            o2["start"] = "the fixed abdomen's free orbit"
+            if o2["converged"] or o2["residual"] < o["residual"]:
+                o = o2
+    o.setdefault("start", "the gait's state at t = 0")
     if o["converged"]:
         fo = free_floquet(None, gait, abdomen="passive", spring=spring, options=options, v0=o["v0"], R0=o["R0"],
                           omega0=o["omega0"], abdomen0=o["abdomen0"]).to_dict()
@@ -116,6 +126,28 @@ def free_passive_case(gait: str, s: float = 1.0, *, options: ModelOptions = Mode
     row["orbit"] = o
     row["pitch_multiplier"] = largest_pitch_multiplier(o.get("floquet"))
     return row
+
+
+_FIXED_STARTS: dict[tuple[str, ModelOptions], Any] = {}
+
+
+def _fixed_orbit_start(gait: str, options: ModelOptions) -> np.ndarray | None:
+    """The 23-number start: the fixed abdomen's periodic free orbit (thorax state) with the
+    abdomen on the gait's law at t = 0, or None if that orbit is not found (cached per gait)."""
+    from flapgym.sim.free import free_state
+    from flapgym.sim.simulate import resolve
+    from flapgym.physics.kinematics import angles_of
+    from flapgym.stability.free_floquet import free_orbit
+
+    key = (gait, options)
+    if key not in _FIXED_STARTS:
+        o = free_orbit(None, gait, abdomen=False, options=options)
+        y = None
+        if o["converged"]:
+            a = angles_of(resolve(None, gait)[1].kin(), 0.0)
+            y = free_state((0.0, 0.0, 0.0), o["R0"], o["v0"], o["omega0"], (float(a[12]), float(a[13])))
+        _FIXED_STARTS[key] = y
+    return _FIXED_STARTS[key]
 
 
 def best_spring(gait: str = "monarch-hover", factors: Sequence[float] = STIFFNESS_SWEEP, *,
@@ -223,3 +255,34 @@ def passive_verdict(result: dict[str, Any], reference_orbits: Sequence[dict[str,
         lines.append(f"**{gait}** (eq 14 {result.get('body_rate_frame', 'paper')}, thorax row {row}): "
                      + "; ".join(parts) + rng + (f". The same wing motion's orbits: {cmp}." if cmp else "."))
     return "\n\n".join(lines)
+
+
+def passive_markdown(result: dict[str, Any], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
+    """The passive rows for docs/free_flight.md and the report: the table of the fitted and best
+    springs (with the undulating and fixed abdomen's orbits of ``reference_orbits``), the sweep's
+    pitch multipliers, and :func:`passive_verdict`."""
+    rows = list(result.get("fitted", []))
+    for key in ("hover", "climb"):
+        b = result.get(f"best_{key}")
+        if b is not None and b["stiffness_factor"] != 1.0:
+            rows.append(b)
+    ref = [o for o in reference_orbits if o.get("thorax_row", "paper") == result.get("thorax_row", "paper")]
+    sweep = ["| gait | " + " | ".join(f"s = {s:g}" for s in STIFFNESS_SWEEP) + " |",
+             "|---|" + "---|" * len(STIFFNESS_SWEEP)]
+    for key in ("hover", "climb"):
+        by = {r["stiffness_factor"]: r for r in result.get(f"sweep_{key}", [])}
+        if not by:
+            continue
+        cells = []
+        for s in STIFFNESS_SWEEP:
+            r = by.get(s)
+            pm = None if r is None else r["pitch_multiplier"]
+            cells.append("-" if r is None else ("no orbit" if pm is None else f"{pm:.3g}"))
+        sweep.append(f"| monarch-{key} | " + " | ".join(cells) + " |")
+    return "\n".join([
+        f"**Passive abdomen, free body** (eq 14 {result.get('body_rate_frame', 'paper')}, thorax row "
+        f"{result.get('thorax_row', 'paper')}; the abdomen's pitch under tau_A2 = -k theta_A - c theta_A' + tau_0; "
+        "pitch from the gait's state at t = 0; multipliers in 14 tangent coordinates less the three position ones):",
+        "", passive_table(rows, ref), "",
+        "Largest pitch multiplier of the free orbit against the stiffness factor s (the fitted law times s):", "",
+        *sweep, "", passive_verdict(result, ref)])

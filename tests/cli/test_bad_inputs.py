@@ -214,6 +214,18 @@ case("simulate-omega0-nan", ["simulate", "--gait", "monarch-hover", "--body", "f
      ["--omega0", "finite", "rad/s"])
 case("simulate-R0-prescribed", ["simulate", "--gait", "monarch-hover", "--omega0", "0", "1", "0"],
      ["--omega0", "--body free"])
+# the passive abdomen (issue 28, item 1): its flags
+case("simulate-spring-without-passive", ["simulate", "--gait", "monarch-hover", "--k", "1e-4"],
+     ["--k", "--passive-abdomen"])
+case("simulate-passive-and-fixed", ["simulate", "--gait", "monarch-hover", "--passive-abdomen", "--no-abdomen"],
+     ["--no-abdomen", "--passive-abdomen"])
+case("simulate-passive-negative-c", ["simulate", "--gait", "monarch-hover", "--body", "free", "--passive-abdomen",
+                                     "--c=-1e-6"], ["--c", ">= 0", "--allow-negative"])
+case("simulate-passive-nan-k", ["simulate", "--gait", "monarch-hover", "--passive-abdomen", "--k", "nan"], ["--k"])
+case("simulate-passive-other-gait", ["simulate", "--gait", "hawkmoth-hover", "--passive-abdomen"],
+     ["--k, --c and --tau0", "monarch-hover"])
+case("floquet-passive-prescribed", ["floquet", "--gait", "monarch-hover", "--passive-abdomen"],
+     ["--passive-abdomen", "--body free"])
 case("simulate-gait-yaml11", ["simulate", "--gait", "{yaml11}"], ["gait.f", "1.0e6"])
 case("simulate-gait-deep100", ["simulate", "--gait", "{deep100}"], ["line 1", "more than 64 levels"])
 case("simulate-gait-bigv0", ["simulate", "--gait", "{bigv0}"], ["limit"])
