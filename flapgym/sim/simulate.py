@@ -424,7 +424,8 @@ class RunResult:
     """The result of :meth:`Simulator.run`: named arrays with a leading axis of N rows.
 
     - ``x_T``, ``v_T`` (N, 3): position and velocity after the last wingbeat (m, m/s,
-      inertial NED); ``y_T`` (N, n) the whole end state (n = 6, 8 passive, 42 variational).
+      inertial NED); ``y_T`` (N, n) the whole end state (n = 6, 8 passive, 42 variational, 21 free,
+      23 free-passive).
     - ``J``, ``energy_integral``, ``torque_integral`` (N,): the objective of eq 19 and its
       two integrals over the first wingbeat; ``mean_power`` (sum of |joint powers|, W) and
       ``mean_energy`` (J) over all wingbeats. NaN with ``objective=False`` or a failed row.

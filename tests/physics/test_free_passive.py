@@ -163,3 +163,24 @@ def test_abdomen_row_carries_the_spring_torque_and_flight_stays_symmetric():
     sp = np.array([spring_torque(kin, a, b) for a, b in y[:, 21:23]])
     assert np.abs(o[:, L.O_TAUA + 1] - sp).max() <= 1e-12 * np.abs(sp).max()
     assert np.all(y[:, [1, 4, 15, 17, 7, 9, 11, 13]] == 0.0)
+
+
+def test_simulate_api_flies_the_passive_models():
+    """``flapgym.simulate(abdomen="passive")`` flies the passive model: with the thorax prescribed
+    it is ``flapgym passive``'s flight exactly; with ``body="free"`` its states carry theta_A."""
+    from flapgym.passive.study import SpringDamperLaw, simulate_passive
+
+    law = SpringDamperLaw.paper("hover")
+    a = flapgym.simulate(None, "monarch-hover", abdomen="passive", periods=2, n_samples=201)
+    b = simulate_passive(None, "monarch-hover", law, periods=2, n_samples=201)
+    assert np.array_equal(a.x, b.y[:, :3]) and np.array_equal(a.theta_A, b.theta_A)
+    assert a.settings["spring"] == {"k": law.k, "c": law.c, "tau_0": law.tau_0}
+    f = flapgym.simulate(None, "monarch-hover", abdomen="passive", body="free", n_samples=21, spring=(1e-4, 0.0, 6e-5),
+                         abdomen0=(0.6, 0.0))
+    assert f.success and f.theta_A[0] == 0.6 and f.state_at(-1)["theta_A"] == f.theta_A[-1]
+    with pytest.raises(flapgym.FlapgymValueError, match="spring must be 3 finite numbers"):
+        flapgym.simulate(None, "monarch-hover", abdomen="passive", spring=(1e-4, float("nan"), 0.0))
+    with pytest.raises(flapgym.FlapgymValueError, match="need abdomen='passive'"):
+        flapgym.simulate(None, "monarch-hover", spring=(1e-4, 0.0, 0.0))
+    with pytest.raises(flapgym.FlapgymValueError, match="give spring"):
+        flapgym.simulate(None, "hawkmoth-hover", abdomen="passive")
