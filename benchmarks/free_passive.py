@@ -51,7 +51,7 @@ def main(argv=None) -> int:
                 continue
             c0 = time.process_time()
             if part == "fitted":
-                d["fitted"] = [fp.free_passive_case(g, s, options=opts) for g, s in fp.PASSIVE_CASES]
+                d["fitted"] = [fp.free_passive_case(g, s, dd, options=opts) for g, s, dd in fp.PASSIVE_CASES]
             else:
                 best, rows = fp.best_spring(f"monarch-{part}", options=opts)
                 if best is not None:

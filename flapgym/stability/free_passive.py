@@ -13,11 +13,12 @@ pitch driven by the spring-damper alone (``abdomen="passive"``, ``model="free-pa
   (14 tangent coordinates, like-for-like with the undulating and fixed rows of the first-wingbeat
   Floquet table) and the periodic free orbit (Newton shooting with theta_A, theta_A' periodic too,
   :func:`flapgym.stability.free_floquet.free_orbit`) with its multipliers and modes.
-- :data:`SPRINGS`: the fitted law, and the law scaled by a stiffness factor s (k, c and tau_0 all
-  times s: the same rest angle tau_0/k and the same ratio c/k; s -> infinity holds the abdomen at
-  its rest angle, the fixed abdomen's limit). :func:`best_spring` picks, from a sweep of s, the
-  law whose free hover orbit has the smallest largest pitch multiplier: the best spring for the
-  body's pitch.
+- the springs: the fitted law as the paper prints it, and for the sweep the dissipative law
+  (k, |c|, tau_0) (a passive joint cannot have c < 0: docs/passive.md, the climb's fit) scaled by
+  a stiffness factor s (k, |c| and tau_0 all times s: the same rest angle tau_0/k and the same
+  ratio c/k; s -> infinity holds the abdomen at its rest angle, the fixed abdomen's limit).
+  :func:`best_spring` picks, from a sweep of s, the law whose free orbit has the smallest largest
+  pitch multiplier: the best spring for the body's pitch.
 - :func:`passive_table` and :func:`passive_verdict`: the markdown rows and the answer, side by side
   with the undulating and fixed abdomen's orbits.
 
@@ -40,16 +41,18 @@ __all__ = ["STIFFNESS_SWEEP", "PASSIVE_CASES", "scaled_spring", "fly_free_passiv
 
 #: stiffness factors s of the sweep (the law (k, c, tau_0) times s; 1 is the paper's fit)
 STIFFNESS_SWEEP: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
-#: (gait, stiffness factor) of the published cases flown with the fitted law
-PASSIVE_CASES: tuple[tuple[str, float], ...] = (("monarch-hover", 1.0), ("monarch-climb", 1.0))
+#: (gait, stiffness factor, dissipative) of the published cases flown with the fitted law as printed
+PASSIVE_CASES: tuple[tuple[str, float, bool], ...] = (("monarch-hover", 1.0, False), ("monarch-climb", 1.0, False))
 _WINGBEATS = (1, 2, 5)
 
 
-def scaled_spring(gait: str, s: float = 1.0) -> tuple[float, float, float]:
-    """The paper's fitted (k, c, tau_0) of ``gait`` times the stiffness factor ``s`` > 0."""
+def scaled_spring(gait: str, s: float = 1.0, dissipative: bool = True) -> tuple[float, float, float]:
+    """The paper's fitted (k, c, tau_0) of ``gait`` times the stiffness factor ``s`` > 0, with
+    ``dissipative`` the damping's magnitude |c| (the climb's fit has c < 0)."""
     if not (isinstance(s, (int, float)) and math.isfinite(s) and s > 0):
         raise FlapgymValueError(f"stiffness factor must be a finite number > 0, got {s!r}")
-    return tuple(float(s * x) for x in fitted_spring(gait))
+    k, c, t0 = fitted_spring(gait)
+    return float(s * k), float(s * (abs(c) if dissipative else c)), float(s * t0)
 
 
 def fly_free_passive(gait: str = "monarch-hover", spring: Sequence[float] | None = None, *, periods: int = 5,
@@ -90,24 +93,26 @@ def largest_pitch_multiplier(floquet: dict[str, Any] | None) -> float | None:
     return float(max(m)) if m else None
 
 
-def free_passive_case(gait: str, s: float = 1.0, *, options: ModelOptions = ModelOptions(),
+def free_passive_case(gait: str, s: float = 1.0, dissipative: bool = True, *, options: ModelOptions = ModelOptions(),
                       fly: bool = True) -> dict[str, Any]:
-    """One row: ``gait`` with the fitted law times ``s`` (:func:`scaled_spring`): the free flight
+    """One row: ``gait`` with the fitted law times ``s`` (:func:`scaled_spring`, ``dissipative``
+    its damping's magnitude): the free flight
     (``flight``, with ``fly``), the first wingbeat's Floquet analysis from the gait's state
     (``first_wingbeat``, 14 coordinates, without the monodromy) and the periodic free orbit
     (``orbit``, with its ``floquet`` when converged), ``pitch_multiplier`` the orbit's largest
     pitch |rho|."""
     from flapgym.stability.free_floquet import free_floquet, free_orbit
 
-    spring = scaled_spring(gait, s)
-    row: dict[str, Any] = {"gait": gait, "stiffness_factor": float(s), "spring": dict(zip(("k", "c", "tau_0"), spring)),
+    spring = scaled_spring(gait, s, dissipative)
+    row: dict[str, Any] = {"gait": gait, "stiffness_factor": float(s), "dissipative": bool(dissipative),
+                           "spring": dict(zip(("k", "c", "tau_0"), spring)),
                            "body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row}
     if fly:
         row["flight"] = fly_free_passive(gait, spring, options=options)
     f = free_floquet(None, gait, abdomen="passive", spring=spring, options=options).to_dict()
     f.pop("monodromy")
     row["first_wingbeat"] = f
-    o = free_orbit(None, gait, abdomen="passive", spring=spring, options=options)
+    o = free_orbit(None, gait, abdomen="passive", spring=spring, options=options, max_iter=15)
     if not o["converged"]:
         # Newton from the gait's state can lose the orbit (the climb's abdomen folds over in its
         # first wingbeats): again from the fixed abdomen's free orbit, the abdomen on its law at t = 0
@@ -166,7 +171,7 @@ def free_passive_rows(options: ModelOptions = ModelOptions(), factors: Sequence[
     (:data:`PASSIVE_CASES`), the hover and climb stiffness sweeps and their best springs (each
     flown too). ``on_row(part, rows)`` is called as each part is done (to store it)."""
     out: dict[str, Any] = {"body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row}
-    out["fitted"] = [free_passive_case(g, s, options=options) for g, s in PASSIVE_CASES]
+    out["fitted"] = [free_passive_case(g, s, d, options=options) for g, s, d in PASSIVE_CASES]
     if on_row:
         on_row("fitted", out["fitted"])
     for gait in ("monarch-hover", "monarch-climb"):
@@ -205,7 +210,9 @@ def passive_table(rows: Sequence[dict[str, Any]], reference_orbits: Sequence[dic
         om = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
         pm = r["pitch_multiplier"]
         st = "n/a" if f is None else ("yes" if f["stable"] else "no")
-        out.append(f"| {r['gait']} | passive, {r['stiffness_factor']:g} x fit | ({sp['k']:.4g}, {sp['c']:.4g}, "
+        law = f"{r['stiffness_factor']:g} x fit" + (", |c|" if r.get("dissipative") and r["spring"]["c"] >= 0
+                                                    and fitted_spring(r["gait"])[1] < 0 else "")
+        out.append(f"| {r['gait']} | passive, {law} | ({sp['k']:.4g}, {sp['c']:.4g}, "
                    f"{sp['tau_0']:.4g}) | {pa} | {fwm} | {'yes' if o['converged'] else 'no'} ({o['residual']:.1e}) | "
                    f"{om} | {'n/a' if pm is None else f'{pm:.3g}'} | {st} |")
     for o in reference_orbits:
@@ -264,7 +271,7 @@ def passive_markdown(result: dict[str, Any], reference_orbits: Sequence[dict[str
     rows = list(result.get("fitted", []))
     for key in ("hover", "climb"):
         b = result.get(f"best_{key}")
-        if b is not None and b["stiffness_factor"] != 1.0:
+        if b is not None:
             rows.append(b)
     ref = [o for o in reference_orbits if o.get("thorax_row", "paper") == result.get("thorax_row", "paper")]
     sweep = ["| gait | " + " | ".join(f"s = {s:g}" for s in STIFFNESS_SWEEP) + " |",
@@ -284,5 +291,6 @@ def passive_markdown(result: dict[str, Any], reference_orbits: Sequence[dict[str
         f"{result.get('thorax_row', 'paper')}; the abdomen's pitch under tau_A2 = -k theta_A - c theta_A' + tau_0; "
         "pitch from the gait's state at t = 0; multipliers in 14 tangent coordinates less the three position ones):",
         "", passive_table(rows, ref), "",
-        "Largest pitch multiplier of the free orbit against the stiffness factor s (the fitted law times s):", "",
+        "Largest pitch multiplier of the free orbit against the stiffness factor s (the fitted law, its damping's "
+        "magnitude |c|, times s):", "",
         *sweep, "", passive_verdict(result, ref)])
