@@ -53,10 +53,22 @@ def main(argv=None) -> int:
             if part == "fitted":
                 d["fitted"] = [fp.free_passive_case(g, s, dd, options=opts) for g, s, dd in fp.PASSIVE_CASES]
             else:
-                best, rows = fp.best_spring(f"monarch-{part}", options=opts)
+                # one row per stiffness factor, each stored as soon as it is done (a rerun keeps them)
+                gait = f"monarch-{part}"
+                rows = d.setdefault(f"sweep_{part}", [])
+                have = {r["stiffness_factor"] for r in rows}
+                for s in fp.STIFFNESS_SWEEP:
+                    if s in have:
+                        continue
+                    rows.append(fp.free_passive_case(gait, s, options=opts, fly=False))
+                    rows.sort(key=lambda r: r["stiffness_factor"])
+                    _save(path, d)
+                    print(f"[{part}] s = {s:g} done", flush=True)
+                ok = [r for r in rows if r["pitch_multiplier"] is not None]
+                best = min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None
                 if best is not None:
-                    best = fp.free_passive_case(f"monarch-{part}", best["stiffness_factor"], options=opts)
-                d[f"sweep_{part}"], d[f"best_{part}"] = rows, best
+                    best = fp.free_passive_case(gait, best["stiffness_factor"], options=opts)
+                d[f"best_{part}"] = best
             d["cpu_s"][part] = time.process_time() - c0
             d["done"] = sorted(set(d.get("done", [])) | {part})
             d["generated"] = time.strftime("%Y-%m-%d", time.gmtime())
