@@ -1,14 +1,16 @@
 """The passive abdomen flown with a free body (docs/free_flight.md): compute, store, print the rows.
 
     python benchmarks/free_passive.py --out benchmarks/results/free_flight            # compute (CPU minutes)
-    python benchmarks/free_passive.py --out benchmarks/results/free_flight --docs-only
+    python benchmarks/free_passive.py --out benchmarks/results/free_flight --docs-only --write-docs
 
-Writes ``OUT/passive.json`` (:func:`flapgym.stability.free_passive.free_passive_rows`), each part
-(``fitted``: the published gaits with the paper's fit; ``hover``/``climb``: the stiffness sweep
-and its best spring) stored as soon as it is done; a rerun keeps the parts already there
-(``--fresh`` computes them again), so an interrupted run loses nothing. Prints the markdown of
+Writes ``OUT/passive.json`` (:func:`flapgym.stability.free_passive.free_passive_rows`: ``fitted``
+the published gaits with the paper's fit; ``hover``/``climb`` the stiffness sweep and its best
+spring), each row stored as soon as it is done; a rerun keeps the rows already there (``--fresh``
+computes them again), so an interrupted run loses nothing. Prints the markdown of
 :func:`flapgym.stability.free_passive.passive_markdown`, beside the undulating and fixed abdomen's
-orbits of ``OUT/orbits.json`` when it is there. Nothing is written outside ``OUT``.
+orbits of ``OUT/orbits.json`` when it is there; ``--write-docs`` puts it between
+``<!-- free-passive:begin -->`` and ``<!-- free-passive:end -->`` of docs/passive.md. Nothing is
+written outside ``OUT`` but that block.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ import time
 from pathlib import Path
 
 PARTS = ("fitted", "hover", "climb")
+ROOT = Path(__file__).resolve().parent.parent
+BEGIN, END = "<!-- free-passive:begin -->", "<!-- free-passive:end -->"
 
 
 def _save(path: Path, d: dict) -> None:
@@ -37,46 +41,35 @@ def main(argv=None) -> int:
     p.add_argument("--parts", nargs="+", choices=PARTS, default=list(PARTS))
     p.add_argument("--fresh", action="store_true", help="compute every part again")
     p.add_argument("--docs-only", action="store_true", help="compute nothing; print the markdown from OUT/passive.json")
+    p.add_argument("--write-docs", action="store_true", help="put the markdown into docs/passive.md's block")
     a = p.parse_args(argv)
     a.out.mkdir(parents=True, exist_ok=True)
     path = a.out / "passive.json"
     d = json.loads(path.read_text()) if path.exists() and not a.fresh else {}
     opts = ModelOptions()
-    d.update(body_rate_frame=opts.body_rate_frame, thorax_row=opts.thorax_row)
-    d.setdefault("cpu_s", {})
     if not a.docs_only:
-        for part in a.parts:
-            if part in d.get("done", []):
-                print(f"[{part}] kept", flush=True)
-                continue
-            c0 = time.process_time()
-            if part == "fitted":
-                d["fitted"] = [fp.free_passive_case(g, s, dd, options=opts) for g, s, dd in fp.PASSIVE_CASES]
-            else:
-                # one row per stiffness factor, each stored as soon as it is done (a rerun keeps them)
-                gait = f"monarch-{part}"
-                rows = d.setdefault(f"sweep_{part}", [])
-                have = {r["stiffness_factor"] for r in rows}
-                for s in fp.STIFFNESS_SWEEP:
-                    if s in have:
-                        continue
-                    rows.append(fp.free_passive_case(gait, s, options=opts, fly=False))
-                    rows.sort(key=lambda r: r["stiffness_factor"])
-                    _save(path, d)
-                    print(f"[{part}] s = {s:g} done", flush=True)
-                ok = [r for r in rows if r["pitch_multiplier"] is not None]
-                best = min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None
-                if best is not None:
-                    best = fp.free_passive_case(gait, best["stiffness_factor"], options=opts)
-                d[f"best_{part}"] = best
-            d["cpu_s"][part] = time.process_time() - c0
-            d["done"] = sorted(set(d.get("done", [])) | {part})
-            d["generated"] = time.strftime("%Y-%m-%d", time.gmtime())
-            _save(path, d)
-            print(f"[{part}] wrote {path} ({d['cpu_s'][part]:.0f} CPU s)", flush=True)
+        c0 = time.process_time()
+        prev = d.pop("cpu_s", 0.0)
+        prev = prev if isinstance(prev, (int, float)) else sum(prev.values())  # an earlier run's per-part figures
+        d.pop("done", None)
+
+        def store(res):
+            res["generated"] = time.strftime("%Y-%m-%d", time.gmtime())
+            res["cpu_s"] = prev + time.process_time() - c0
+            _save(path, res)
+            print(f"stored {path} ({res['cpu_s']:.0f} CPU s so far)", flush=True)
+
+        d = fp.free_passive_rows(opts, parts=a.parts, done=d, on_row=store)
     orbits = a.out / "orbits.json"
     ref = json.loads(orbits.read_text())["rows"] if orbits.exists() else []
-    print(fp.passive_markdown(d, ref))
+    text = fp.passive_markdown(d, ref) + (f"\n\nGenerated by `python benchmarks/free_passive.py --out "
+                                          f"benchmarks/results/free_flight --write-docs` ({d.get('generated', '')}) "
+                                          "from `benchmarks/results/free_flight/passive.json`.")
+    if a.write_docs:
+        from flapgym._files import replace_marked_block
+
+        replace_marked_block(ROOT / "docs" / "passive.md", BEGIN, END, text)
+    print(text)
     return 0
 
 

@@ -9,7 +9,7 @@ pitch driven by the spring-damper alone (``abdomen="passive"``, ``model="free-pa
 - :func:`fly_free_passive`: the published gait flown so, from its v0, thorax law and abdomen law
   at t = 0: thorax pitch after 1, 2 and 5 wingbeats (unwrapped, as
   :func:`flapgym.stability.free_flight.thorax_pitch`) and the abdomen's pitch.
-- :func:`free_passive_rows`: for each case, that flight, the first wingbeat's multipliers
+- :func:`free_passive_case`: for one gait and spring, that flight, the first wingbeat's multipliers
   (14 tangent coordinates, like-for-like with the undulating and fixed rows of the first-wingbeat
   Floquet table) and the periodic free orbit (Newton shooting with theta_A, theta_A' periodic too,
   :func:`flapgym.stability.free_floquet.free_orbit`) with its multipliers and modes.
@@ -18,7 +18,7 @@ pitch driven by the spring-damper alone (``abdomen="passive"``, ``model="free-pa
   a stiffness factor s (k, |c| and tau_0 all times s: the same rest angle tau_0/k and the same
   ratio c/k; s -> infinity holds the abdomen at its rest angle, the fixed abdomen's limit).
   :func:`best_spring` picks, from a sweep of s, the law whose free orbit has the smallest largest
-  pitch multiplier: the best spring for the body's pitch.
+  pitch multiplier: the best spring for the body's pitch. :func:`free_passive_rows` runs it all.
 - :func:`passive_table` and :func:`passive_verdict`: the markdown rows and the answer, side by side
   with the undulating and fixed abdomen's orbits.
 
@@ -155,34 +155,45 @@ def _fixed_orbit_start(gait: str, options: ModelOptions) -> np.ndarray | None:
     return _FIXED_STARTS[key]
 
 
-def best_spring(gait: str = "monarch-hover", factors: Sequence[float] = STIFFNESS_SWEEP, *,
-                options: ModelOptions = ModelOptions()) -> tuple[dict[str, Any] | None, list[dict[str, Any]]]:
-    """(best row, all rows) of a stiffness sweep: :func:`free_passive_case` for each factor (no
-    flight), the best the converged orbit with the smallest largest pitch multiplier (None if
-    no orbit converged)."""
-    rows = [free_passive_case(gait, s, options=options, fly=False) for s in factors]
+def best_spring(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+    """The sweep's row (:func:`free_passive_case`) whose converged orbit has the smallest largest
+    pitch multiplier (None if no orbit converged)."""
     ok = [r for r in rows if r["pitch_multiplier"] is not None]
-    return (min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None), rows
+    return min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None
 
 
 def free_passive_rows(options: ModelOptions = ModelOptions(), factors: Sequence[float] = STIFFNESS_SWEEP,
+                      parts: Sequence[str] = ("fitted", "hover", "climb"), done: dict[str, Any] | None = None,
                       on_row=None) -> dict[str, Any]:
-    """Everything of docs/free_flight.md's passive rows: the published cases with the fitted law
-    (:data:`PASSIVE_CASES`), the hover and climb stiffness sweeps and their best springs (each
-    flown too). ``on_row(part, rows)`` is called as each part is done (to store it)."""
-    out: dict[str, Any] = {"body_rate_frame": options.body_rate_frame, "thorax_row": options.thorax_row}
-    out["fitted"] = [free_passive_case(g, s, d, options=options) for g, s, d in PASSIVE_CASES]
-    if on_row:
-        on_row("fitted", out["fitted"])
-    for gait in ("monarch-hover", "monarch-climb"):
-        best, rows = best_spring(gait, factors, options=options)
-        if best is not None:
-            best = free_passive_case(gait, best["stiffness_factor"], options=options)
-        key = gait.split("-")[1]
-        out[f"sweep_{key}"] = rows
-        out[f"best_{key}"] = best
-        if on_row:
-            on_row(key, [best] + rows)
+    """The passive rows of the free-flight study, JSON-ready (:func:`passive_markdown` renders them):
+    ``fitted`` the published cases with the paper's fit as printed (:data:`PASSIVE_CASES`);
+    ``sweep_hover``/``sweep_climb`` a row per stiffness factor of the dissipative law (no flight)
+    and ``best_hover``/``best_climb`` the best spring (:func:`best_spring`) flown as well. ``done``
+    (an earlier result) is resumed: the rows it has are kept; ``on_row(result)`` is called after
+    each row (to store it: an interrupted run loses nothing finished)."""
+    out: dict[str, Any] = dict(done or {})
+    out.update(body_rate_frame=options.body_rate_frame, thorax_row=options.thorax_row)
+    for part in parts:
+        if part == "fitted":
+            if "fitted" not in out:
+                out["fitted"] = [free_passive_case(g, s, d, options=options) for g, s, d in PASSIVE_CASES]
+                if on_row:
+                    on_row(out)
+            continue
+        gait = f"monarch-{part}"
+        rows = out.setdefault(f"sweep_{part}", [])
+        for s in factors:
+            if any(r["stiffness_factor"] == s for r in rows):
+                continue
+            rows.append(free_passive_case(gait, s, options=options, fly=False))
+            rows.sort(key=lambda r: r["stiffness_factor"])
+            if on_row:
+                on_row(out)
+        if f"best_{part}" not in out:
+            b = best_spring(rows)
+            out[f"best_{part}"] = None if b is None else free_passive_case(gait, b["stiffness_factor"], options=options)
+            if on_row:
+                on_row(out)
     return out
 
 
