@@ -215,7 +215,10 @@ def test_cli_json(tmp_path, capsys):
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     assert {"J", "dx", "dv", "gait", "constraint_violation", "wall_s", "starts_done", "status", "message"} <= set(d)
-    assert set(d["gait"]) >= set(flapgym.Gait.__dataclass_fields__) - {"x_f", "notes", "name"}
+    # the wing differences are written only when set (a symmetric gait's file keeps the paper's keys)
+    from flapgym.model.gait import DIFF_NAMES
+
+    assert set(d["gait"]) >= set(flapgym.Gait.__dataclass_fields__) - {"x_f", "notes", "name"} - set(DIFF_NAMES)
 
 
 def test_budget_stops_the_run(tmp_path):
