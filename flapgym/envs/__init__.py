@@ -19,7 +19,7 @@ after gymnasium) or the ``"flapgym:..."`` form of ``gym.make`` registers them in
 from __future__ import annotations
 
 __all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS", "GUST_IDS", "GUST_DEFAULTS",
-           "GUST_EPISODE_STEPS"]
+           "GUST_EPISODE_STEPS", "CRUISE_IDS", "CRUISE_DEFAULTS", "CRUISE_EPISODE_STEPS"]
 
 #: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
@@ -53,6 +53,16 @@ GUST_EPISODE_STEPS = 120
 #: noise (episodes start on the nominal gait's orbit); the kicks' defaults are GustTask's
 GUST_DEFAULTS = {"gust_std": 0.0005, "gust_correlation": 0.9, "reset_noise_scale": 0.0}
 
+#: The speed-commanded task (:mod:`flapgym.envs.cruise`): id -> its task class (not in ENV_IDS,
+#: as the gust ids)
+CRUISE_IDS = {"flapgym/MonarchCruise-v0": "flapgym.envs.cruise:CruiseTask"}
+#: wingbeats per cruise episode (command steps at boundaries 40-60 and 90-110 leave 40 to settle)
+CRUISE_EPISODE_STEPS = 150
+#: the cruise id's option defaults: corrections of up to half of each parameter's interval
+#: around the scheduled gait (room to reach either neighbouring sweep optimum), episodes start
+#: on the scheduled gait's v0
+CRUISE_DEFAULTS = {"nominal_scale": 0.5, "reset_noise_scale": 0.0}
+
 
 def register_envs() -> None:
     """Register every flapgym id with Gymnasium (idempotent)."""
@@ -62,6 +72,7 @@ def register_envs() -> None:
 
     flight = [(i, TASKS[t].max_episode_steps, REWARD_THRESHOLDS[i], {"task": t}) for i, t in _FLIGHT_IDS.items()]
     flight += [(i, GUST_EPISODE_STEPS, None, {"task": t, **GUST_DEFAULTS}) for i, t in GUST_IDS.items()]
+    flight += [(i, CRUISE_EPISODE_STEPS, None, {"task": t, **CRUISE_DEFAULTS}) for i, t in CRUISE_IDS.items()]
     for env_id, steps, threshold, kwargs in flight:
         if env_id not in registry:
             register(

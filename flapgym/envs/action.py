@@ -42,6 +42,7 @@ from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, b
 __all__ = [
     "GaitMap",
     "NominalGaitMap",
+    "ScheduledGaitMap",
     "PHI_K_MARGIN",
     "THETA_C_MARGIN",
     "ACTION_PARAMS",
@@ -111,12 +112,15 @@ class GaitMap:
         a = np.asarray(action, dtype=float)
         return self.from_unit(0.5 * (a + 1.0))
 
-    def from_unit(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Points u (N, k) of the unit cube -> (params (N, 19), v0 (N, 3))."""
+    def from_unit(self, u: np.ndarray, base: np.ndarray | None = None,
+                  base_v0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Points u (N, k) of the unit cube -> (params (N, 19), v0 (N, 3)); the parameters
+        the map does not set come from ``base`` (N, 19) and ``base_v0`` (N, 3) rows (None: the
+        fixed gait's)."""
         n = u.shape[0]
         vals = self.lo + u * (self.hi - self.lo)
-        P = np.tile(self.base_params, (n, 1))
-        V = np.tile(self.base_v0, (n, 1))
+        P = np.tile(self.base_params, (n, 1)) if base is None else np.array(base, dtype=float)
+        V = np.tile(self.base_v0, (n, 1)) if base_v0 is None else np.array(base_v0, dtype=float)
         P[:, self._p_dst] = vals[:, self._p_src]
         if self._v_src.size:
             V[:, self._v_dst] = vals[:, self._v_src]
@@ -190,26 +194,108 @@ class NominalGaitMap(GaitMap):
         self.u_nominal = np.clip(u, 0.0, 1.0)
         self.w_up = np.minimum(self.scale, 1.0 - self.u_nominal)
         self.w_down = np.minimum(self.scale, self.u_nominal)
-        # an amplitude is the nominal's only if its offset is too (its room moves with the offset)
-        self._keep = [(self._pos[amp], self._pos.get(off)) for amp, off in (("phi_m", "phi_0"), ("psi_m", "psi_0"))
-                      if amp in self._pos]
 
     def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a = np.asarray(action, dtype=float)
-        P, V = self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down))
-        # a_i = 0 flies the nominal value exactly (not lo + u (hi - lo) to rounding)
-        zero = a == 0
-        for amp, off in self._keep:
-            if off is not None:
-                zero[:, amp] &= zero[:, off]
-        P[:, self._p_dst] = np.where(zero[:, self._p_src], self.base_params[self._p_dst], P[:, self._p_dst])
-        if self._v_src.size:
-            V[:, self._v_dst] = np.where(zero[:, self._v_src], self.base_v0[self._v_dst], V[:, self._v_dst])
-        return P, V
+        return _corrected(self, a, self.u_nominal, self.w_up, self.w_down, self.base_params, self.base_v0)
 
     def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
-        d = self.unit_rows(P, V) - self.u_nominal
-        w = np.where(d >= 0, self.w_up, self.w_down)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            a = np.where(w > 0, d / np.where(w > 0, w, 1.0), 0.0)
-        return np.clip(a, -1.0, 1.0)
+        return _correction_of(self.unit_rows(P, V) - self.u_nominal, self.w_up, self.w_down)
+
+
+def _keep_pairs(m: GaitMap) -> list[tuple[int, int | None]]:
+    """(amplitude, offset) action positions: an amplitude is the nominal's only if its offset is too
+    (its room moves with the offset)."""
+    return [(m._pos[amp], m._pos.get(off)) for amp, off in (("phi_m", "phi_0"), ("psi_m", "psi_0"))
+            if amp in m._pos]
+
+
+def _corrected(m: GaitMap, a: np.ndarray, u_nom: np.ndarray, w_up: np.ndarray, w_down: np.ndarray,
+               base: np.ndarray, base_v0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The gaits of corrections ``a`` (N, k) around nominal points ``u_nom`` of the unit cube
+    ((k,) or (N, k)) whose parameters are ``base`` ((19,) or (N, 19)) and v0 ``base_v0``:
+    u = u_nom + a w (w = ``w_up`` for a >= 0, ``w_down`` below); an entry a_i = 0 keeps the
+    nominal value exactly (not lo + u (hi - lo) to rounding)."""
+    n = a.shape[0]
+    B = np.broadcast_to(base, (n, base.shape[-1]))
+    BV = np.broadcast_to(base_v0, (n, 3))
+    P, V = m.from_unit(u_nom + a * np.where(a >= 0, w_up, w_down), B, BV)
+    zero = a == 0
+    for amp, off in _keep_pairs(m):
+        if off is not None:
+            zero[:, amp] &= zero[:, off]
+    P[:, m._p_dst] = np.where(zero[:, m._p_src], B[:, m._p_dst], P[:, m._p_dst])
+    if m._v_src.size:
+        V[:, m._v_dst] = np.where(zero[:, m._v_src], BV[:, m._v_dst], V[:, m._v_dst])
+    return P, V
+
+
+def _correction_of(d: np.ndarray, w_up: np.ndarray, w_down: np.ndarray) -> np.ndarray:
+    """The corrections (N, k) in [-1, 1] that move the nominal points by ``d`` (N, k) in the unit cube."""
+    w = np.where(d >= 0, w_up, w_down)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.where(w > 0, d / np.where(w > 0, w, 1.0), 0.0)
+    return np.clip(a, -1.0, 1.0)
+
+
+class ScheduledGaitMap(GaitMap):
+    """Actions in [-1, 1]^k as bounded corrections around a nominal gait that depends on
+    each row's commanded speed: the gait ``schedule``
+    (:class:`flapgym.model.envelope.GaitSchedule`) interpolated at that speed. The same map
+    as :class:`NominalGaitMap` row by row (each parameter moves at most ``scale`` of its
+    interval from the row's nominal, a = 0 flies the nominal bit for bit, every action is an
+    admissible gait); the phi_K and theta_C intervals widen to contain every gait of the
+    schedule. Call it as ``m(actions, speeds)``."""
+
+    def __init__(self, f_n: float, names: Sequence[str], schedule, *, scale: float = 0.1, abdomen: bool = True):
+        first = Gait.from_params(np.asarray(schedule.params[0], dtype=float), v0=tuple(schedule.v0[0]))
+        super().__init__(f_n, names, first, abdomen=abdomen)
+        if not 0 < scale <= 1:
+            raise FlapgymValueError(f"nominal_scale must be in (0, 1], got {scale!r}")
+        self.schedule = schedule
+        self.scale = float(scale)
+        for j, name in enumerate(self.names):
+            if name in ("phi_K", "theta_C"):
+                col = np.asarray(schedule.params)[:, _IDX[name]]
+                self.lo[j], self.hi[j] = min(self.lo[j], col.min()), max(self.hi[j], col.max())
+                self.bounds[name] = (float(self.lo[j]), float(self.hi[j]))
+        P, V = self.nominal(schedule.speeds)
+        u = self.unit_rows(P, V)
+        bad = np.flatnonzero(np.any((u < -1e-9) | (u > 1 + 1e-9), axis=1))
+        if bad.size:
+            raise FlapgymValueError(f"gait schedule: the gait at {schedule.speeds[bad[0]]:g} m/s is outside the "
+                                    f"admissible set (paper Table 1)")
+
+    def nominal(self, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The nominal gaits (params (N, 19), v0 (N, 3)) at commanded speeds (N,) m/s."""
+        P, V = self.schedule.at(speeds)
+        if not self.abdomen:
+            P[:, _IDX["theta_Am"]] = 0.0
+        return P, V
+
+    def _frame(self, speeds: np.ndarray):
+        P, V = self.nominal(speeds)
+        u = np.clip(self.unit_rows(P, V), 0.0, 1.0)
+        return P, V, u, np.minimum(self.scale, 1.0 - u), np.minimum(self.scale, u)
+
+    def __call__(self, action: np.ndarray, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[override]
+        a = np.asarray(action, dtype=float)
+        P0, V0, u, w_up, w_down = self._frame(speeds)
+        return _corrected(self, a, u, w_up, w_down, P0, V0)
+
+    def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None,  # type: ignore[override]
+                         speeds: np.ndarray | None = None) -> np.ndarray:
+        """The corrections (N, k), clipped to [-1, 1], that fly parameter rows P (N, 19) at
+        commanded ``speeds`` (N,) m/s (V: v0 rows, only read if the map sets v0)."""
+        if speeds is None:
+            raise FlapgymValueError("a scheduled action map needs the commanded speeds (speeds=...) of the rows")
+        P = np.atleast_2d(np.asarray(P, dtype=float))
+        P0, V0, u, w_up, w_down = self._frame(speeds)
+        return _correction_of(self.unit_rows(P, V0 if V is None else V) - u, w_up, w_down)
+
+    def to_action(self, gait: Gait, speed: float | None = None) -> np.ndarray:  # type: ignore[override]
+        """The correction (k,) that flies ``gait`` at commanded ``speed`` (m/s; None: the
+        gait's own forward speed x_f f, as the sweep's gaits carry it)."""
+        if speed is None:
+            speed = 0.0 if gait.x_f is None else float(gait.x_f[0]) * float(gait.f)
+        return self.params_to_action(gait.params()[None, :], np.asarray(gait.v0, float)[None, :], np.array([speed]))[0]

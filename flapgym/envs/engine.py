@@ -122,7 +122,7 @@ class FlightEngine:
         """
         rows = np.arange(self.num) if rows is None else np.asarray(rows, dtype=np.int64)
         task = self.task
-        params, v0_action = task.map(actions)
+        params, v0_action = task.action_gaits(self, rows, actions)
         kins = kin_rows(params)
         wind = task.before_step(self, rows, rngs)
         x0, v0 = task.start_state(self, rows, v0_action)

@@ -20,7 +20,7 @@ import numpy as np
 
 from flapgym.envs.options import RewardConfig
 
-__all__ = ["StepData", "Term", "TERMS", "REWARD_TERMS", "evaluate", "total", "markdown_table", "sat"]
+__all__ = ["StepData", "Term", "TERMS", "REWARD_TERMS", "CRUISE_TERMS", "evaluate", "total", "markdown_table", "sat"]
 
 #: the weights of eq 19's two terms (J = W1 |int E dt| + W2 |int norm(tau) dt|)
 W_ENERGY, W_TORQUE = 1e4, 1e3
@@ -140,6 +140,26 @@ TERMS: tuple[Term, ...] = (
 )
 #: info keys of the shipped terms, in summation order.
 REWARD_TERMS: tuple[str, ...] = tuple(t.name for t in TERMS)
+
+
+def cruise_J(d: StepData) -> np.ndarray:
+    """The speed-commanded task's J cost: ``d.extra["J_ratio"]`` = J / J*(U_cmd) (flapgym.envs.cruise)."""
+    return -d.extra["J_weight"] * sat(d.extra["J_ratio"])
+
+
+def cruise_speed(d: StepData) -> np.ndarray:
+    """The speed-commanded task's speed cost: the wingbeat's mean-velocity error (m/s) over ``speed_scale``."""
+    return -d.extra["speed_weight"] * sat(d.extra["speed_error_norm"] / d.extra["speed_scale"])
+
+
+#: The reward of the speed-commanded task (:mod:`flapgym.envs.cruise`), in summation order.
+CRUISE_TERMS: tuple[Term, ...] = (
+    TERMS[0],
+    Term("reward_J", None, "-J_weight s(J / J*(U_cmd)), J of eq 19 over the wingbeat", cruise_J),
+    Term("reward_speed", None, "-speed_weight s(norm(xbar - U_cmd e_x) / speed_scale), xbar = (x(T) - x(0)) f",
+         cruise_speed),
+    TERMS[-1],
+)
 
 
 def evaluate(terms: Sequence[Term], d: StepData) -> dict[str, np.ndarray]:

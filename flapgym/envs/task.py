@@ -149,6 +149,10 @@ class Task:
             nominal = nominal.without_abdomen()
         return NominalGaitMap(self.f_n, names, nominal, scale=opt.nominal_scale, abdomen=self.abdomen)
 
+    def action_gaits(self, eng: Any, rows: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The gaits (params (n, 19), v0 (n, 3)) the rows' actions (n, k) fly: the action map's."""
+        return self.map(actions)
+
     def make_disturbances(self) -> Sequence[Disturbance]:
         """This task's disturbances; the default: the wind and gusts of the options."""
         opt = self.options

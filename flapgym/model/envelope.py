@@ -19,7 +19,59 @@ import numpy as np
 from flapgym.errors import FlapgymValueError
 from flapgym.model.task import flight_velocity
 
-__all__ = ["Envelope", "load_envelope", "shipped_envelope"]
+__all__ = ["Envelope", "GaitSchedule", "load_envelope", "shipped_envelope"]
+
+
+@dataclass(frozen=True, eq=False)
+class GaitSchedule:
+    """A sweep's optima as a gain schedule over the commanded speed U (m/s), vectorised.
+
+    ``speeds`` (m,) the feasible sweep speeds in increasing order, ``params`` (m, 19) their
+    optima's parameters (``PARAM_NAMES`` order), ``v0`` (m, 3) their initial velocities
+    (m/s, NED), ``J`` (m,) their J (eq 19, the sweep's), ``names`` their gait names. Between
+    two feasible speeds the gait is linear in U (:meth:`at`); outside the feasible range it
+    is clamped to the end gaits. :meth:`Envelope.gait_at` is the one-gait form of the same
+    formula."""
+
+    speeds: np.ndarray
+    params: np.ndarray
+    v0: np.ndarray
+    J: np.ndarray
+    names: tuple[str, ...]
+
+    def interval(self, U: Any) -> tuple[np.ndarray, np.ndarray]:
+        """(i, w) for speeds U (n,): the gait at U is (1 - w) g[i - 1] + w g[i], w in [0, 1]
+        (w = 0 exactly at a sweep speed, so there the sweep's optimum bit for bit)."""
+        U = np.atleast_1d(np.asarray(U, dtype=float))
+        sp = self.speeds
+        if sp.size == 1:
+            return np.zeros(U.shape, np.intp), np.zeros(U.shape)
+        i = np.clip(np.searchsorted(sp, U, side="right"), 1, sp.size - 1)
+        w = np.clip((U - sp[i - 1]) / (sp[i] - sp[i - 1]), 0.0, 1.0)
+        return i, w
+
+    def at(self, U: Any) -> tuple[np.ndarray, np.ndarray]:
+        """The interpolated gaits at speeds U (n,): parameters (n, 19) and v0 (n, 3)."""
+        i, w = self.interval(U)
+        if self.speeds.size == 1:
+            return self.params[i].copy(), self.v0[i].copy()
+        a, b = i - 1, i
+        wp = w[:, None]
+        return (1 - wp) * self.params[a] + wp * self.params[b], (1 - wp) * self.v0[a] + wp * self.v0[b]
+
+    def J_at(self, U: Any, J: np.ndarray | None = None) -> np.ndarray:
+        """``J`` (default the sweep's, (m,)) linearly interpolated at speeds U (n,)."""
+        J = self.J if J is None else np.asarray(J, dtype=float)
+        i, w = self.interval(U)
+        if self.speeds.size == 1:
+            return J[i].copy()
+        return (1 - w) * J[i - 1] + w * J[i]
+
+    def nearest(self, U: Any) -> np.ndarray:
+        """Index (n,) of the feasible sweep speed nearest each U (ties to the slower one)."""
+        U = np.atleast_1d(np.asarray(U, dtype=float))
+        d = np.abs(U[:, None] - self.speeds[None, :])
+        return np.argmin(d, axis=1)  # argmin takes the first (slower) of equal distances
 
 
 @dataclass(frozen=True)
@@ -62,15 +114,26 @@ class Envelope:
         if how == "nearest" or U <= sp[0] or U >= sp[-1] or U in sp:
             r = min(rows, key=lambda r: (abs(r["speed"] - U), r["speed"]))
             return self.gait(r)
+        P, V = self.schedule(abdomen).at([U])
         i = int(np.searchsorted(sp, U))
-        a, b = self.gait(rows[i - 1]), self.gait(rows[i])
         w = (U - sp[i - 1]) / (sp[i] - sp[i - 1])
-        p = (1 - w) * a.params() + w * b.params()
-        v0 = (1 - w) * np.asarray(a.v0) + w * np.asarray(b.v0)
+        p, v0 = P[0], V[0]
         return Gait.from_params(p, v0=tuple(v0.tolist()), x_f=(U / p[0], 0.0, 0.0),
                                 name=f"{self.insect}-cruise-{U:g}ms-interpolated" + ("" if abdomen else "-fixed-abdomen"),
                                 notes=f"flapgym envelope: interpolated between the optima at {sp[i - 1]:g} and "
                                       f"{sp[i]:g} m/s (weight {w:.4g})")
+
+    def schedule(self, abdomen: bool = True) -> GaitSchedule:
+        """The feasible optima of one abdomen setting as a :class:`GaitSchedule` (the gain
+        schedule of :meth:`gait_at`, vectorised over commanded speeds)."""
+        rows = self.feasible(abdomen)
+        if not rows:
+            raise FlapgymValueError(f"the sweep has no periodic gait with abdomen={abdomen}")
+        gaits = [self.gait(r) for r in rows]
+        return GaitSchedule(speeds=np.array([float(r["speed"]) for r in rows]),
+                            params=np.stack([g.params() for g in gaits]),
+                            v0=np.array([np.asarray(g.v0, dtype=float) for g in gaits]),
+                            J=np.array([float(r["J"]) for r in rows]), names=tuple(r["case"] for r in rows))
 
     def gait_file(self, row: dict[str, Any]) -> str:
         """The path of a row's gait file."""
