@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from flapgym.envs import ENV_IDS
+from flapgym.envs import CRUISE_IDS, ENV_IDS
+
+#: the ids the checkers run on: the paper's tasks and the speed-commanded task
+CHECKED_IDS = ENV_IDS + tuple(CRUISE_IDS)
 
 
 def test_all_ids_registered():
@@ -20,6 +23,7 @@ def test_all_ids_registered():
             "flapgym/BumblebeeHover-v0", "flapgym/FruitflyHover-v0", "flapgym/MonarchHoverGait-v0"} <= set(ENV_IDS)
 
 
+@pytest.mark.parametrize("env_id", CHECKED_IDS)
 @pytest.mark.parametrize("abdomen", [True, False])
 def test_gymnasium_check_env(env_id, abdomen):
     gc.collect()  # an earlier test's garbage in this worker must not warn inside the record
@@ -31,6 +35,7 @@ def test_gymnasium_check_env(env_id, abdomen):
     assert [str(x.message) for x in w] == []
 
 
+@pytest.mark.parametrize("env_id", CHECKED_IDS)
 def test_sb3_check_env(env_id):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
 

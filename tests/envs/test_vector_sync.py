@@ -56,6 +56,8 @@ def _actions(env, rng, n):
     ("flapgym/MonarchHover-v0", {}),
     ("flapgym/MonarchClimb-v0", {"gust_std": 0.1, "wind": (0.2, 0.0, -0.1)}),
     ("flapgym/MonarchHoverGait-v0", {}),
+    # command steps inside the 4-wingbeat episodes (boundaries 1-2 and 3)
+    ("flapgym/MonarchCruise-v0", {"step_windows": ((1, 2), (3, 3))}),
 ])
 def test_vector_env_is_sync_vector_env(env_id, kw, mode):
     n, steps, seed = 4, 14, 5
