@@ -92,18 +92,37 @@ class ScheduleController(_CruiseController):
         return a, state
 
 
+#: the LQR's input candidates, in order of preference (the hover LQR's three first)
+LQR_CANDIDATES = ("beta", "phi_m", "theta_0", "theta_a", "theta_B0", "phi_0", "theta_m", "theta_A0")
+#: an input must sit this far inside its interval (fraction) at the design speed's optimum
+LQR_MARGIN = 0.05
+
+
 class ScheduledLQRController(_CruiseController):
     """The interpolated gait plus the LQR of the nearest sweep speed (module docstring).
-    ``inputs`` and ``weights``: as :func:`flapgym.baselines.lqr.design_lqr`. The designs are
-    made on first use, one per sweep speed (a few seconds of CPU each)."""
+    ``inputs``: the corrected gait parameters (None: at each sweep speed the first three of
+    :data:`LQR_CANDIDATES` whose value in that speed's optimum lies at least 5 % of its
+    interval inside it: a parameter on a Table 1 bound can be corrected only one way, and
+    the optima from 1.75 m/s on have beta, the hover LQR's first input, on its lower bound).
+    ``weights``: as :func:`flapgym.baselines.lqr.design_lqr`. The designs are made on first
+    use, one per sweep speed (well under a second of CPU each once compiled)."""
 
     def __init__(self, env: Any, inputs: Any = None, weights: Any = None):
         super().__init__(env)
-        from flapgym.baselines.lqr import DEFAULT_INPUTS, LQRWeights
+        from flapgym.baselines.lqr import LQRWeights
 
-        self.inputs = tuple(inputs or DEFAULT_INPUTS)
+        self.inputs = None if inputs is None else tuple(inputs)
         self.weights = weights or LQRWeights()
         self._designs: dict[int, Any] = {}
+
+    def inputs_at(self, i: int) -> tuple[str, ...]:
+        """The LQR inputs at sweep speed ``i``."""
+        if self.inputs is not None:
+            return self.inputs
+        u = self.map.unit_rows(self.schedule.params[i:i + 1], self.schedule.v0[i:i + 1])[0]
+        pos = {n: j for j, n in enumerate(self.map.names)}
+        inside = [n for n in LQR_CANDIDATES if n in pos and LQR_MARGIN <= u[pos[n]] <= 1 - LQR_MARGIN]
+        return tuple(inside[:3])
 
     def design(self, i: int):
         """The LQR design at sweep speed ``i`` (cached)."""
@@ -116,7 +135,7 @@ class ScheduledLQRController(_CruiseController):
                                  name=self.schedule.names[i])
             if not self.task.abdomen:
                 g = g.without_abdomen()
-            self._designs[i] = design_lqr(self.task.insect, g, inputs=self.inputs, weights=self.weights,
+            self._designs[i] = design_lqr(self.task.insect, g, inputs=self.inputs_at(i), weights=self.weights,
                                           options=ModelOptions(body_rate_frame=opt.body_rate_frame,
                                                                wing_centroid=opt.wing_centroid))
         return self._designs[i]
@@ -126,11 +145,11 @@ class ScheduledLQRController(_CruiseController):
         eng = self.engine
         e = o[:, 3:6] * eng.l
         s = np.hstack([e, o[:, 0:3] * eng.v_ref - V])
-        cols = [_IDX[n] for n in self.inputs]
         near = self.schedule.nearest(U)
         for i in np.unique(near):
             rows = near == i
-            P[np.ix_(rows, cols)] -= s[rows] @ self.design(int(i)).K.T
+            d = self.design(int(i))
+            P[np.ix_(rows, [_IDX[n] for n in d.inputs])] -= s[rows] @ d.K.T
         return P
 
 

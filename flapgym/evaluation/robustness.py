@@ -39,7 +39,7 @@ import numpy as np
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["OpenLoopController", "SuccessCriterion", "RobustnessResult", "evaluate", "load_controller",
-           "wilson_interval", "plot_results", "DEFAULT_ENV"]
+           "wilson_interval", "plot_results", "DEFAULT_ENV", "trial_seeds"]
 
 DEFAULT_ENV = "flapgym/MonarchHoverGust-v0"
 _BOOT = 2000
@@ -218,6 +218,10 @@ class RobustnessResult:
 
 def _trial_seeds(seed: int, n: int) -> list[int]:
     return [int(np.random.SeedSequence([int(seed), i]).generate_state(1)[0]) for i in range(n)]
+
+
+#: the reset seeds of a protocol seed's ``n`` trials: trial i gets ``SeedSequence([seed, i])``'s first word
+trial_seeds = _trial_seeds
 
 
 def _settle(e: np.ndarray, dv: np.ndarray, T: np.ndarray, last: int, crit: SuccessCriterion):
