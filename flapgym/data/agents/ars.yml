@@ -56,3 +56,15 @@ flapgym/MonarchHover-v0:
 flapgym/MonarchClimb-v0:
   <<: *ars_flight
   env_kwargs: {position_shaping: potential, position_weight: 1.0}
+
+# The speed-commanded task: the action is a correction around the envelope's gait interpolated
+# at the command (a = 0 flies the gain-scheduled open loop), so zero_policy starts from that open
+# loop, and a linear policy a = W obs + b adds velocity and altitude feedback and a correction
+# linear in the commanded speed (observation entry 6). Each candidate flies one 150-wingbeat
+# episode (a random command stepped once or twice), all 16 from the same reset draw. The
+# corrections reach half of each parameter's interval (nominal_scale 0.5), five times the gust
+# task's, hence a third of the flight tasks' exploration (docs/envs.md, MonarchCruise-v0).
+flapgym/MonarchCruise-v0:
+  <<: *ars_flight
+  learning_rate: lin_0.01
+  delta_std: lin_0.01
