@@ -126,3 +126,26 @@ def test_fixed_abdomen_schedule():
 def test_bad_keywords_name_the_field(kw, match):
     with pytest.raises(FlapgymValueError, match=match):
         gym.make(ID, **kw)
+
+
+def test_scheduled_map_is_admissible_and_inverts():
+    """Every correction at every command is an admissible gait (Table 1 and both nonlinear
+    constraints), a = 0 is the interpolated gait, and the map inverts on its interior."""
+    task = gym.make(ID).unwrapped.task
+    m, f_n = task.map, task.f_n
+    rng = np.random.default_rng(4)
+    U = rng.uniform(0, 2.5, 400)
+    A = rng.uniform(-1, 1, (400, m.dim))
+    A[:80] = np.sign(A[:80])  # corners
+    P, V = m(A, U)
+    for p, v in zip(P, V):
+        assert m.gait(p, v).violations(f_n) == []
+    P0, _ = m(np.zeros((400, m.dim)), U)
+    np.testing.assert_array_equal(P0, task.schedule.at(U)[0])
+    a = 0.3 * rng.uniform(-1, 1, (50, m.dim))
+    P, V = m(a, U[:50])
+    back = m.params_to_action(P, V, U[:50])
+    _, _, _, w_up, w_down = m._frame(U[:50])
+    room = np.where(a >= 0, w_up, w_down) > 1e-9  # a parameter on a bound has no room on that side
+    assert room.mean() > 0.5
+    np.testing.assert_allclose(back[room], a[room], atol=1e-7)
