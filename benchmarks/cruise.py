@@ -52,8 +52,6 @@ WINDOW = 40  # wingbeats after the step: settle deadline and transition-J window
 STEADY = 50  # last wingbeats of a held-out episode averaged
 BOOT = 2000
 BASELINES = ("lookup", "interpolated", "scheduled-lqr")
-LABEL = {"lookup": "lookup (nearest sweep optimum)", "interpolated": "interpolated (gain-scheduled open loop, a = 0)",
-         "scheduled-lqr": "interpolated + LQR of the nearest speed"}
 
 
 def _write(path: Path, data) -> None:
@@ -70,7 +68,12 @@ def _controller(name: str, env):
         return name, cruise_controller(name, env)
     from flapgym.evaluation.robustness import load_controller
 
-    return load_controller(name, env)
+    return name, load_controller(name, env)[1]  # named by its path: runs' best_model.zip files differ by folder
+
+
+def _tag(name: str) -> str:
+    """A controller's file-name tag: its name, or a model's last three path parts."""
+    return name if name in BASELINES else "-".join(Path(name).with_suffix("").parts[-3:])
 
 
 def heldout(controllers, heldout_dir: Path, out: Path, quiet: bool) -> dict:
@@ -164,7 +167,7 @@ def transitions(controllers, seeds, trials: int, out: Path, quiet: bool) -> dict
     d = out / "transitions"
     allres = {}
     for name in controllers:
-        tag = Path(name).parent.name + "-" + Path(name).stem if name not in BASELINES else name
+        tag = _tag(name)
         parts = []
         for s in seeds:
             f = d / f"{tag}-s{s}.json"
