@@ -150,17 +150,23 @@ def transitions_one(name: str, seed: int, trials: int) -> dict:
     recs = []
     for i in range(trials):
         li = int(L[i])
-        band = BAND * abs(U_b[i] - U_a[i])
-        after = np.abs(E[i, li:])  # wingbeats L+1 ... K
-        bad = np.flatnonzero(~(after <= band))  # NaN (terminated) counts as bad
-        settle = 1 if bad.size == 0 else int(bad[-1]) + 2
-        settled = settle <= K - li
-        Jw = J[i, li:li + WINDOW]
+        settle = settle_wingbeats(E[i], li, BAND * abs(U_b[i] - U_a[i]))
         recs.append({"U_a": float(U_a[i]), "U_b": float(U_b[i]), "step_at": li, "terminated": bool(term[i]),
-                     "settle_wingbeats": settle if settled and not term[i] else None,
-                     "transition_J_ratio": None if term[i] else float(np.mean(Jw) / J_star[i]),
-                     "success": bool(not term[i] and settled and settle <= WINDOW)})
+                     "settle_wingbeats": None if term[i] else settle,
+                     "transition_J_ratio": None if term[i] else float(np.mean(J[i, li:li + WINDOW]) / J_star[i]),
+                     "success": bool(not term[i] and settle is not None and settle <= WINDOW)})
     return {"controller": name, "label": label, "seed": seed, "trials": recs}
+
+
+def settle_wingbeats(err: np.ndarray, step_at: int, band: float) -> int | None:
+    """Wingbeats after a command step at boundary ``step_at`` until the speed error ``err``
+    (one entry per wingbeat of the episode, NaN after a termination) stays within ``band``
+    to the end: 1 when the first wingbeat after the step is already in the band for good,
+    None when the last wingbeat is outside it."""
+    after = np.abs(np.asarray(err, dtype=float)[step_at:])  # wingbeats step_at + 1, ...
+    bad = np.flatnonzero(~(after <= band))  # NaN counts as outside
+    n = 1 if bad.size == 0 else int(bad[-1]) + 2
+    return n if n <= after.size else None
 
 
 def transitions(controllers, seeds, trials: int, out: Path, quiet: bool) -> dict:

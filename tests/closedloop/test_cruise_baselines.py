@@ -64,3 +64,17 @@ def test_bad_name_and_env():
         cruise_controller("pid", env)
     with pytest.raises(FlapgymValueError, match="MonarchCruise"):
         cruise_controller(CRUISE_CONTROLLERS[0], gym.make("flapgym/MonarchHover-v0"))
+
+
+def test_settle_time_of_the_transition_benchmark():
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("cruise_bench", Path(__file__).resolve().parents[2] / "benchmarks" / "cruise.py")
+    b = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(b)
+    e = np.array([0.0, 0.0, 0.5, 0.3, 0.05, 0.01, 0.0, 0.0])  # step at boundary 2: wingbeats 3..8
+    assert b.settle_wingbeats(e, 2, 0.02) == 4  # wingbeat 6 (the 4th after the step) and on stay in
+    assert b.settle_wingbeats(e, 2, 1.0) == 1
+    assert b.settle_wingbeats(np.r_[e[:-1], 0.1], 2, 0.02) is None  # the last wingbeat is outside
+    assert b.settle_wingbeats(np.r_[e[:-2], np.nan, np.nan], 2, 0.02) is None  # terminated
