@@ -7,7 +7,8 @@
 A block is the text between ``<!-- NAME:begin -->`` and ``<!-- NAME:end -->`` in one of
 :data:`DOCS`; :data:`BLOCKS` maps each name to the function that writes it from the results
 files (``rl-protocol`` is also written by ``benchmarks/rl_protocol.py --write-docs``,
-``optimizer-table`` by ``benchmarks/optimizer_table.py``: the same text). ``--check`` also reads
+``optimizer-table`` by ``benchmarks/optimizer_table.py``, ``cruise`` by ``benchmarks/cruise.py
+--write-docs``: the same text). ``--check`` also reads
 every sentence outside the blocks for the reinforcement-learning and closed-loop figures it
 quotes (ratios to the optimizer such as ``1.0033 x``, position RMS in cm, settle times in
 wingbeats) and names each that no file under benchmarks/results/ holds (to the digits quoted):
@@ -30,7 +31,7 @@ ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
 # the files whose blocks and figures are checked (README first)
 DOCS = ("README.md", "docs/agents.md", "docs/closed_loop.md", "docs/optimizer.md", "docs/envs.md",
-        "docs/performance.md", "benchmarks/README.md")
+        "docs/performance.md", "benchmarks/README.md", "docs/envelope.md")
 # the monarch cases the reproduction table shows: (name, gait, abdomen)
 REPRODUCED = (("monarch-hover", "monarch-hover", True), ("monarch-hover-fixed-abdomen", "monarch-hover-fixed-abdomen", False),
               ("monarch-climb", "monarch-climb", True), ("monarch-climb-fixed-abdomen", "monarch-climb-fixed-abdomen", False),
@@ -190,10 +191,21 @@ def block_robustness_rl() -> str:
     return "\n".join(rows)
 
 
+def block_cruise() -> str:
+    """docs/envelope.md's speed-commanded task tables (benchmarks/cruise.py's markdown)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("flapgym_cruise_bench", ROOT / "benchmarks" / "cruise.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.markdown(RESULTS / "cruise")
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
     "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,
+    "cruise": block_cruise,
 }
 
 

@@ -97,7 +97,8 @@ def test_held_rounds_at_the_quoted_digits(blocks):
 def test_check_command_exits_nonzero_on_a_stale_block(blocks, tree):
     """The command line names the problem and exits 1 (run on the planted copy's generator)."""
     shutil.copytree(ROOT / "benchmarks" / "results", tree / "benchmarks" / "results")
-    shutil.copy(ROOT / "benchmarks" / "docs_blocks.py", tree / "benchmarks" / "docs_blocks.py")
+    for gen in ("docs_blocks.py", "cruise.py"):  # the generators (docs_blocks reads cruise.py's tables)
+        shutil.copy(ROOT / "benchmarks" / gen, tree / "benchmarks" / gen)
     agents = tree / "docs" / "agents.md"
     agents.write_text(re.sub(r"\| hover \| 100, 101, 102 \| \d\.\d{4}", "| hover | 100, 101, 102 | 1.0999",
                              agents.read_text(), count=1))
