@@ -37,7 +37,8 @@ from flapgym.errors import FlapgymValueError
 from flapgym.sim.simulate import ModelOptions, fitted_spring, simulate
 
 __all__ = ["STIFFNESS_SWEEP", "PASSIVE_CASES", "scaled_spring", "fly_free_passive", "free_passive_case",
-           "best_spring", "free_passive_rows", "largest_pitch_multiplier", "passive_table", "passive_verdict"]
+           "best_spring", "free_passive_rows", "longitudinal_multiplier", "lateral_multiplier", "passive_table",
+           "passive_verdict", "passive_markdown", "LONGITUDINAL_LABELS"]
 
 #: stiffness factors s of the sweep (the law (k, c, tau_0) times s; 1 is the paper's fit)
 STIFFNESS_SWEEP: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
@@ -85,12 +86,33 @@ def fly_free_passive(gait: str = "monarch-hover", spring: Sequence[float] | None
             "theta_A_0": float(thA[0]), "theta_A_after": {str(w): float(thA[w * m]) for w in done}}
 
 
-def largest_pitch_multiplier(floquet: dict[str, Any] | None) -> float | None:
-    """The largest |rho| among the modes labelled ``pitch`` of a JSON-ready Floquet result, or None."""
+#: the modes of the symmetric (pitch-plane) block: a mirror-symmetric orbit's monodromy decouples
+#: into it and the lateral block (sideslip, roll, yaw), so each eigenvector lies in one of them
+LONGITUDINAL_LABELS = ("surge", "heave", "pitch", "abdomen")
+
+
+def _largest(floquet: dict[str, Any] | None, lon: bool) -> float | None:
     if not floquet:
         return None
-    m = [mod for mod, lab in zip(floquet["moduli"], floquet["labels"]) if lab == "pitch"]
+    m = [mod for mod, lab in zip(floquet["moduli"], floquet["labels"]) if (lab in LONGITUDINAL_LABELS) == lon]
     return float(max(m)) if m else None
+
+
+def longitudinal_multiplier(floquet: dict[str, Any] | None) -> float | None:
+    """The largest |rho| of the longitudinal (pitch-plane) modes of a JSON-ready Floquet result
+    (labels :data:`LONGITUDINAL_LABELS`: the body's pitch, surge, heave and the abdomen's pitch,
+    which a passive abdomen couples), or None. The answer to "is the pitch stable?": an unstable
+    pitch-abdomen mode can carry the ``abdomen`` label when the abdomen's share is the larger."""
+    return _largest(floquet, True)
+
+
+def lateral_multiplier(floquet: dict[str, Any] | None) -> float | None:
+    """The largest |rho| of the lateral modes (sideslip, roll, yaw), or None."""
+    return _largest(floquet, False)
+
+
+def _lon(r: dict[str, Any]) -> float | None:
+    return longitudinal_multiplier(r["orbit"].get("floquet"))
 
 
 def free_passive_case(gait: str, s: float = 1.0, dissipative: bool = True, *, options: ModelOptions = ModelOptions(),
@@ -99,8 +121,8 @@ def free_passive_case(gait: str, s: float = 1.0, dissipative: bool = True, *, op
     its damping's magnitude): the free flight
     (``flight``, with ``fly``), the first wingbeat's Floquet analysis from the gait's state
     (``first_wingbeat``, 14 coordinates, without the monodromy) and the periodic free orbit
-    (``orbit``, with its ``floquet`` when converged), ``pitch_multiplier`` the orbit's largest
-    pitch |rho|."""
+    (``orbit``, with its ``floquet`` when converged), ``longitudinal_multiplier`` the orbit's
+    largest longitudinal |rho| (:func:`longitudinal_multiplier`)."""
     from flapgym.stability.free_floquet import free_floquet, free_orbit
 
     spring = scaled_spring(gait, s, dissipative)
@@ -129,7 +151,7 @@ def free_passive_case(gait: str, s: float = 1.0, dissipative: bool = True, *, op
         fo.pop("monodromy")
         o["floquet"] = fo
     row["orbit"] = o
-    row["pitch_multiplier"] = largest_pitch_multiplier(o.get("floquet"))
+    row["longitudinal_multiplier"] = longitudinal_multiplier(o.get("floquet"))
     return row
 
 
@@ -157,9 +179,9 @@ def _fixed_orbit_start(gait: str, options: ModelOptions) -> np.ndarray | None:
 
 def best_spring(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
     """The sweep's row (:func:`free_passive_case`) whose converged orbit has the smallest largest
-    pitch multiplier (None if no orbit converged)."""
-    ok = [r for r in rows if r["pitch_multiplier"] is not None]
-    return min(ok, key=lambda r: r["pitch_multiplier"]) if ok else None
+    longitudinal multiplier (None if no orbit converged)."""
+    ok = [r for r in rows if _lon(r) is not None]
+    return min(ok, key=_lon) if ok else None
 
 
 def free_passive_rows(options: ModelOptions = ModelOptions(), factors: Sequence[float] = STIFFNESS_SWEEP,
@@ -201,13 +223,20 @@ def _deg(x: float | None) -> str:
     return "n/a" if x is None else f"{math.degrees(x):.1f}"
 
 
+def _lonlat(f: dict[str, Any] | None) -> str:
+    if f is None:
+        return "n/a"
+    a, b = longitudinal_multiplier(f), lateral_multiplier(f)
+    return f"{'n/a' if a is None else f'{a:.3g}'} / {'n/a' if b is None else f'{b:.3g}'}"
+
+
 def passive_table(rows: Sequence[dict[str, Any]], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
     """Markdown: one line per passive row (:func:`free_passive_case`), then the undulating and
     fixed abdomen's orbits of the same gaits and thorax row (``reference_orbits``, rows of
     :func:`flapgym.stability.free_floquet.published_free_orbits`) for comparison."""
     out = ["| gait | abdomen | spring (k, c, tau_0) | pitch after 1, 2, 5 wingbeats (deg) | first wingbeat: largest "
-           "multiplier moduli (label) | orbit converged (residual) | orbit multiplier moduli (label) | largest pitch "
-           "multiplier | stable |", "|---|---|---|---|---|---|---|---|---|"]
+           "multiplier moduli (label) | orbit converged (residual) | orbit multiplier moduli (label) | largest "
+           "longitudinal / lateral multiplier | stable |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r is None:
             continue
@@ -219,29 +248,28 @@ def passive_table(rows: Sequence[dict[str, Any]], reference_orbits: Sequence[dic
         o = r["orbit"]
         f = o.get("floquet")
         om = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
-        pm = r["pitch_multiplier"]
         st = "n/a" if f is None else ("yes" if f["stable"] else "no")
         law = f"{r['stiffness_factor']:g} x fit" + (", |c|" if r.get("dissipative") and r["spring"]["c"] >= 0
                                                     and fitted_spring(r["gait"])[1] < 0 else "")
         out.append(f"| {r['gait']} | passive, {law} | ({sp['k']:.4g}, {sp['c']:.4g}, "
                    f"{sp['tau_0']:.4g}) | {pa} | {fwm} | {'yes' if o['converged'] else 'no'} ({o['residual']:.1e}) | "
-                   f"{om} | {'n/a' if pm is None else f'{pm:.3g}'} | {st} |")
+                   f"{om} | {_lonlat(f)} | {st} |")
     for o in reference_orbits:
         f = o.get("floquet")
         om = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"], f["labels"]))
-        pm = largest_pitch_multiplier(f)
         st = "n/a" if f is None else ("yes" if f["stable"] else "no")
         out.append(f"| {o['gait']} | {o['abdomen']} | - | - | - | {'yes' if o['converged'] else 'no'} "
-                   f"({o['residual']:.1e}) | {om} | {'n/a' if pm is None else f'{pm:.3g}'} | {st} |")
+                   f"({o['residual']:.1e}) | {om} | {_lonlat(f)} | {st} |")
     return "\n".join(out)
 
 
 def passive_verdict(result: dict[str, Any], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
     """The paper's question answered in words: for each gait, whether a passive abdomen (the fitted
-    law, the best spring of the sweep) leaves the free body's pitch stable, and its largest pitch
-    multiplier against the undulating and fixed abdomen's orbits (same thorax row)."""
+    law, the best spring of the sweep) leaves the free body's pitch stable: its largest longitudinal
+    multiplier (:func:`longitudinal_multiplier`) against the undulating and fixed abdomen's orbits
+    (same thorax row), and the lateral modes' beside it."""
     row = result.get("thorax_row", "paper")
-    ref = {(o["gait"], o["abdomen"]): largest_pitch_multiplier(o.get("floquet")) for o in reference_orbits
+    ref = {(o["gait"], o["abdomen"]): longitudinal_multiplier(o.get("floquet")) for o in reference_orbits
            if o.get("thorax_row", "paper") == row}
     lines = []
     for gait in ("monarch-hover", "monarch-climb"):
@@ -254,20 +282,23 @@ def passive_verdict(result: dict[str, Any], reference_orbits: Sequence[dict[str,
             if r is None:
                 parts.append(f"{name}: no periodic free orbit found")
                 continue
-            pm = r["pitch_multiplier"]
+            pm = _lon(r)
             if pm is None:
                 parts.append(f"{name} ({r['stiffness_factor']:g} x fit): no periodic free orbit "
                              f"(residual {r['orbit']['residual']:.1e})")
             else:
-                parts.append(f"{name} ({r['stiffness_factor']:g} x fit): largest pitch multiplier {pm:.3g} "
-                             f"({'stable' if pm < 1 else 'unstable'})")
-        conv = [r for r in sweep if r["pitch_multiplier"] is not None]
+                lat = lateral_multiplier(r["orbit"]["floquet"])
+                parts.append(f"{name} ({r['stiffness_factor']:g} x fit): largest longitudinal (pitch-plane) "
+                             f"multiplier {pm:.3g}, pitch {'stable' if pm < 1 else 'unstable'}"
+                             + ("" if lat is None else f" (lateral {lat:.3g}: the orbit "
+                                f"{'stable' if max(pm, lat) < 1 else 'unstable'})"))
+        conv = [r for r in sweep if _lon(r) is not None]
         rng = ""
         if conv:
             fs = ", ".join(f"{r['stiffness_factor']:g}" for r in sweep)
-            lo = min(r["pitch_multiplier"] for r in conv)
-            hi = max(r["pitch_multiplier"] for r in conv)
-            rng = (f"; over the sweep s = {fs} the pitch multiplier ranges {lo:.3g} to {hi:.3g} "
+            lo = min(_lon(r) for r in conv)
+            hi = max(_lon(r) for r in conv)
+            rng = (f"; over the sweep s = {fs} it ranges {lo:.3g} to {hi:.3g} "
                    f"({len(conv)} of {len(sweep)} orbits converged)")
         cmp = ", ".join(f"{ab} {v:.3g}" for ab in ("undulating", "fixed") if (v := ref.get((gait, ab))) is not None)
         lines.append(f"**{gait}** (eq 14 {result.get('body_rate_frame', 'paper')}, thorax row {row}): "
@@ -278,7 +309,7 @@ def passive_verdict(result: dict[str, Any], reference_orbits: Sequence[dict[str,
 def passive_markdown(result: dict[str, Any], reference_orbits: Sequence[dict[str, Any]] = ()) -> str:
     """The passive rows for docs/free_flight.md and the report: the table of the fitted and best
     springs (with the undulating and fixed abdomen's orbits of ``reference_orbits``), the sweep's
-    pitch multipliers, and :func:`passive_verdict`."""
+    longitudinal multipliers, and :func:`passive_verdict`."""
     rows = list(result.get("fitted", []))
     for key in ("hover", "climb"):
         b = result.get(f"best_{key}")
@@ -294,14 +325,16 @@ def passive_markdown(result: dict[str, Any], reference_orbits: Sequence[dict[str
         cells = []
         for s in STIFFNESS_SWEEP:
             r = by.get(s)
-            pm = None if r is None else r["pitch_multiplier"]
+            pm = None if r is None else _lon(r)
             cells.append("-" if r is None else ("no orbit" if pm is None else f"{pm:.3g}"))
         sweep.append(f"| monarch-{key} | " + " | ".join(cells) + " |")
     return "\n".join([
         f"**Passive abdomen, free body** (eq 14 {result.get('body_rate_frame', 'paper')}, thorax row "
         f"{result.get('thorax_row', 'paper')}; the abdomen's pitch under tau_A2 = -k theta_A - c theta_A' + tau_0; "
-        "pitch from the gait's state at t = 0; multipliers in 14 tangent coordinates less the three position ones):",
+        "pitch from the gait's state at t = 0; multipliers in 14 tangent coordinates less the three position ones; "
+        "longitudinal: the pitch-plane modes (surge, heave, pitch, abdomen), which a symmetric orbit decouples from "
+        "the lateral ones (sideslip, roll, yaw)):",
         "", passive_table(rows, ref), "",
-        "Largest pitch multiplier of the free orbit against the stiffness factor s (the fitted law, its damping's "
+        "Largest longitudinal (pitch-plane) multiplier of the free orbit against the stiffness factor s (the fitted law, its damping's "
         "magnitude |c|, times s):", "",
         *sweep, "", passive_verdict(result, ref)])

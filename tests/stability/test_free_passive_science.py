@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from flapgym import paper
-from flapgym.stability.free_passive import largest_pitch_multiplier, passive_verdict, scaled_spring
+from flapgym.stability.free_passive import lateral_multiplier, longitudinal_multiplier, passive_verdict, scaled_spring
 
 
 def test_scaled_springs_keep_rest_angle_and_damping_ratio():
@@ -19,8 +19,8 @@ def test_scaled_springs_keep_rest_angle_and_damping_ratio():
 
 
 def _row(gait, s, pm):
-    f = None if pm is None else {"moduli": [pm, 0.5], "labels": ["pitch", "abdomen"], "stable": pm < 1}
-    return {"gait": gait, "stiffness_factor": s, "pitch_multiplier": pm,
+    f = None if pm is None else {"moduli": [1.4, pm, 0.5], "labels": ["yaw", "pitch", "abdomen"], "stable": False}
+    return {"gait": gait, "stiffness_factor": s,
             "orbit": {"converged": pm is not None, "residual": 1e-12 if pm else 3.0, "floquet": f}}
 
 
@@ -33,7 +33,10 @@ def test_verdict_compares_with_the_undulating_and_fixed_orbits():
            {"gait": "monarch-hover", "abdomen": "fixed", "thorax_row": "virtual-work",
             "floquet": {"moduli": [9.0], "labels": ["pitch"]}}]
     text = passive_verdict(res, ref)
-    assert "largest pitch multiplier 1.5 (unstable)" in text and "(4 x fit): largest pitch multiplier 0.9 (stable)" in text
+    assert "multiplier 1.5, pitch unstable (lateral 1.4: the orbit unstable)" in text
+    assert "(4 x fit): largest longitudinal (pitch-plane) multiplier 0.9, pitch stable" in text
     assert "undulating 1.46" in text and "9" not in text.split("monarch-climb")[0].split("undulating 1.46")[1]
     assert "no periodic free orbit" in text
-    assert largest_pitch_multiplier({"moduli": [2.0, 1.2], "labels": ["yaw", "pitch"]}) == 1.2
+    # the pitch-plane block: an unstable pitch-abdomen mode labelled by its larger share still counts
+    f = {"moduli": [2.0, 1.5, 1.2], "labels": ["yaw", "abdomen", "pitch"]}
+    assert longitudinal_multiplier(f) == 1.5 and lateral_multiplier(f) == 2.0
