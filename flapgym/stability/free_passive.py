@@ -195,6 +195,13 @@ def free_passive_rows(options: ModelOptions = ModelOptions(), factors: Sequence[
     each row (to store it: an interrupted run loses nothing finished)."""
     out: dict[str, Any] = dict(done or {})
     out.update(body_rate_frame=options.body_rate_frame, thorax_row=options.thorax_row)
+    kept = [r for k in ("fitted", "sweep_hover", "sweep_climb", "best_hover", "best_climb")
+            for r in (out.get(k) or [] if k in ("fitted", "sweep_hover", "sweep_climb") else [out.get(k)]) if r]
+    old = [r for r in kept if "longitudinal_multiplier" not in r]
+    for r in old:  # rows of an earlier version without the figure: it follows from their multipliers
+        r["longitudinal_multiplier"] = _lon(r)
+    if old and on_row:
+        on_row(out)
     for part in parts:
         if part == "fitted":
             if "fitted" not in out:
