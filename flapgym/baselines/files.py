@@ -55,7 +55,8 @@ def write_gait_yaml(path: Path, gait: Gait, insect: str = "monarch") -> None:
 
     d = gait.to_dict()
     head = (f"# {insect} gait found by `flapgym optimize` (flapgym.baselines). Radians, Hz, m/s.\n"
-            f"# Fly it with `flapgym simulate --insect {insect} --gait {path.name}`.\n")
+            f"# Fly it with `flapgym simulate --insect {insect} --gait {path.name}"
+            + (" --body free` (it starts on its orbit).\n" if gait.orbit is not None else "`.\n"))
     atomic_write(path, head + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
 
 

@@ -179,19 +179,17 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
     prob.reset()
     n = prob.n
     u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
-    try:
-        v_start = prob.evaluate(u0).v0
-    except ShootingError:
-        v_start = np.zeros(3)
-    y0 = np.concatenate([u0, np.clip(prob.w_of_v(v_start), 0.0, 1.0)])
+    y0 = np.concatenate([u0, prob.start_w(u0)])
     F0 = prob.residuals_full(y0)
-    Js = float(objective_J(F0[4], F0[5]))
+    Js = float(objective_J(F0[-2], F0[-1]))
     if not (math.isfinite(Js) and Js > 0):
         raise ShootingError(f"objective at the start is not a positive number ({Js!r})")
     ls = prob.length_scale
-    vs = prob.length_scale * prob.insect.f_n  # velocity scale: a wing length per wingbeat
+    # equality rows [X (2), G (n_state)] over their scales (a wing length; a wing length per wingbeat)
+    sc = prob.eq_scales()
+    ne = sc.shape[0]
     A, b = prob.linear_constraints()
-    m = n + 2
+    m = n + prob.n_state
     good = {"F": F0}
 
     def F(z):
@@ -204,7 +202,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         except ShootingError:
             Fp = good["F"].copy()
             Fp[0:2] = 10.0 * ls
-            Fp[5] = 1e3 * Js / objective_terms(0.0, 1.0)[1]
+            Fp[-1] = 1e3 * Js / objective_terms(0.0, 1.0)[1]
             return Fp
 
     def D(z):
@@ -213,27 +211,25 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         return prob.jacobian_full(z[:m])
 
     def fun(z):
-        return z[m] + objective_terms(0.0, F(z)[5])[1] / Js
+        return z[m] + objective_terms(0.0, F(z)[-1])[1] / Js
 
     def jac(z):
-        return np.concatenate([objective_terms(0.0, D(z)[5])[1] / Js, [1.0]])
+        return np.concatenate([objective_terms(0.0, D(z)[-1])[1] / Js, [1.0]])
 
     def ceq(z):
-        Fz = F(z)
-        return np.concatenate([Fz[0:2] / ls, Fz[2:4] / vs])
+        return F(z)[0:ne] / sc
 
     def dceq(z):
-        Dz = D(z)
-        return np.hstack([np.vstack([Dz[0:2] / ls, Dz[2:4] / vs]), np.zeros((4, 1))])
+        return np.hstack([D(z)[0:ne] / sc[:, None], np.zeros((ne, 1))])
 
     def cin(z):
-        e = objective_terms(F(z)[4], 0.0)[0] / Js
+        e = objective_terms(F(z)[-2], 0.0)[0] / Js
         return np.concatenate([[z[m] - e, z[m] + e], A @ z[:n] + b])
 
     def dcin(z):
-        de = objective_terms(D(z)[4], 0.0)[0] / Js
+        de = objective_terms(D(z)[-2], 0.0)[0] / Js
         rows = np.vstack([np.concatenate([-de, [1.0]]), np.concatenate([de, [1.0]]),
-                          np.hstack([A, np.zeros((A.shape[0], 3))])])
+                          np.hstack([A, np.zeros((A.shape[0], m - n + 1))])])
         return rows
 
     history: list[dict[str, Any]] = []
@@ -242,10 +238,10 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
 
     def record(z) -> None:
         Fz = prob.residuals_full(z[:m])
-        J = float(objective_J(Fz[4], Fz[5]))
+        J = float(objective_J(Fz[-2], Fz[-1]))
         viol = max(0.0, float(np.max(-(A @ z[:n] + b))))
         h = {"it": len(history), "J": J, "dx": float(np.max(np.abs(Fz[0:2]))),
-             "dv": float(np.max(np.abs(Fz[2:4]))), "viol": viol, "n_sim": prob.n_sim}
+             "dv": float(np.max(np.abs(Fz[2:ne]))), "viol": viol, "n_sim": prob.n_sim}
         history.append(h)
         last["y"] = np.array(z[:m], dtype=float)
         if h["dx"] <= 1e-5 and h["dv"] <= 1e-5 and viol <= 1e-9 and (not best or J < best["J"]):
@@ -265,8 +261,8 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         y = np.clip(res.x[:m], 0.0, 1.0)
         try:
             Fy = prob.residuals_full(y)
-            J = objective_J(Fy[4], Fy[5])
-            if best and (max(np.max(np.abs(Fy[0:4])), 0) > 1e-5 or J > best["J"]):
+            J = objective_J(Fy[-2], Fy[-1])
+            if best and (max(np.max(np.abs(Fy[0:ne])), 0) > 1e-5 or J > best["J"]):
                 y = best["y"]
         except ShootingError:
             y = best["y"] if best else last["y"]
@@ -277,15 +273,19 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         stop, status, nit = f"stopped at the best iterate: {e}", -3, len(history) - 1
         y = best["y"] if best else last["y"]
     Fy = prob.residuals_full(y)
-    return {"u": y[:n].copy(), "v0": prob.v_of_w(y[n:]), "J": float(objective_J(Fy[4], Fy[5])),
+    return {"u": y[:n].copy(), "v0": prob.v_of_w(y[n:]), "w": y[n:].copy(),
+            "J": float(objective_J(Fy[-2], Fy[-1])),
             "X": Fy[0:2].copy(), "status": status, "message": stop, "nit": nit, "n_sim": prob.n_sim,
             "history": history}
 
 
-def polish(prob: Problem, u: np.ndarray, v0: np.ndarray, *, rtol: float = 1e-10, tol: float = 2e-6,
-           max_iter: int = 4) -> tuple[np.ndarray, dict[str, Any]]:
+def polish(prob: Problem, u: np.ndarray, v0: np.ndarray, *, w: np.ndarray | None = None, rtol: float = 1e-10,
+           tol: float = 2e-6, max_iter: int = 4) -> tuple[np.ndarray, dict[str, Any]]:
     """Check at a tight tolerance; if the position residual exceeds ``tol`` m, take minimum-norm
-    Gauss-Newton steps on it (gradients at the working tolerance) until it does not."""
+    Gauss-Newton steps on it (gradients at the working tolerance) until it does not.
+    A free-thorax problem polishes its orbit itself (``prob.polish``, from the state ``w``)."""
+    if prob.body == "free":
+        return prob.polish(u, w, rtol=rtol, tol=tol, max_iter=max_iter)
     u = prob.project(u)
     ver = prob.verify(u, v0, rtol=rtol)
     for _ in range(max_iter):

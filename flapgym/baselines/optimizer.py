@@ -84,6 +84,9 @@ class OptimizeResult:
     problem: dict[str, Any]
     #: the global phase: every design point with its J, position residual, merit (rank order)
     screening: list[dict[str, Any]] = field(default_factory=list)
+    #: the free trim (body "free"): the start that came closest to a periodic orbit (its
+    #: ``periodicity_residual``, dx, dR, dv, dW, ``turns``, ``active_bounds``, J); None otherwise
+    closest: dict[str, Any] | None = None
 
     @property
     def success(self) -> bool:
@@ -105,6 +108,8 @@ class OptimizeResult:
             "evaluations": self.n_evaluations, "best_start": self.best_start,
             "settings": self.settings, "problem": self.problem,
         }
+        if self.closest is not None:
+            d["closest"] = self.closest
         if history:
             d["history"] = self.history
         return d
@@ -115,7 +120,7 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
              resume: bool = False, progress: bool = False, options: Any = None,
              on_start: Callable[[dict[str, Any]], None] | None = None,
              speed: float | None = None, climb_angle: float = 0.0,
-             extra_starts: Any = None) -> OptimizeResult:
+             extra_starts: Any = None, body: str | None = None) -> OptimizeResult:
     """Multistart search for the periodic gait of least J (paper section 3).
 
     ``out``: directory for ``config.json``, ``starts.jsonl`` (one line per finished start,
@@ -128,7 +133,10 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     x(T) - x(0) = U_vec T (:mod:`flapgym.baselines.problem`). ``extra_starts``: gaits
     (or their normalised points u) solved first, before the design's starts, as starts
     ``0 .. len - 1`` (a sweep's warm start from a neighbouring optimum); they are part of
-    the run's identity on resume.
+    the run's identity on resume. ``body="free"`` (or ``options.body``): the free-thorax trim
+    (:mod:`flapgym.baselines.free_problem`; tasks hover and climb, formulation ``full``): the
+    result's gait carries its orbit, and when no start reaches a periodic orbit the message and
+    ``closest`` give the smallest periodicity residual reached and the bounds active there.
     """
     from flapgym.baselines.problem import SPEED_TASK, TASKS
 
@@ -140,13 +148,26 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         raise FlapgymValueError(f"unknown task {task!r}: valid tasks are {sorted(TASKS) + [SPEED_TASK]}")
     if resume and out is None:
         raise FlapgymValueError("resume=True needs out (the directory of the run to resume)")
+    if body is not None:
+        import dataclasses
+
+        from flapgym.sim.simulate import ModelOptions
+
+        options = dataclasses.replace(options or ModelOptions(), body=body)  # checked by ModelOptions
+    free = getattr(options, "body", "prescribed") == "free"
+    if free and task not in TASKS:
+        raise FlapgymValueError(f"body 'free' optimises the tasks {sorted(TASKS)} (a fixed displacement per "
+                                f"wingbeat), not {task!r}")
+    if free and settings.formulation != "full":
+        raise FlapgymValueError("body 'free' uses the full formulation (v0 and the thorax state as variables), "
+                                f"not formulation {settings.formulation!r}")
     if task == SPEED_TASK:
         spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options, float(speed) if speed is not None
                            else None, float(climb_angle))
     else:
         spec = ProblemSpec(insect, task, bool(abdomen), settings.n_samples, options)
     prob = spec.build()
-    case = case_name(insect, task, abdomen, spec.speed, spec.climb_angle)
+    case = case_name(insect, task, abdomen, spec.speed, spec.climb_angle, spec.body)
     problem_info = prob.describe()
     problem_info["case"] = case
     extra_u = _extra_points(prob, extra_starts)
@@ -248,9 +269,15 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
     n_eval = n_screen + sum(int(r.get("n_sim", 0)) for r in hist)
     n_fail = sum(1 for r in hist if r.get("status") == "failed")
     timed_out = timed_out or any(r.get("status") == "timeout" for r in hist)
+    closest = _closest(hist) if free else None
     if best is None:
         status, msg = 2, (f"no feasible gait in {len(hist)} finished start(s) ({n_fail} failed)"
                           + ("; the time budget ran out" if timed_out else ""))
+        if closest is not None:
+            msg += (f"; no periodic free orbit found inside the paper's bounds: the smallest periodicity residual "
+                    f"reached is {closest['periodicity_residual']:.3g} (start {closest['start']}, "
+                    + ("no bound active" if not closest["active_bounds"] else
+                       "active: " + ", ".join(closest["active_bounds"])) + ")")
     elif timed_out or len(hist) < len(starts_u):
         n_cut = sum(1 for r in hist if r.get("status") == "timeout")
         if len(hist) < len(starts_u):
@@ -272,9 +299,20 @@ def optimize(insect: str = "monarch", task: str = "hover", abdomen: bool = True,
         settings=settings.to_dict() | {"workers": settings.resolved_workers()}, problem=problem_info,
     )
     res.screening = screening
+    res.closest = closest
     if outdir is not None:
         atomic_write(outdir / "result.json", json.dumps(jsonable(res.to_dict()), indent=2))
     return res
+
+
+def _closest(hist: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The free trim's start with the smallest verified periodicity residual (None if none was verified)."""
+    recs = [r for r in hist if r.get("periodicity_residual") is not None]
+    if not recs:
+        return None
+    r = min(recs, key=lambda r: (r["periodicity_residual"], r["start"]))
+    return {k: r.get(k) for k in ("start", "periodicity_residual", "dx", "dR", "dv", "dW", "turns", "J",
+                                  "active_bounds", "state", "violations", "feasible")}
 
 
 def _extra_points(prob, extra: Any) -> list[np.ndarray]:
@@ -300,4 +338,7 @@ def _gait_from_record(rec: dict[str, Any], case: str, settings: OptimizerSetting
     d["name"] = f"{case}-optimized"
     d["notes"] = (f"flapgym optimize: {case}, seed {settings.seed}, start {rec['start']}; "
                   f"J = {rec['J']:.6g} re-simulated at rel 1e-10 on 1001 samples")
+    if d.get("orbit") is not None:
+        d["notes"] += ("; free thorax: the thorax law (theta_B*) is unused, the wingbeat starts on the orbit "
+                       "(R0, omega0, v0) and returns to it")
     return Gait.from_dict(d, source="optimizer result")

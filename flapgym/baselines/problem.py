@@ -107,7 +107,17 @@ class Problem:
 
     ``n_samples`` is the objective's sample count while optimising (the reference 1001
     is used by :meth:`verify`); ``options`` the model and tolerance options.
+    The full formulation's variables are ``(u, w)``: u the normalised free parameters and
+    w the ``n_state`` normalised initial-state variables (here v0_x, v0_z); its residual
+    vector (:meth:`residuals_full`) is ``[X (2), G (n_state), E_int, T_int]`` with the
+    periodicity rows G scaled by :meth:`eq_scales`. The free-thorax trim
+    (:class:`flapgym.baselines.free_problem.FreeProblem`) has the same shape.
     """
+
+    #: the thorax model of the flights this problem flies
+    body = "prescribed"
+    #: initial-state variables of the full formulation (v0_x, v0_z)
+    n_state = 2
 
     def __init__(self, insect: str = "monarch", task: str = "hover", abdomen: bool = True, *,
                  x_f: Any = None, n_samples: int = 201, options: ModelOptions | None = None,
@@ -141,6 +151,15 @@ class Problem:
         self.fixed: dict[str, float] = {"psi_N": 2.0}
         if not self.abdomen:
             self.fixed.update(theta_Am=0.0, theta_Aa=-math.pi)
+        self._set_names(b)
+        self.length_scale = float(self.insect.l)  # m, wing length: scales the position residual
+        self.v_scale = 1.0  # m/s
+        self.h_fd = 1e-6  # forward-difference step in u (and in v0, m/s, times v_scale)
+        self.shoot_tol = 1e-10  # m/s
+        self.reset()
+
+    def _set_names(self, b: dict[str, tuple[float, float]]) -> None:
+        """The free parameters (those not in ``self.fixed``), their box ``b`` and kin slots."""
         self.names: tuple[str, ...] = tuple(k for k in PARAM_NAMES if k not in self.fixed)
         self.lo = np.array([b[k][0] for k in self.names])
         self.hi = np.array([b[k][1] for k in self.names])
@@ -148,11 +167,6 @@ class Problem:
         self._idx = {k: i for i, k in enumerate(self.names)}
         # kin-array slot of every free parameter
         self._kslot = np.array([L.K_F + PARAM_NAMES.index(k) for k in self.names])
-        self.length_scale = float(self.insect.l)  # m, wing length: scales the position residual
-        self.v_scale = 1.0  # m/s
-        self.h_fd = 1e-6  # forward-difference step in u (and in v0, m/s, times v_scale)
-        self.shoot_tol = 1e-10  # m/s
-        self.reset()
 
     # -- state ------------------------------------------------------------------------
     def reset(self) -> None:
@@ -365,6 +379,20 @@ class Problem:
         return r
 
     # -- full-space formulation (v0 as variables) -------------------------------------
+    def eq_scales(self) -> np.ndarray:
+        """Scales of the equality rows ``[X (2), G (n_state)]`` of :meth:`residuals_full`:
+        a wing length (m) for the position, a wing length per wingbeat for the velocity."""
+        ls, vs = self.length_scale, self.length_scale * self.insect.f_n
+        return np.array([ls, ls, vs, vs])
+
+    def start_w(self, u0: np.ndarray) -> np.ndarray:
+        """The full formulation's initial w at u0: the shot periodic velocity (v0 = 0 if shooting fails)."""
+        try:
+            v_start = self.evaluate(u0).v0
+        except ShootingError:
+            v_start = np.zeros(3)
+        return np.clip(self.w_of_v(v_start), 0.0, 1.0)
+
     def v_of_w(self, w: np.ndarray) -> np.ndarray:
         """v0 (3,) from its normalised x and z components w in [0, 1]^2 (bounds [-2, 2] m/s)."""
         lo, hi = V0_BOUNDS

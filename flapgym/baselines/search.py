@@ -84,10 +84,18 @@ def run_start(spec: ProblemSpec, k: int, u0: Iterable[float], maxiter: int,
                 except Exception:  # noqa: BLE001 - progress is cosmetic
                     pass
         r = solve(prob, u0, maxiter=maxiter, deadline=mono_deadline, callback=cb)
-        u, ver = polish(prob, r["u"], r["v0"])
+        u, ver = polish(prob, r["u"], r["v0"], w=r.get("w"))
         dx = [float(a) for a in ver["dx"]]
         dv = [float(a) for a in ver["dv"]]
         feasible = (max(map(abs, dx)) <= FEAS_TOL and max(map(abs, dv)) <= FEAS_TOL and not ver["violations"])
+        if prob.body == "free":  # the orbit: attitude and rate periodic too, and no whole turns of pitch
+            from flapgym.baselines.free_problem import periodicity_residual
+
+            feasible = feasible and max(map(abs, ver["dR"])) <= FEAS_TOL and max(map(abs, ver["dW"])) <= FEAS_TOL \
+                and ver["turns"] == 0
+            rec.update({k: (np.asarray(ver[k]).tolist() if k in ("dR", "dW", "w") else ver[k])
+                        for k in ("dR", "dW", "w", "turns", "pitch_mean", "pitch_amplitude", "active_bounds", "state")})
+            rec["periodicity_residual"] = periodicity_residual(ver)
         rec.update(
             status="ok" if r["status"] != -2 else "timeout",
             reason=r["message"], feasible=bool(feasible), J=float(ver["J"]), J_work=float(r["J"]),

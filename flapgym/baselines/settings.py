@@ -117,12 +117,14 @@ def load_settings(path: str | Path, **overrides: Any) -> OptimizerSettings:
         raise FlapgymValueError(f"{p}: {e}" if key in from_file else str(e)) from None
 
 
-def case_name(insect: str, task: str, abdomen: bool, speed: float | None = None, climb_angle: float = 0.0) -> str:
+def case_name(insect: str, task: str, abdomen: bool, speed: float | None = None, climb_angle: float = 0.0,
+              body: str = "prescribed") -> str:
     """``monarch-hover``, ``monarch-climb-fixed-abdomen``; a speed task ``monarch-cruise-1.25ms``
-    (``-climb10deg`` for a climb angle of 10 degrees)."""
+    (``-climb10deg`` for a climb angle of 10 degrees); the free-thorax trim ``monarch-hover-free``
+    (``monarch-hover-free-fixed-abdomen``)."""
     if speed is not None:
         task = f"{task}-{float(speed):g}ms" + (f"-climb{float(climb_angle):g}deg" if climb_angle else "")
-    return f"{insect}-{task}" + ("" if abdomen else "-fixed-abdomen")
+    return f"{insect}-{task}" + ("-free" if body == "free" else "") + ("" if abdomen else "-fixed-abdomen")
 
 
 @dataclass(frozen=True)
@@ -137,8 +139,17 @@ class ProblemSpec:
     speed: float | None = None  # a speed task's U (m/s)
     climb_angle: float = 0.0  # a speed task's climb angle (degrees)
 
+    @property
+    def body(self) -> str:
+        """The thorax model: ``"free"`` builds the free-thorax trim (:mod:`flapgym.baselines.free_problem`)."""
+        return getattr(self.options, "body", "prescribed")
+
     def build(self):
         from flapgym.baselines.problem import Problem
 
         kw = {} if self.speed is None else {"speed": self.speed, "climb_angle": self.climb_angle}
+        if self.body == "free":
+            from flapgym.baselines.free_problem import FreeProblem
+
+            return FreeProblem(self.insect, self.task, self.abdomen, n_samples=self.n_samples, options=self.options, **kw)
         return Problem(self.insect, self.task, self.abdomen, n_samples=self.n_samples, options=self.options, **kw)

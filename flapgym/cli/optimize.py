@@ -39,6 +39,13 @@ def register(subparsers: Any) -> None:
                    help="--task cruise: climb angle of the flight path (degrees above the horizontal, "
                         "[-90, 90]; default 0, level flight)")
     p.add_argument("--no-abdomen", action="store_true", help="hold the abdomen at theta_A0 (theta_Am = 0)")
+    p.add_argument("--body", default="prescribed", metavar="BODY",
+                   help="prescribed (the paper's thorax law, default) or free: the free-flight trim, tasks hover and "
+                        "climb; the thorax law is replaced by the initial pitch, v0 and pitch rate, and the wingbeat "
+                        "returns attitude, velocity and angular velocity (docs/free_flight.md, Trim)")
+    p.add_argument("--thorax-row", default=None, choices=["paper", "virtual-work"],
+                   help="--body free: eq 16's thorax row as printed (paper, default) or with the wings' root "
+                        "moments (virtual-work; docs/model.md, Free thorax)")
     p.add_argument("--starts", type=int, default=None, metavar="N", help="local solves (default 6)")
     p.add_argument("--workers", type=int, default=None, metavar="K", help="parallel starts (default: the cores this process may run on)")
     p.add_argument("--budget-s", type=float, default=None, metavar="S",
@@ -81,6 +88,14 @@ def check_speed_args(args: argparse.Namespace) -> tuple[float | None, float]:
     return float(args.speed), float(climb)
 
 
+def _free_seeds(args: argparse.Namespace) -> list[Any]:
+    """The free trim's first starts: the published gait of the task and the prescribed optimum
+    (shipped, flapgym/data/gaits/optimized/), abdomen as asked; then the Sobol design's."""
+    from flapgym.baselines.free_problem import seed_gaits
+
+    return seed_gaits(args.insect, args.task, not args.no_abdomen)
+
+
 def run(args: argparse.Namespace) -> int:
     from flapgym.baselines.optimizer import OptimizerSettings, case_name, load_settings, optimize
     from flapgym.cli import print_json
@@ -92,6 +107,18 @@ def run(args: argparse.Namespace) -> int:
     if args.insect not in insect_names():
         raise FlapgymValueError(f"unknown insect {args.insect!r}: valid insects are {insect_names()}")
     speed, climb = check_speed_args(args)
+    from flapgym.sim.simulate import BODIES, ModelOptions
+
+    if args.body not in BODIES:
+        raise FlapgymValueError(f"--body must be one of {', '.join(BODIES)}, got {args.body!r}")
+    if args.body != "free" and args.thorax_row is not None:
+        raise FlapgymValueError("--thorax-row sets the free thorax's equations: it needs --body free")
+    if args.body == "free" and speed is not None:
+        raise FlapgymValueError(f"--body free optimises --task hover or climb (a fixed displacement per wingbeat), "
+                                f"not --task {args.task}")
+    if args.body == "free" and args.formulation == "reduced":
+        raise FlapgymValueError("--body free uses --formulation full (v0 and the thorax state as variables)")
+    options = None if args.body != "free" else ModelOptions(body="free", thorax_row=args.thorax_row or "paper")
     if args.budget_s is not None and not args.budget_s > 0:
         raise FlapgymValueError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
     for name in ("starts", "workers", "design", "maxiter"):
@@ -108,18 +135,19 @@ def run(args: argparse.Namespace) -> int:
     else:
         settings = OptimizerSettings(**{k: v for k, v in over.items() if v is not None})
     abdomen = not args.no_abdomen
-    out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen, speed, climb)}-seed{settings.seed}"
+    out = args.out or f"runs/optimize/{case_name(args.insect, args.task, abdomen, speed, climb, args.body)}-seed{settings.seed}"
     from flapgym.cli._checks import FolderLock, check_out_dir
 
     check_out_dir("--out", out)
     with FolderLock(out, "--out", "flapgym optimize"):  # a second run on the same --out is refused
         res = optimize(args.insect, args.task, abdomen, settings, out=out, resume=args.resume,
-                       progress=not args.quiet and not args.json, speed=speed, climb_angle=climb)
+                       progress=not args.quiet and not args.json, speed=speed, climb_angle=climb, options=options,
+                       extra_starts=_free_seeds(args) if args.body == "free" else None)
     if args.json:
         d = res.to_dict()
         print_json({k: d[k] for k in ("status", "message", "J", "dx", "dv", "gait", "constraint_violation",
                                       "wall_s", "starts_done", "starts_failed", "evaluations", "best_start")}
-                   | {"out": str(out)})
+                   | ({"closest": d.get("closest")} if args.body == "free" else {}) | {"out": str(out)})
     else:
         print(f"{res.problem['case']}: {res.message}")
         if res.gait is not None:

@@ -33,6 +33,7 @@ __all__ = [
     "gait_insect",
     "kin_rows",
     "check_gait",
+    "FreeOrbit",
 ]
 
 #: The 19 kinematic parameters in the order of paper Table 1 (f first, psi_N included).
@@ -42,7 +43,7 @@ PARAM_NAMES: tuple[str, ...] = (
     "theta_Am", "theta_A0", "theta_Aa",
 )
 GAIT_KEYS = PARAM_NAMES + ("v0",)
-OPTIONAL_KEYS = ("x_f", "name", "notes")
+OPTIONAL_KEYS = ("x_f", "name", "notes", "orbit")
 
 PHI_MAX = 5 * math.pi / 12
 PSI_MAX = math.pi / 36
@@ -106,6 +107,7 @@ class Gait:
     x_f: tuple[float, float, float] | None = None
     name: str = ""
     notes: str = ""
+    orbit: "FreeOrbit | None" = None
 
     def __post_init__(self) -> None:
         for k in PARAM_NAMES:
@@ -134,6 +136,8 @@ class Gait:
         object.__setattr__(self, "v0", _vec3("v0", self.v0))
         if self.x_f is not None:
             object.__setattr__(self, "x_f", _vec3("x_f", self.x_f))
+        if self.orbit is not None and not isinstance(self.orbit, FreeOrbit):
+            object.__setattr__(self, "orbit", FreeOrbit.from_dict(self.orbit))
 
     # -- derived --------------------------------------------------------------------
     @property
@@ -208,6 +212,8 @@ class Gait:
             d["name"] = self.name
         if self.notes:
             d["notes"] = self.notes
+        if self.orbit is not None:
+            d["orbit"] = self.orbit.to_dict()
         return d
 
     @classmethod
@@ -250,7 +256,71 @@ class Gait:
 
 
 _ALLOWED = ("f, beta, phi_m/K/0, theta_m/C/0/a, psi_m/N/a/0, theta_Bm/B0/Ba, theta_Am/A0/Aa, v0; "
-            "optional x_f, name, notes")
+            "optional x_f, name, notes, orbit")
+
+#: thorax rows and eq 14 frames an orbit may name (flapgym.sim.simulate.ModelOptions)
+_ORBIT_CHOICES = {"thorax_row": ("paper", "virtual-work"), "body_rate_frame": ("paper", "consistent")}
+_ORBIT_KEYS = ("R0", "omega0", "thorax_row", "body_rate_frame", "pitch_0")
+
+
+@dataclass(frozen=True)
+class FreeOrbit:
+    """The free-thorax initial state that makes a gait's wingbeat periodic (``flapgym optimize
+    --body free``): ``R0`` thorax to inertial (9 numbers, row-major), ``omega0`` (rad/s, thorax
+    frame), and the model options it was found with (``thorax_row``, ``body_rate_frame``). The
+    gait's v0 is the orbit's initial velocity. In a gait file: the mapping ``orbit:`` with
+    ``R0`` (3 rows of 3), ``omega0``, ``thorax_row``, ``body_rate_frame`` and, for the reader,
+    ``pitch_0`` (rad, ``atan2(-R_31, R_11)``; derived from R0, not read)."""
+
+    R0: tuple[float, ...]
+    omega0: tuple[float, float, float]
+    thorax_row: str = "paper"
+    body_rate_frame: str = "paper"
+
+    def __post_init__(self) -> None:
+        try:
+            M = np.asarray(self.R0, dtype=float).reshape(3, 3)
+        except (TypeError, ValueError):
+            raise FlapgymValueError(f"gait.orbit.R0 must be 3 rows of 3 numbers (a rotation matrix), got {short(self.R0)}") from None
+        if not np.all(np.isfinite(M)):
+            raise FlapgymValueError("gait.orbit.R0 must be finite")
+        err = float(np.abs(M.T @ M - np.eye(3)).max())
+        if err > 1e-9 or np.linalg.det(M) < 0:
+            raise FlapgymValueError(f"gait.orbit.R0 must be a rotation matrix (|R^T R - I| <= 1e-9, det R = +1), "
+                                    f"got |R^T R - I| = {err:.3g}")
+        object.__setattr__(self, "R0", tuple(float(a) for a in M.ravel()))
+        object.__setattr__(self, "omega0", _vec3("orbit.omega0", self.omega0))
+        for k, allowed in _ORBIT_CHOICES.items():
+            if getattr(self, k) not in allowed:
+                raise FlapgymValueError(f"gait.orbit.{k} must be one of {', '.join(allowed)}, got {short(getattr(self, k))}")
+
+    @property
+    def R(self) -> np.ndarray:
+        """R0 as a (3, 3) array."""
+        return np.asarray(self.R0, dtype=float).reshape(3, 3)
+
+    @property
+    def pitch_0(self) -> float:
+        """Initial thorax pitch (rad): the elevation of the thorax axis, ``atan2(-R_31, R_11)``."""
+        return math.atan2(-self.R0[6], self.R0[0])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"R0": self.R.tolist(), "omega0": list(self.omega0), "thorax_row": self.thorax_row,
+                "body_rate_frame": self.body_rate_frame, "pitch_0": self.pitch_0}
+
+    @classmethod
+    def from_dict(cls, d: Any) -> "FreeOrbit":
+        if not isinstance(d, Mapping):
+            raise FlapgymValueError(f"gait.orbit must be a mapping with keys {', '.join(_ORBIT_KEYS)}, got {short(d)}")
+        unknown = sorted(set(map(str, d)) - set(_ORBIT_KEYS))
+        if unknown or "R0" not in d or "omega0" not in d:
+            raise FlapgymValueError(f"gait.orbit needs R0 and omega0 (optional thorax_row, body_rate_frame, pitch_0); "
+                                    f"got keys {', '.join(map(str, d))}")
+        R0 = d["R0"]
+        if isinstance(R0, (list, tuple)) and len(R0) not in (3, 9):
+            raise FlapgymValueError(f"gait.orbit.R0 must be 3 rows of 3 numbers, got a list of {len(R0)}")
+        return cls(R0=R0, omega0=d["omega0"], thorax_row=d.get("thorax_row", "paper"),
+                   body_rate_frame=d.get("body_rate_frame", "paper"))
 
 
 def _yaml11_hint(v: Any) -> str:
@@ -280,6 +350,8 @@ def _vec3(name: str, v: Any) -> tuple[float, float, float]:
 
 # -- shipped gaits --------------------------------------------------------------------
 _DATA = Path(__file__).resolve().parent.parent / "data" / "gaits"
+#: the optimizer gaits of ``data/gaits/optimized/<case>.yaml`` load by their name ``<case>-optimized``
+_OPT_SUFFIX = "-optimized"
 
 
 @functools.lru_cache(maxsize=None)
@@ -307,6 +379,8 @@ def load_gait(name_or_path: str | Path | Gait) -> Gait:
     p = Path(s)
     if s in gait_names():
         p = _DATA / f"{s}.yaml"
+    elif s.endswith(_OPT_SUFFIX) and (_DATA / "optimized" / f"{s[:-len(_OPT_SUFFIX)]}.yaml").exists():
+        p = _DATA / "optimized" / f"{s[:-len(_OPT_SUFFIX)]}.yaml"  # an optimizer gait by its name
     elif not p.exists():
         if looks_like_path(s):
             raise FlapgymValueError(f"cannot read gait file {s!r}: no such file")

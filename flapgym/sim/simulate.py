@@ -749,7 +749,8 @@ def simulate(
     ``body`` (``"prescribed"`` or ``"free"``; None: ``options.body``) chooses the thorax model;
     with ``"free"``, ``R0`` (3x3, thorax to inertial) and ``omega0`` (rad/s, thorax frame)
     override the initial attitude and rate that the gait's thorax law gives
-    (docs/model.md, Free thorax).
+    (docs/model.md, Free thorax); a gait that carries an ``orbit`` (a free trim of ``flapgym
+    optimize --body free``) starts on that orbit's R0 and omega0 instead.
     """
     if body is not None:
         _check_choice("body", body, BODIES)
@@ -767,9 +768,13 @@ def simulate(
     v0a = np.asarray(k.v0 if v0 is None else v0, dtype=float)
     if v0a.shape != (3,) or not np.all(np.isfinite(v0a)):
         raise FlapgymValueError(f"v0 must be 3 finite numbers (m/s), got {v0!r}")
+    orbit = getattr(k, "orbit", None) if free else None
+    orbit_used = orbit is not None and R0 is None and omega0 is None
     if free:
         from flapgym.sim.free import initial_free_state
 
+        if orbit_used:  # a free trim's gait starts on its orbit (docs/free_flight.md, Trim)
+            R0, omega0 = orbit.R, orbit.omega0
         y0 = initial_free_state(kin, x0, v0a, R0, omega0)
     else:
         y0 = np.concatenate([np.asarray(x0, dtype=float), v0a])
@@ -784,6 +789,11 @@ def simulate(
     settings = options.to_dict()
     settings.update(abdomen=abdomen, n_samples=int(n_samples), insect=ins_obj.name,
                     gait=getattr(k, "name", "") or "", kinematics=type(k).__name__)
+    if free:
+        settings["initial_attitude"] = ("the gait's orbit" if orbit_used else
+                                        "given" if R0 is not None or omega0 is not None else "the gait's thorax law at t = 0")
+        if orbit is not None:
+            settings["orbit_options"] = {"thorax_row": orbit.thorax_row, "body_rate_frame": orbit.body_rate_frame}
     if isinstance(k, Gait) and not check_bounds and k.violations(ins_obj.f_n):
         settings["out_of_bounds"] = k.violations(ins_obj.f_n)  # an experiment outside Table 1: said in the result
     thA = thAd = None

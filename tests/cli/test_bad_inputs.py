@@ -262,6 +262,14 @@ case("optimize-resume-no-out", ["optimize", "--insect", "monarch", "--task", "ho
      ["--resume needs --out DIR"])
 case("optimize-speed-nan", ["optimize", "--insect", "monarch", "--task", "cruise", "--speed", "nan", "--out", "run"],
      ["--speed", ">= 0 m/s", "nan"])
+case("optimize-free-cruise", ["optimize", "--insect", "monarch", "--task", "cruise", "--speed", "1", "--body", "free",
+                              "--out", "run"], ["--body free", "hover or climb", "cruise"])
+case("optimize-body-unknown", ["optimize", "--insect", "monarch", "--task", "hover", "--body", "floating",
+                               "--out", "run"], ["--body", "prescribed", "free", "floating"])
+case("optimize-thorax-row-prescribed", ["optimize", "--insect", "monarch", "--task", "hover", "--thorax-row",
+                                        "virtual-work", "--out", "run"], ["--thorax-row", "--body free"])
+case("optimize-free-reduced", ["optimize", "--insect", "monarch", "--task", "hover", "--body", "free",
+                               "--formulation", "reduced", "--out", "run"], ["--body free", "full"])
 case("optimize-speed-missing", ["optimize", "--insect", "monarch", "--task", "cruise", "--out", "run"],
      ["--task cruise needs --speed"])
 case("envelope-speed-neg", ["envelope", "--speeds", "0", "-1", "--out", "run"], ["--speeds", ">= 0 m/s", "-1"])
