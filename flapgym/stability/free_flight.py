@@ -36,7 +36,8 @@ from flapgym.physics import layout as L
 from flapgym.sim.simulate import G, ModelOptions, simulate
 
 __all__ = ["PUBLISHED_CASES", "PITCH_WINGBEATS", "thorax_pitch", "fly_free", "hidden_moment", "VARIANTS", "published_free_flight",
-           "published_table", "orbit_verdict", "free_flight_report"]
+           "published_table", "orbit_verdict", "free_flight_report", "TRIM_CASES", "live_monarch_pitch", "trim_rows",
+           "trim_table", "trim_verdict"]
 
 #: (gait, abdomen undulating) of the paper's monarch cases (Table 1)
 PUBLISHED_CASES: tuple[tuple[str, bool], ...] = (
@@ -230,6 +231,146 @@ def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
     st = "undulating" if pm["undulating"] < 1.0 else "fixed"
     return (head + f"refuted in part for these orbits: the pitch is stable with the abdomen {st} only "
             "(open loop: no active control)." + tail)
+
+
+#: (task, abdomen) of the shipped free trims (flapgym/data/gaits/optimized/monarch-<task>-free[-fixed-abdomen].yaml)
+TRIM_CASES: tuple[tuple[str, str], ...] = (("hover", "undulating"), ("hover", "fixed"), ("climb", "undulating"),
+                                           ("climb", "fixed"))
+#: where the passive abdomen flown with a free body (the fitted spring-damper, the best spring) joins the
+#: trim table: its rows carry ``abdomen="passive"`` and the same keys (not computed here)
+PASSIVE_ROW = {"abdomen": "passive", "computed": False,
+               "note": "passive abdomen with a free body (fitted spring-damper, best spring): not computed here"}
+
+
+def _first_harmonic(t: np.ndarray, y: np.ndarray, T: float) -> tuple[float, float]:
+    """(mean, first-harmonic amplitude) of samples ``y`` at ``t`` over one period [t0, t0 + T)
+    (equally spaced, last sample left out)."""
+    w = 2.0 * math.pi / T
+    tt, yy = t[:-1], y[:-1]
+    a, b = 2.0 * np.mean(yy * np.cos(w * tt)), 2.0 * np.mean(yy * np.sin(w * tt))
+    return float(np.mean(yy)), float(math.hypot(a, b))
+
+
+def live_monarch_pitch() -> dict[str, Any]:
+    """The live monarch's body pitch (paper section 2.4, motion capture of trial 196, reconstructed by
+    :mod:`flapgym.experiment`): mean and first-harmonic amplitude (rad) of the theta_B fit, as
+    fitted and after the paper's adjustment for its simulations (mean -3 deg, harmonic x1.3)."""
+    from flapgym.experiment.kinematics import PAPER_THETA_B_OFFSET_DEG, PAPER_THETA_B_SCALE
+    from flapgym.experiment.mocap import load_mocap
+    from flapgym.experiment.reconstruct import reconstruct
+
+    fit = reconstruct(load_mocap(None)).fits["theta_B"]
+    amp = float(math.hypot(fit.AN[0], fit.BN[0]))
+    return {"mean": float(fit.A0), "amplitude": amp, "mean_adjusted": float(fit.A0) + math.radians(PAPER_THETA_B_OFFSET_DEG),
+            "amplitude_adjusted": amp * PAPER_THETA_B_SCALE, "source": "motion capture, trial 196 (paper section 2.4)"}
+
+
+def trim_rows(cases: Sequence[tuple[str, str]] = TRIM_CASES, *, floquet: bool = True) -> list[dict[str, Any]]:
+    """The shipped free trims against the prescribed optimum of the same task and abdomen setting.
+
+    For each shipped ``monarch-<task>-free[-fixed-abdomen]`` gait (cases without a shipped gait
+    give ``found=False``): J flown free from its orbit (rel 1e-10, 1001 samples) and the
+    prescribed optimum's J (the shipped ``monarch-<task>[-fixed-abdomen]-optimized``, same grid),
+    the periodicity residual of the orbit, the thorax pitch along the orbit (mean, first-harmonic
+    amplitude, range; rad), the orbit's initial state, and (``floquet``) its Floquet multipliers
+    and modes (:func:`flapgym.stability.free_floquet.free_floquet` from the orbit, rel 1e-12)."""
+    from flapgym.model.gait import load_gait
+    from flapgym.sim.free import difference, free_state
+
+    tight = ModelOptions().tight(1e-10)
+    rows = []
+    for task, ab in cases:
+        suffix = "" if ab == "undulating" else "-fixed-abdomen"
+        row: dict[str, Any] = {"task": task, "abdomen": ab, "gait": f"monarch-{task}-free{suffix}-optimized"}
+        try:
+            g = load_gait(row["gait"])
+        except FlapgymValueError:
+            rows.append(row | {"found": False})
+            continue
+        o = g.orbit
+        r = simulate(None, g, body="free", options=tight, n_samples=1001)
+        pr = simulate(None, f"monarch-{task}{suffix}-optimized", options=tight, n_samples=1001)
+        p = thorax_pitch(r.R)
+        mean, amp = _first_harmonic(r.t, p, g.T)
+        y0 = free_state(r.x[0], r.R[0], r.v[0], r.omega[0])
+        yT = free_state(r.x[-1], r.R[-1], r.v[-1], r.omega[-1])
+        d = difference(y0, yT)
+        row.update(found=True, J=r.J, J_prescribed=pr.J, J_ratio=r.J / pr.J, body="free",
+                   thorax_row=o.thorax_row, body_rate_frame=o.body_rate_frame,
+                   periodicity_residual=float(np.max(np.abs(d[3:]))),
+                   dx=(d[:3] - g.target).tolist(), pitch_0=o.pitch_0, omega0=list(o.omega0), v0=list(g.v0),
+                   pitch_mean=mean, pitch_amplitude=amp, pitch_min=float(p.min()), pitch_max=float(p.max()),
+                   mean_power=r.mean_power, mean_power_prescribed=pr.mean_power, f=g.f)
+        if floquet:
+            from flapgym.stability.free_floquet import free_floquet
+
+            f = free_floquet(None, g, v0=g.v0, R0=o.R, omega0=o.omega0,
+                             options=ModelOptions(thorax_row=o.thorax_row, body_rate_frame=o.body_rate_frame)).to_dict()
+            f.pop("monodromy")
+            row["floquet"] = f
+        rows.append(row)
+    return rows
+
+
+def _pitch_moduli(f: dict[str, Any]) -> list[float]:
+    return [m for m, lab in zip(f["moduli"], f["labels"]) if lab == "pitch"]
+
+
+def trim_table(rows: Sequence[dict[str, Any]], live: dict[str, Any] | None = None) -> str:
+    """Markdown table of :func:`trim_rows` (J, pitch in degrees, multipliers), with the live
+    monarch's pitch (:func:`live_monarch_pitch`) as the last row when given, and the passive
+    abdomen's place (:data:`PASSIVE_ROW`)."""
+    out = ["| task | abdomen | J free (eq 19) | J prescribed optimum | free / prescribed | pitch mean +- 1st harmonic (deg) "
+           "| pitch range (deg) | orbit residual | largest multiplier moduli (label) | largest pitch modulus | stable |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if not r.get("found"):
+            out.append(f"| {r['task']} | {r['abdomen']} | no trim shipped | | | | | | | | |")
+            continue
+        f = r.get("floquet")
+        mods = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"][:4], f["labels"][:4]))
+        pm = "n/a" if f is None else (f"{max(_pitch_moduli(f)):.3g}" if _pitch_moduli(f) else "none")
+        st = "n/a" if f is None else ("yes" if f["stable"] else "no")
+        out.append(f"| {r['task']} | {r['abdomen']} | {r['J']:.5g} | {r['J_prescribed']:.5g} | {r['J_ratio']:.4f} | "
+                   f"{_deg(r['pitch_mean'])} +- {_deg(r['pitch_amplitude'])} | {_deg(r['pitch_min'])} to {_deg(r['pitch_max'])} | "
+                   f"{r['periodicity_residual']:.1e} | {mods} | {pm} | {st} |")
+    out.append(f"| hover | {PASSIVE_ROW['abdomen']} | not computed here | | | | | | | | |")
+    if live is not None:
+        out.append(f"| live monarch (section 2.4) | undulating | | | | {_deg(live['mean'])} +- {_deg(live['amplitude'])} "
+                   f"({_deg(live['mean_adjusted'])} +- {_deg(live['amplitude_adjusted'])} as the paper simulated it) | | | | | |")
+    return "\n".join(out)
+
+
+def trim_verdict(rows: Sequence[dict[str, Any]]) -> str:
+    """The paper's question on the energy-optimised free trims: undulating against fixed abdomen,
+    which orbit is stable and by how much (largest multiplier modulus, largest pitch modulus)."""
+    found = {(r["task"], r["abdomen"]): r for r in rows if r.get("found") and r.get("floquet")}
+    lines = []
+    for task in ("hover", "climb"):
+        u, x = found.get((task, "undulating")), found.get((task, "fixed"))
+        if u is None and x is None:
+            continue
+        parts = []
+        for name, r in (("undulating", u), ("fixed", x)):
+            if r is None:
+                parts.append(f"abdomen {name}: no trim shipped")
+                continue
+            f = r["floquet"]
+            pm = _pitch_moduli(f)
+            parts.append(f"abdomen {name}: J {r['J']:.5g} ({100 * (r['J_ratio'] - 1):+.1f}% against the prescribed "
+                         f"optimum), largest multiplier {max(f['moduli']):.3g}, largest pitch multiplier "
+                         + (f"{max(pm):.3g}" if pm else "none") + f", {'stable' if f['stable'] else 'unstable'}")
+        verdict = ""
+        if u is not None and x is not None:
+            a, b = max(u["floquet"]["moduli"]), max(x["floquet"]["moduli"])
+            if u["floquet"]["stable"] != x["floquet"]["stable"]:
+                verdict = f" Only the {'undulating' if u['floquet']['stable'] else 'fixed'}-abdomen orbit is stable."
+            else:
+                both = "stable" if u["floquet"]["stable"] else "unstable"
+                verdict = (f" Both orbits are {both}; the {'undulating' if a < b else 'fixed'}-abdomen orbit's largest "
+                           f"multiplier is smaller by {abs(a - b):.3g} ({100 * abs(a - b) / max(a, b):.0f}%).")
+        lines.append(f"Free {task} trims: " + "; ".join(parts) + "." + verdict)
+    return " ".join(lines) if lines else "No free trim shipped: the paper's question is not answered here."
 
 
 def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:
