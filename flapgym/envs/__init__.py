@@ -19,7 +19,7 @@ after gymnasium) or the ``"flapgym:..."`` form of ``gym.make`` registers them in
 from __future__ import annotations
 
 __all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS", "GUST_IDS", "GUST_DEFAULTS",
-           "GUST_EPISODE_STEPS"]
+           "GUST_EPISODE_STEPS", "FREE_IDS"]
 
 #: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
@@ -53,6 +53,12 @@ GUST_EPISODE_STEPS = 120
 #: noise (episodes start on the nominal gait's orbit); the kicks' defaults are GustTask's
 GUST_DEFAULTS = {"gust_std": 0.0005, "gust_correlation": 0.9, "reset_noise_scale": 0.0}
 
+#: The free-thorax tasks (:mod:`flapgym.envs.free_hover`): id -> (task class, episode length,
+#: option defaults); not in ENV_IDS (the goldens and reward thresholds cover the paper's tasks)
+FREE_IDS = {"flapgym/MonarchFreeHover-v0": ("flapgym.envs.free_hover:FreeHoverTask", MAX_EPISODE_STEPS, {}),
+            "flapgym/MonarchFreeHoverGust-v0": ("flapgym.envs.free_hover:FreeHoverGustTask", GUST_EPISODE_STEPS,
+                                                GUST_DEFAULTS)}
+
 
 def register_envs() -> None:
     """Register every flapgym id with Gymnasium (idempotent)."""
@@ -62,6 +68,7 @@ def register_envs() -> None:
 
     flight = [(i, TASKS[t].max_episode_steps, REWARD_THRESHOLDS[i], {"task": t}) for i, t in _FLIGHT_IDS.items()]
     flight += [(i, GUST_EPISODE_STEPS, None, {"task": t, **GUST_DEFAULTS}) for i, t in GUST_IDS.items()]
+    flight += [(i, steps, None, {"task": t, **kw}) for i, (t, steps, kw) in FREE_IDS.items()]
     for env_id, steps, threshold, kwargs in flight:
         if env_id not in registry:
             register(

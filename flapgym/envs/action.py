@@ -27,6 +27,15 @@ value bit for bit (an amplitude phi_m, psi_m: when its offset's entry is 0 too),
 flies g exactly. A nominal gait beyond the margins of phi_K or theta_C (the shipped
 optimizer gaits have phi_K near 0.001 and, climbing, theta_C = 0.005) widens that interval
 to contain it.
+
+Wing differences (:data:`flapgym.model.gait.DIFF_NAMES`: ``dphi_m``, ``dphi_0``,
+``dtheta_0``, ``dpsi_0``; right wing value + d/2, left value - d/2) may be action entries
+too (the free-flight tasks' left-right control). A difference of parameter p maps onto
+[-(hi - lo), hi - lo] of p's Table 1 interval (a = 0 of the plain map: d = 0); each wing's
+value is then saturated into its bounds (the box of p, ``phi_m <= min(pi/2, 5pi/12 -
+|phi_0|)`` and ``|psi_0| <= pi/36 - psi_m`` per wing) and p, d are recomputed from the two
+wings, so every action is an admissible gait (:meth:`flapgym.model.gait.Gait.wing`). A map
+with differences returns rows of 23: the 19 parameters, then the four differences.
 """
 
 from __future__ import annotations
@@ -37,7 +46,7 @@ from typing import Sequence
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
-from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
+from flapgym.model.gait import DIFF_NAMES, DIFF_OF, PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, Gait, bounds
 
 __all__ = [
     "GaitMap",
@@ -46,6 +55,7 @@ __all__ = [
     "THETA_C_MARGIN",
     "ACTION_PARAMS",
     "ACTION_PARAMS_NO_ABDOMEN",
+    "project_wings",
 ]
 
 PHI_K_MARGIN = 0.01
@@ -55,6 +65,36 @@ ACTION_PARAMS: tuple[str, ...] = tuple(n for n in PARAM_NAMES if n != "psi_N")
 #: ``abdomen=False``: theta_Am and theta_Aa dropped (theta_Am = 0), theta_A0 kept.
 ACTION_PARAMS_NO_ABDOMEN: tuple[str, ...] = tuple(n for n in ACTION_PARAMS if n not in ("theta_Am", "theta_Aa"))
 _IDX = {n: i for i, n in enumerate(PARAM_NAMES)}
+#: columns of a 23-wide row: the 19 parameters, then the wing differences
+_IDX_D = {**_IDX, **{n: len(PARAM_NAMES) + i for i, n in enumerate(DIFF_NAMES)}}
+
+
+def project_wings(P: np.ndarray) -> np.ndarray:
+    """Rows P (N, 23) (parameters and wing differences) with each wing's phi_m, phi_0,
+    theta_0, psi_0 saturated into the Table 1 bounds and the two amplitude constraints, the
+    symmetric value and the difference recomputed from the two wings (module docstring). Rows
+    without a difference are returned untouched (bit for bit)."""
+    P = np.array(P, dtype=float)
+    rows = np.flatnonzero(np.any(P[:, len(PARAM_NAMES):] != 0.0, axis=1))
+    if not rows.size:
+        return P
+    Q = P[rows]
+    b = bounds(1.0)
+    wings = {}
+    for sg in (0.5, -0.5):
+        w = {p: Q[:, _IDX[p]] + sg * Q[:, _IDX_D[d]] for d, p in DIFF_OF.items()}
+        for p in ("phi_0", "theta_0", "psi_0", "phi_m"):
+            w[p] = np.clip(w[p], *b[p])
+        cap = np.maximum(PSI_MAX - np.abs(Q[:, _IDX["psi_m"]]), 0.0)
+        w["psi_0"] = np.clip(w["psi_0"], -cap, cap)
+        w["phi_m"] = np.minimum(w["phi_m"], np.maximum(np.minimum(math.pi / 2, PHI_MAX - np.abs(w["phi_0"])), 0.0))
+        wings[sg] = w
+    for d, p in DIFF_OF.items():
+        r, l = wings[0.5][p], wings[-0.5][p]
+        Q[:, _IDX[p]] = 0.5 * (r + l)
+        Q[:, _IDX_D[d]] = r - l
+    P[rows] = Q
+    return P
 
 
 class GaitMap:
@@ -68,7 +108,7 @@ class GaitMap:
     def __init__(self, f_n: float, names: Sequence[str], fixed: Gait, *, abdomen: bool = True):
         self.f_n = float(f_n)
         self.names = tuple(names)
-        allowed = ACTION_PARAMS + ("v0_x", "v0_y", "v0_z")
+        allowed = ACTION_PARAMS + ("v0_x", "v0_y", "v0_z") + DIFF_NAMES
         for n in self.names:
             if n not in allowed:
                 raise FlapgymValueError(f"unknown action parameter {n!r}; allowed: {list(allowed)}")
@@ -82,15 +122,21 @@ class GaitMap:
         b["theta_C"] = (THETA_C_MARGIN, b["theta_C"][1])
         for k in ("v0_x", "v0_y", "v0_z"):
             b[k] = V0_BOUNDS
+        for d, p in DIFF_OF.items():
+            span = b[p][1] - b[p][0]
+            b[d] = (-span, span)
+        #: the map also sets wing differences: its parameter rows are 23 wide
+        self.diffs = any(n in DIFF_NAMES for n in self.names)
         self.bounds = {n: b[n] for n in self.names}
         self.lo = np.array([b[n][0] for n in self.names])
         self.hi = np.array([b[n][1] for n in self.names])
-        base = fixed.params()
+        base = np.r_[fixed.params(), fixed.diffs()] if self.diffs else fixed.params()
         if not abdomen:
             base[_IDX["theta_Am"]] = 0.0
         self.base_params = base
         self.base_v0 = np.asarray(fixed.v0, dtype=float)
-        self._cols = [(_IDX[n] if n in _IDX else None) for n in self.names]
+        idx = _IDX_D if self.diffs else _IDX
+        self._cols = [(idx[n] if n in idx else None) for n in self.names]
         self._pos = {n: i for i, n in enumerate(self.names)}
         self._p_src = np.array([j for j, c in enumerate(self._cols) if c is not None], dtype=np.intp)
         self._p_dst = np.array([c for c in self._cols if c is not None], dtype=np.intp)
@@ -107,12 +153,13 @@ class GaitMap:
 
     def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Actions (N, k) in [-1, 1] -> (params (N, 19), v0 (N, 3)); v0 is the fixed gait's
-        unless the map sets it."""
+        unless the map sets it (params (N, 23) when the map sets wing differences)."""
         a = np.asarray(action, dtype=float)
         return self.from_unit(0.5 * (a + 1.0))
 
-    def from_unit(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Points u (N, k) of the unit cube -> (params (N, 19), v0 (N, 3))."""
+    def from_unit(self, u: np.ndarray, project: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Points u (N, k) of the unit cube -> (params (N, 19), v0 (N, 3)); ``project``: saturate
+        each wing (:func:`project_wings`; a map with wing differences only)."""
         n = u.shape[0]
         vals = self.lo + u * (self.hi - self.lo)
         P = np.tile(self.base_params, (n, 1))
@@ -125,12 +172,16 @@ class GaitMap:
             if amp in self._pos:
                 room = np.minimum(top, cap - np.abs(P[:, _IDX[off]]))
                 P[:, _IDX[amp]] = u[:, self._pos[amp]] * np.maximum(room, 0.0)
-        return P, V
+        return (project_wings(P) if self.diffs and project else P), V
 
     def to_action(self, gait: Gait) -> np.ndarray:
         """The action (k,) float64 that maps onto ``gait`` (its parameters must be admissible
         and inside the margins; values outside are clipped to [-1, 1])."""
-        return self.params_to_action(gait.params()[None, :], np.asarray(gait.v0, dtype=float)[None, :])[0]
+        return self.params_to_action(self._row(gait), np.asarray(gait.v0, dtype=float)[None, :])[0]
+
+    def _row(self, gait: Gait) -> np.ndarray:
+        """``gait``'s parameter row (1, 19), or (1, 23) with its differences for a map that sets them."""
+        return (np.r_[gait.params(), gait.diffs()] if self.diffs else gait.params())[None, :]
 
     def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
         """:meth:`to_action` of parameter rows P (N, 19) and v0 rows V (N, 3; None: the fixed
@@ -139,7 +190,7 @@ class GaitMap:
 
     def to_unit(self, gait: Gait) -> np.ndarray:
         """The point u (k,) of the unit cube that maps onto ``gait`` (not clipped)."""
-        return self.unit_rows(gait.params()[None, :], np.asarray(gait.v0, dtype=float)[None, :])[0]
+        return self.unit_rows(self._row(gait), np.asarray(gait.v0, dtype=float)[None, :])[0]
 
     def unit_rows(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
         """:meth:`to_unit` of parameter rows P (N, 19) and v0 rows V (N, 3), (N, k), not clipped."""
@@ -161,7 +212,10 @@ class GaitMap:
 
     def gait(self, params: np.ndarray, v0: np.ndarray, **kw) -> Gait:
         """A :class:`Gait` object from one row of :meth:`__call__`'s output."""
-        return Gait.from_params(np.asarray(params, dtype=float), v0=tuple(np.asarray(v0, dtype=float)), **kw)
+        p = np.asarray(params, dtype=float)
+        if p.size > len(PARAM_NAMES):
+            kw = {**dict(zip(DIFF_NAMES, map(float, p[len(PARAM_NAMES):]))), **kw}
+        return Gait.from_params(p[:len(PARAM_NAMES)], v0=tuple(np.asarray(v0, dtype=float)), **kw)
 
 
 class NominalGaitMap(GaitMap):
@@ -196,7 +250,7 @@ class NominalGaitMap(GaitMap):
 
     def __call__(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a = np.asarray(action, dtype=float)
-        P, V = self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down))
+        P, V = self.from_unit(self.u_nominal + a * np.where(a >= 0, self.w_up, self.w_down), project=False)
         # a_i = 0 flies the nominal value exactly (not lo + u (hi - lo) to rounding)
         zero = a == 0
         for amp, off in self._keep:
@@ -205,7 +259,7 @@ class NominalGaitMap(GaitMap):
         P[:, self._p_dst] = np.where(zero[:, self._p_src], self.base_params[self._p_dst], P[:, self._p_dst])
         if self._v_src.size:
             V[:, self._v_dst] = np.where(zero[:, self._v_src], self.base_v0[self._v_dst], V[:, self._v_dst])
-        return P, V
+        return (project_wings(P) if self.diffs else P), V
 
     def params_to_action(self, P: np.ndarray, V: np.ndarray | None = None) -> np.ndarray:
         d = self.unit_rows(P, V) - self.u_nominal

@@ -54,7 +54,7 @@ class FlightEngine:
         self.num = n = int(num)
         t = self.task
         opt = t.options
-        self.sim = Simulator(t.insect, t.options.model_options(), n_samples=opt.n_samples)
+        self.sim = Simulator(t.insect, t.model_options(), n_samples=opt.n_samples)
         #: the model options at the env's tolerance
         self.options = self.sim.options
         self.mass = self.sim.mass
@@ -123,13 +123,13 @@ class FlightEngine:
         rows = np.arange(self.num) if rows is None else np.asarray(rows, dtype=np.int64)
         task = self.task
         params, v0_action = task.map(actions)
-        kins = kin_rows(params)
+        kins = kin_rows(params[:, :19], params[:, 19:] if params.shape[1] > 19 else None)
         wind = task.before_step(self, rows, rngs)
         x0, v0 = task.start_state(self, rows, v0_action)
-        states = np.hstack([x0, v0])
-        res = self.sim.run(kins, states, wind=wind)
+        states = task.sim_states(self, rows, x0, v0)
+        res = task.fly(self, kins, states, wind)
         self.last_kins[rows], self.last_wind[rows] = kins, (0.0 if wind is None else wind)
-        self.last_y0[rows] = states  # the air-frame start (what the renderer flies)
+        self.last_y0[rows] = states[:, :6]  # the air-frame start (what the renderer flies)
         if wind is not None:
             self.last_y0[rows, 3:] -= wind
         with np.errstate(invalid="ignore", over="ignore"):  # a failed row's numbers are NaN or inf

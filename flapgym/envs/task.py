@@ -158,6 +158,19 @@ class Task:
         for d in self.disturbances:
             d.bind(num)
 
+    def model_options(self) -> Any:
+        """The simulator's :class:`~flapgym.sim.ModelOptions` (default: the options' model,
+        the prescribed thorax)."""
+        return self.options.model_options()
+
+    def sim_states(self, eng: Any, rows: np.ndarray, x0: np.ndarray, v0: np.ndarray) -> np.ndarray:
+        """The simulator's start states (n, 6) = (x, xdot) (a task with more state extends them)."""
+        return np.hstack([x0, v0])
+
+    def fly(self, eng: Any, kins: np.ndarray, states: np.ndarray, wind: np.ndarray | None) -> Any:
+        """One wingbeat of every row: :meth:`flapgym.sim.Simulator.run` (the one simulation entry)."""
+        return eng.sim.run(kins, states, wind=wind)
+
     # -- spaces -----------------------------------------------------------------------
     def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
