@@ -51,8 +51,14 @@ symmetry keeps them exactly zero), so with symmetric inputs alone the 12-state m
 at most; :func:`controllability` gives the rank and names the uncontrollable directions (PBH
 test). The LQR acts on all 12 states when the inputs make the map stabilisable,
 Q = diag(position_scale^-2 (3), attitude_scale^-2 (3), velocity_scale^-2 (3), rate_scale^-2 (3)).
-Its corrections are not saturated here (no free-flight env yet; the gains are checked on the
-closed-loop map at 1e-5 perturbations, where the bounds are not reached).
+Unbound, its corrections are not saturated (the gains are checked on the closed-loop map at 1e-5
+perturbations, where the bounds are not reached); bound to the free hover env
+(``flapgym/MonarchFreeHover-v0``, :mod:`flapgym.envs.free_hover`) the controller reads the 12
+tangent states from the observation (velocity, position error, R's first two columns
+orthonormalised, angular velocity) and flies the correction in the env's action map (each wing
+saturated into the bounds, the action clipped to the correction range). For the env's trim
+(phi_0 at its upper bound, psi_0 + psi_m at the psi constraint) the inputs must avoid the
+parameters a correction could move only one way: :data:`FREE_ENV_INPUTS`.
 
 Every controller exposes ``predict(obs, state=None, episode_start=None,
 deterministic=True) -> (action, state)`` as a Stable-Baselines3 model does, so the
@@ -70,11 +76,14 @@ from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import DIFF_NAMES, PARAM_NAMES, Gait, kin_rows, load_gait
 
 __all__ = ["LQRWeights", "LQRDesign", "LQRController", "design_lqr", "DEFAULT_INPUTS", "LONGITUDINAL",
-           "multipliers_json", "FREE_INPUTS", "FREE_STATES", "FREE_GAIT", "controllability", "BODIES"]
+           "multipliers_json", "FREE_INPUTS", "FREE_ENV_INPUTS", "FREE_STATES", "FREE_GAIT", "controllability", "BODIES"]
 
 DEFAULT_INPUTS: tuple[str, ...] = ("beta", "phi_m", "theta_0")
 #: the free thorax's default inputs: the symmetric ones and the four left-right wing differences
 FREE_INPUTS: tuple[str, ...] = DEFAULT_INPUTS + DIFF_NAMES
+#: the free hover env's LQR inputs: the symmetric ones and the differences of phi_m and theta_0
+#: (the trim's phi_0 and psi_0 sit on their bounds, where a difference moves one wing out)
+FREE_ENV_INPUTS: tuple[str, ...] = DEFAULT_INPUTS + ("dphi_m", "dtheta_0")
 #: the free thorax's 12 tangent states (:mod:`flapgym.sim.free`)
 FREE_STATES: tuple[str, ...] = ("x", "y", "z", "dR1", "dR2", "dR3", "v1", "v2", "v3", "W1", "W2", "W3")
 #: the free thorax's default gait: the published hover wing motion, whose shooting orbit exists
@@ -510,8 +519,6 @@ class LQRController:
     def __init__(self, design: LQRDesign, env: Any = None):
         self.design = design
         self.engine = None
-        if env is not None and design.body == "free":
-            raise FlapgymValueError("the free-thorax LQR flies no env yet: call predict without one (tangent states)")
         if env is not None:
             eng = getattr(env, "engine", None) or getattr(getattr(env, "unwrapped", None), "engine", None)
             if eng is None:
@@ -520,6 +527,11 @@ class LQRController:
 
             if not isinstance(eng.task, FlightTask):
                 raise FlapgymValueError("the LQR controller flies flight envs, not the one-shot gait env")
+            free_env = hasattr(eng.task, "R0")
+            if free_env != (design.body == "free"):
+                raise FlapgymValueError(f"a body={design.body!r} LQR cannot fly "
+                                        f"{'a free-thorax' if free_env else 'a prescribed-thorax'} env; design it with "
+                                        f"body={'free' if free_env else 'prescribed'!r}")
             self.engine = eng
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
@@ -533,6 +545,23 @@ class LQRController:
             out = d.gait_params(s)
         else:
             eng = self.engine
-            s = np.hstack([o[:, 3:6] * eng.l, o[:, 0:3] * eng.v_ref - d.v_star])
+            s = self.free_states(o) if d.body == "free" else np.hstack([o[:, 3:6] * eng.l,
+                                                                        o[:, 0:3] * eng.v_ref - d.v_star])
             out = eng.map.params_to_action(d.raw_params(s)).astype(np.float32)
         return (out[0] if single else out), state
+
+    def free_states(self, o: np.ndarray) -> np.ndarray:
+        """The 12 tangent states (N, 12) against the design's orbit from free hover observations
+        (N, obs_dim): position error, log(R0^T R) (R from its observed first two columns,
+        orthonormalised), v - v*, W - omega0."""
+        from flapgym.physics.so3 import logm_so3
+
+        eng, fr = self.engine, self.design.settings["free"]
+        c1 = o[:, 6:9] / np.linalg.norm(o[:, 6:9], axis=1, keepdims=True)
+        c2 = o[:, 9:12] - np.sum(c1 * o[:, 9:12], axis=1, keepdims=True) * c1
+        c2 /= np.linalg.norm(c2, axis=1, keepdims=True)
+        Rm = np.stack([c1, c2, np.cross(c1, c2)], axis=2)
+        R0 = np.asarray(fr["R0"], dtype=float)
+        dR = logm_so3(np.einsum("ji,njk->nik", R0, Rm))
+        W = o[:, 12:15] * eng.task.rate_unit - np.asarray(fr["omega0"], dtype=float)
+        return np.hstack([o[:, 3:6] * eng.l, dR, o[:, 0:3] * eng.v_ref - self.design.v_star, W])

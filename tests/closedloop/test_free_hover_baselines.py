@@ -1,0 +1,60 @@
+"""The free hover's classical baselines (benchmarks/free_hover.py): the free-thorax LQR on the
+shipped trim, flown through flapgym/MonarchFreeHover-v0 from its float32 observation, has the
+closed-loop multipliers it predicts (within 1e-3), and it holds the trim where open loop tumbles."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _bench():
+    spec = importlib.util.spec_from_file_location("free_hover_bench", ROOT / "benchmarks" / "free_hover.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def design():
+    from flapgym.baselines.lqr import FREE_ENV_INPUTS, design_lqr
+    from flapgym.envs.free_hover import FREE_TRIM_TASK
+    from flapgym.envs.gust import optimizer_gait
+
+    return design_lqr("monarch", optimizer_gait(FREE_TRIM_TASK), inputs=FREE_ENV_INPUTS, body="free")
+
+
+def test_trim_is_open_loop_unstable_and_lqr_stabilises_it(design):
+    assert np.abs(design.open_loop_multipliers).max() > 1.5
+    assert np.abs(design.predicted_multipliers).max() < 0.9
+
+
+def test_measured_multipliers_in_the_env_match_the_prediction(design):
+    from flapgym.baselines.lqr import _max_match
+
+    meas = _bench().measured_multipliers(design, 1e-3)
+    assert _max_match(design.predicted_multipliers, meas) < 1e-3
+
+
+def test_lqr_holds_where_open_loop_tumbles(design):
+    from flapgym.evaluation.robustness import OpenLoopController
+
+    b = _bench()
+    ol = b.survival(OpenLoopController, 8, steps=40)
+    lq = b.survival(design.controller, 8, steps=40)
+    assert all(x < 40 for x in ol)  # every open-loop episode terminates (tilt or envelope)
+    assert lq == [40] * 8
+
+
+def test_lqr_refuses_the_wrong_body(design):
+    import gymnasium as gym
+
+    from flapgym.errors import FlapgymValueError
+
+    with pytest.raises(FlapgymValueError, match="body='free'"):
+        design.controller(gym.make("flapgym/MonarchHover-v0"))
