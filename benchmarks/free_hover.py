@@ -12,6 +12,10 @@
 Writes ``benchmarks/results/closed_loop/free_hover_baselines.json`` (or ``--out``)::
 
     PYTHONPATH=$PWD python benchmarks/free_hover.py [--trials 16] [--out FILE]
+
+``--robustness N``: instead, the robustness protocol (:mod:`flapgym.evaluation.robustness`) on
+``flapgym/MonarchFreeHoverGust-v0``, N trials of seed 0 each for open loop and the LQR, written to
+``benchmarks/results/closed_loop/free_hover_<controller>.json`` (the summary with the attitude RMS).
 """
 
 from __future__ import annotations
@@ -80,12 +84,32 @@ def survival(controller_of, trials: int, steps: int = 100) -> list[int]:
     return flown.tolist()
 
 
+def robustness(trials: int) -> int:
+    from flapgym.evaluation.robustness import evaluate
+
+    for name in ("open-loop", "lqr"):
+        t0 = time.process_time()
+        res = evaluate(name, "flapgym/MonarchFreeHoverGust-v0", trials=trials, seed=0, num_envs=trials)
+        out = res.summary()
+        out["cpu_s"] = round(time.process_time() - t0, 1)
+        path = OUT.parent / f"free_hover_{name.replace('-', '_')}.json"
+        path.write_text(json.dumps(out, indent=1) + "\n")
+        print(f"{name}: success {out['success_rate']:.3f} {out['success_ci']}, terminated {out['terminated']}/"
+              f"{trials}, position RMS {out['position_error_rms'] * 1e3:.2f} mm, attitude RMS "
+              f"{out['attitude_error_rms_deg']:.3f} deg, settle median {out['settle_wingbeats_median']} wingbeats, "
+              f"J ratio {out['J_ratio']:.4f}; {out['cpu_s']} CPU s -> {path.name}")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--trials", type=int, default=16)
     ap.add_argument("--step", type=float, default=1e-3)
     ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--robustness", type=int, default=0, metavar="N")
     a = ap.parse_args(argv)
+    if a.robustness:
+        return robustness(a.robustness)
     import flapgym.envs  # noqa: F401
     from flapgym.baselines.lqr import FREE_ENV_INPUTS, _max_match, design_lqr, multipliers_json
     from flapgym.envs.free_hover import FREE_TRIM_TASK

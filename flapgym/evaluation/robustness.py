@@ -23,6 +23,12 @@ trial, up to termination), ``J_ratio`` (mean J per wingbeat over the trials / th
 nominal gait's J, undisturbed), ``kick_magnitudes`` (m/s, the kicks of each trial), and
 95 % bootstrap intervals (``*_ci``, 2000 resamples of the trials) for the RMS, the mean,
 the settle medians and J_ratio.
+
+On a free-thorax env (``flapgym/MonarchFreeHover-v0``, ``flapgym/MonarchFreeHoverGust-v0``) the
+record adds the attitude error (rad, the rotation angle from the trim's attitude at every
+boundary) and the summary ``attitude_error_rms_deg`` with its interval; ``J_ratio`` is over the
+trim's J flown from its orbit, and ``"lqr"`` is the free-thorax LQR
+(:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`).
 """
 
 from __future__ import annotations
@@ -120,9 +126,11 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
     if s == "open-loop":
         return s, OpenLoopController(env)
     if s == "lqr":
-        from flapgym.baselines.lqr import design_lqr
+        from flapgym.baselines.lqr import FREE_ENV_INPUTS, design_lqr
 
         eng = _engine(env)
+        if eng.options.body == "free":
+            return s, design_lqr(eng.insect, eng.ref_gait, inputs=FREE_ENV_INPUTS, body="free").controller(env)
         return s, design_lqr(eng.insect, eng.ref_gait, task=eng.task.name).controller(env)
     p = Path(s)
     if p.suffix == ".zip" and p.is_file():
@@ -158,6 +166,7 @@ class RobustnessResult:
     J_nominal: float
     env_kwargs: dict = field(default_factory=dict)
     seeds: list = field(default_factory=list)  # the protocol seeds pooled here
+    attitude_error: np.ndarray | None = None  # (N, K) rad, free-thorax envs only
 
     @property
     def trials(self) -> int:
@@ -169,8 +178,10 @@ class RobustnessResult:
         p0 = parts[0]
         if any(p.controller != p0.controller or p.env_id != p0.env_id for p in parts):
             raise FlapgymValueError("only results of one controller on one env can be pooled")
-        cat = {k: np.concatenate([getattr(p, k) for p in parts]) for k in
-               ("success", "terminated", "settle_wingbeats", "settle_s", "position_error", "dv", "J", "last_kick")}
+        keys = ("success", "terminated", "settle_wingbeats", "settle_s", "position_error", "dv", "J", "last_kick")
+        if all(p.attitude_error is not None for p in parts):
+            keys += ("attitude_error",)
+        cat = {k: np.concatenate([getattr(p, k) for p in parts]) for k in keys}
         return cls(env_id=p0.env_id, controller=p0.controller, seed=p0.seed, criterion=p0.criterion,
                    kicks=[k for p in parts for k in p.kicks], J_nominal=p0.J_nominal, env_kwargs=p0.env_kwargs,
                    seeds=[s for p in parts for s in p.seeds], **cat)
@@ -188,6 +199,7 @@ class RobustnessResult:
             "settle_wingbeats_median": float(np.median(sw)) if sw.size else float("nan"),
             "settle_s_median": float(np.median(ss)) if ss.size else float("nan"),
             "J_ratio": float(np.nanmean(self.J[idx]) / self.J_nominal),
+            **({} if self.attitude_error is None else {"attitude_error_rms_deg": _rms_deg(self.attitude_error[idx])}),
         }
 
     def summary(self, bootstrap: int = _BOOT) -> dict[str, Any]:
@@ -199,11 +211,15 @@ class RobustnessResult:
         k = int(self.success.sum())
         out["success_rate"] = st["success_rate"]
         out["success_ci"] = list(wilson_interval(k, n))
-        for key in ("settle_wingbeats_median", "settle_s_median", "position_error_rms", "position_error_mean", "J_ratio"):
+        keys = ("settle_wingbeats_median", "settle_s_median", "position_error_rms", "position_error_mean", "J_ratio")
+        if self.attitude_error is not None:
+            keys += ("attitude_error_rms_deg",)
+        for key in keys:
             out[key] = st[key]
         rng = np.random.default_rng(self.seed)
         boots = [self._stats(rng.integers(0, n, n)) for _ in range(bootstrap)] if n > 1 and bootstrap else []
-        for key in ("position_error_rms", "position_error_mean", "settle_wingbeats_median", "settle_s_median", "J_ratio"):
+        for key in ("position_error_rms", "position_error_mean", "settle_wingbeats_median", "settle_s_median",
+                    "J_ratio") + keys[5:]:
             vals = np.array([b[key] for b in boots])
             vals = vals[np.isfinite(vals)]
             out[key + "_ci"] = [float(np.percentile(vals, 2.5)), float(np.percentile(vals, 97.5))] if vals.size else [float("nan")] * 2
@@ -214,6 +230,11 @@ class RobustnessResult:
         out["J_nominal"] = self.J_nominal
         out["env_kwargs"] = self.env_kwargs
         return out
+
+
+def _rms_deg(a: np.ndarray) -> float:
+    ok = np.isfinite(a)
+    return float(np.degrees(np.sqrt(np.mean(a[ok] ** 2)))) if ok.any() else float("nan")
 
 
 def _trial_seeds(seed: int, n: int) -> list[int]:
@@ -263,11 +284,16 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
         from flapgym.sim import Simulator
 
         g = eng.ref_gait
-        J_nom = float(Simulator(eng.insect, eng.options, n_samples=eng.n_samples).run(g.kin(), [0, 0, 0, *g.v0]).J[0])
+        free = eng.options.body == "free"
+        if free:  # the trim's J from its orbit (the free hover's energy unit)
+            J_nom = eng.task.J_trim(eng)
+        else:
+            J_nom = float(Simulator(eng.insect, eng.options, n_samples=eng.n_samples).run(g.kin(), [0, 0, 0, *g.v0]).J[0])
         E = np.full((trials, K), np.nan)
         DV = np.full((trials, K), np.nan)
         JJ = np.full((trials, K), np.nan)
         TT = np.full((trials, K), np.nan)
+        AA = np.full((trials, K), np.nan) if free else None
         term = np.zeros(trials, bool)
         last = np.zeros(trials, dtype=np.int64)
         kicks: list[list[float]] = [[] for _ in range(trials)]
@@ -289,6 +315,8 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
                 DV[r, k] = np.linalg.norm(info["dv"][:m][live], axis=1)
                 JJ[r, k] = info["J"][:m][live]
                 TT[r, k] = 1.0 / info["gait_params"][:m][live, 0]
+                if free:
+                    AA[r, k] = info["attitude_error"][:m][live]
                 if "kick" in info:  # the gust task; other flight envs have no kicks (last kick: the start)
                     kick = np.linalg.norm(info["kick"][:m], axis=1)
                     for j in np.flatnonzero(live & (kick > 0)):
@@ -309,7 +337,8 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
     success = ~term & np.isfinite(sw) & (sw <= criterion.settle_within)
     return RobustnessResult(env_id=env_id, controller=name, seed=int(seed), criterion=criterion, success=success,
                             terminated=term, settle_wingbeats=sw, settle_s=ss, position_error=E, dv=DV, J=JJ,
-                            last_kick=last, kicks=kicks, J_nominal=J_nom, env_kwargs=kw, seeds=[int(seed)])
+                            last_kick=last, kicks=kicks, J_nominal=J_nom, env_kwargs=kw, seeds=[int(seed)],
+                            attitude_error=AA)
 
 
 def plot_results(results: Sequence[RobustnessResult], out_dir: str | Path, n_bins: int = 6) -> Path:

@@ -58,3 +58,19 @@ def test_lqr_refuses_the_wrong_body(design):
 
     with pytest.raises(FlapgymValueError, match="body='free'"):
         design.controller(gym.make("flapgym/MonarchHover-v0"))
+
+
+def test_robustness_protocol_on_the_free_gust_task_reports_the_attitude():
+    from flapgym.evaluation.robustness import RobustnessResult, evaluate
+
+    kw = {"kick_window": (2, 8), "rate_kick_window": (2, 8), "kick_speed": (0.02, 0.05), "rate_kick_speed": (0.2, 0.5)}
+    ol = evaluate("open-loop", "flapgym/MonarchFreeHoverGust-v0", trials=3, seed=7, steps=30, env_kwargs=kw)
+    lq = evaluate("lqr", "flapgym/MonarchFreeHoverGust-v0", trials=3, seed=7, steps=30, env_kwargs=kw)
+    so, sl = ol.summary(bootstrap=50), lq.summary(bootstrap=50)
+    assert so["terminated"] == 3 and sl["terminated"] == 0
+    assert sl["attitude_error_rms_deg"] < so["attitude_error_rms_deg"]
+    # the RMS is of every recorded boundary's attitude error, in degrees
+    a = lq.attitude_error[np.isfinite(lq.attitude_error)]
+    assert abs(sl["attitude_error_rms_deg"] - np.degrees(np.sqrt(np.mean(a ** 2)))) < 1e-12
+    pooled = RobustnessResult.concat([lq, lq])
+    assert pooled.attitude_error.shape == (6, 30)
