@@ -190,7 +190,32 @@ def block_robustness_rl() -> str:
     return "\n".join(rows)
 
 
+def block_free_hover() -> str:
+    """The free hover's baselines (benchmarks/free_hover.py): survival, multipliers, the protocol's first run."""
+    b = _json("closed_loop/free_hover_baselines.json")
+    n = b["trials"]
+    ol, lq = (b["wingbeats_to_termination"][k] for k in ("open_loop", "lqr"))
+    lines = [f"- {n} episodes of the default reset, {b['episode_wingbeats']} wingbeats: open loop (a = 0) terminates "
+             f"in {b['terminated']['open_loop']} (median after {statistics.median(ol):g} wingbeats; the trim's "
+             f"largest multiplier is {b['open_loop_max_modulus']:.2f}), the free LQR "
+             f"({', '.join(b['inputs'])}) in {b['terminated']['lqr']}.",
+             f"- The LQR's closed-loop multipliers measured through the env (central differences, step "
+             f"{b['fd_step']:g}) match eig(A - B K) to {b['max_multiplier_difference']:.1e} (largest modulus "
+             f"{b['predicted_max_modulus']:.3f}).", "",
+             "| `flapgym/MonarchFreeHoverGust-v0`, seed 0 | trials | success rate | terminated | position error RMS "
+             "(mm) | attitude error RMS (deg) | settle (wingbeats, median) | J / J_trim |", "|---|---|---|---|---|---|---|---|"]
+    for name, f in (("open loop", "free_hover_open_loop.json"), ("LQR", "free_hover_lqr.json")):
+        r = _json("closed_loop/" + f)
+        ci = r["success_ci"]
+        st = r["settle_wingbeats_median"]
+        lines.append(f"| {name} | {r['trials']} | {100 * r['success_rate']:.3g} % [{100 * ci[0]:.1f}, {100 * ci[1]:.1f}] | "
+                     f"{r['terminated']} | {1e3 * r['position_error_rms']:.3g} | {r['attitude_error_rms_deg']:.3g} | "
+                     f"{'-' if st != st else f'{st:.0f}'} | {r['J_ratio']:.4f} |")
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
+    "free-hover": block_free_hover,
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
     "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,
