@@ -223,6 +223,11 @@ class FlightEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (self.engine.action_dim,), np.float32)
         lo, hi = self.engine.obs_bounds()
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)
+        if self.engine.options.body == "free":  # the renderer draws the prescribed thorax: no render modes
+            self.metadata = dict(self.metadata, render_modes=[])
+        if render_mode is not None and self.engine.options.body == "free":
+            raise FlapgymValueError("render_mode must be None for a free-thorax env (the renderer draws the thorax's "
+                                    "prescribed law, not the free attitude)")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise FlapgymValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode

@@ -81,6 +81,11 @@ class FlightVectorEnv(VectorEnv):
         lo, hi = self.engine.obs_bounds()
         self.single_observation_space = spaces.Box(lo, hi, dtype=np.float32)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        if self.engine.options.body == "free":  # the renderer draws the prescribed thorax: no render modes
+            self.metadata = dict(self.metadata, render_modes=[])
+        if render_mode is not None and self.engine.options.body == "free":
+            raise FlapgymValueError("render_mode must be None for a free-thorax env (the renderer draws the thorax's "
+                                    "prescribed law, not the free attitude)")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise FlapgymValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
         self.render_mode = render_mode

@@ -141,3 +141,10 @@ def test_vector_env_is_sync_vector_env(env_id, kw, mode):
         obs, rew, term, trunc, info = o
         ends += int((term | trunc).sum())
     assert ends > 0
+
+
+def test_render_is_refused_not_drawn_wrong():
+    with pytest.raises(FlapgymValueError, match="render_mode"):
+        gym.make(HOVER, render_mode="rgb_array")
+    with pytest.raises(FlapgymValueError, match="render_mode"):
+        gym.make_vec(HOVER, num_envs=2, render_mode="rgb_array")
