@@ -93,13 +93,15 @@ def run(args: argparse.Namespace) -> int:
         return 0
     seeds = " ".join(map(str, args.seed))
     print(f"{args.env}: {args.trials * len(args.seed)} trials per controller ({args.trials} x seed {seeds})")
+    att = all("attitude_error_rms_deg" in s for s in summaries)  # a free-thorax env
     print(f"{'controller':>16s} {'success (95% CI)':>24s} {'settle (wb / s)':>16s} {'|e| rms (cm)':>13s} "
-          f"{'|e| mean (cm)':>14s} {'J ratio':>8s}")
+          f"{'|e| mean (cm)':>14s} {'J ratio':>8s}" + (f" {'attitude rms (deg)':>19s}" if att else ""))
     for s in summaries:
         lo, hi = s["success_ci"]
         print(f"{s['controller']:>16s} {s['success_rate']:8.1%} ({lo:5.1%}-{hi:5.1%}) "
               f"{s['settle_wingbeats_median']:7.1f} / {s['settle_s_median']:5.2f} {s['position_error_rms'] * 100:13.3f} "
-              f"{s['position_error_mean'] * 100:14.3f} {s['J_ratio']:8.4f}")
+              f"{s['position_error_mean'] * 100:14.3f} {s['J_ratio']:8.4f}"
+              + (f" {s['attitude_error_rms_deg']:19.3f}" if att else ""))
     if plot:
         print(f"wrote {plot}")
     return 0

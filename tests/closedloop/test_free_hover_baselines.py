@@ -74,3 +74,14 @@ def test_robustness_protocol_on_the_free_gust_task_reports_the_attitude():
     assert abs(sl["attitude_error_rms_deg"] - np.degrees(np.sqrt(np.mean(a ** 2)))) < 1e-12
     pooled = RobustnessResult.concat([lq, lq])
     assert pooled.attitude_error.shape == (6, 30)
+
+
+def test_cli_prints_the_attitude_column_on_a_free_env(capsys):
+    from flapgym.cli import main
+
+    rc = main(["robustness", "--env", "flapgym/MonarchFreeHoverGust-v0", "--controller", "open-loop", "--trials", "2",
+               "--num-envs", "2"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "attitude rms (deg)" in out
+    row = [ln for ln in out.splitlines() if ln.strip().startswith("open-loop")][0]
+    assert float(row.split()[-1]) > 5.0  # open loop tumbles: tens of degrees
