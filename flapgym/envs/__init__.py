@@ -19,7 +19,7 @@ after gymnasium) or the ``"flapgym:..."`` form of ``gym.make`` registers them in
 from __future__ import annotations
 
 __all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS", "REWARD_THRESHOLDS", "GUST_IDS", "GUST_DEFAULTS",
-           "GUST_EPISODE_STEPS", "CRUISE_IDS", "CRUISE_DEFAULTS", "CRUISE_EPISODE_STEPS"]
+           "GUST_EPISODE_STEPS", "CRUISE_IDS", "CRUISE_DEFAULTS", "CRUISE_EPISODE_STEPS", "FREE_IDS"]
 
 #: wingbeats per episode of every flight id (``Task.max_episode_steps``)
 MAX_EPISODE_STEPS = 100
@@ -62,6 +62,11 @@ CRUISE_EPISODE_STEPS = 150
 #: around the scheduled gait (room to reach either neighbouring sweep optimum), episodes start
 #: on the scheduled gait's v0
 CRUISE_DEFAULTS = {"nominal_scale": 0.5, "reset_noise_scale": 0.0}
+#: The free-thorax tasks (:mod:`flapgym.envs.free_hover`): id -> (task class, episode length,
+#: option defaults); not in ENV_IDS (the goldens and reward thresholds cover the paper's tasks)
+FREE_IDS = {"flapgym/MonarchFreeHover-v0": ("flapgym.envs.free_hover:FreeHoverTask", MAX_EPISODE_STEPS, {}),
+            "flapgym/MonarchFreeHoverGust-v0": ("flapgym.envs.free_hover:FreeHoverGustTask", GUST_EPISODE_STEPS,
+                                                GUST_DEFAULTS)}
 
 
 def register_envs() -> None:
@@ -73,6 +78,7 @@ def register_envs() -> None:
     flight = [(i, TASKS[t].max_episode_steps, REWARD_THRESHOLDS[i], {"task": t}) for i, t in _FLIGHT_IDS.items()]
     flight += [(i, GUST_EPISODE_STEPS, None, {"task": t, **GUST_DEFAULTS}) for i, t in GUST_IDS.items()]
     flight += [(i, CRUISE_EPISODE_STEPS, None, {"task": t, **CRUISE_DEFAULTS}) for i, t in CRUISE_IDS.items()]
+    flight += [(i, steps, None, {"task": t, **kw}) for i, (t, steps, kw) in FREE_IDS.items()]
     for env_id, steps, threshold, kwargs in flight:
         if env_id not in registry:
             register(
