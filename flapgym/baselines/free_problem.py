@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from flapgym.baselines.problem import TASKS, Evaluation, Problem, ShootingError
+from flapgym.baselines.settings import FEAS_TOL
 from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, FreeOrbit, Gait, bounds
 from flapgym.sim.free import difference, free_state, state_parts
@@ -49,6 +50,8 @@ STATE_NAMES = ("pitch_0", "v0_x", "v0_z", "omega0_y")
 THORAX_LAW = ("theta_Bm", "theta_B0", "theta_Ba")
 #: tangent rows of the wingbeat map's residual that a symmetric trim makes zero: dR2, v1, v3, W2
 LONGITUDINAL_ROWS = (4, 6, 8, 10)
+#: SLSQP iterations of each continuation step of :meth:`FreeProblem.start_y`
+CONTINUATION_ITER = 100
 #: published gait of each task: its thorax law at t = 0 and v0 are the default state guess
 _SEED_GAIT = {"hover": "monarch-hover", "climb": "monarch-climb"}
 
@@ -90,12 +93,13 @@ class FreeProblem(Problem):
     n_state = len(STATE_NAMES)
 
     def __init__(self, insect: str = "monarch", task: str = "hover", abdomen: bool = True, *,
-                 n_samples: int = 201, options: ModelOptions | None = None, **kw: Any):
+                 n_samples: int = 201, options: ModelOptions | None = None, x_f: Any = None, **kw: Any):
         if task not in TASKS or kw:
             raise FlapgymValueError(f"the free-thorax trim flies the tasks {sorted(TASKS)} "
                                     f"(a fixed displacement per wingbeat), not {task!r}")
         opts = dataclasses.replace(options or ModelOptions(), body="free")
-        super().__init__(insect, task, abdomen, n_samples=n_samples, options=opts)
+        # x_f: another displacement than the task's (the continuation steps of start_y)
+        super().__init__(insect, task, abdomen, n_samples=n_samples, options=opts, x_f=x_f)
         b = bounds(self.insect.f_n)
         b["phi_K"] = (self.lo[self._idx["phi_K"]], self.hi[self._idx["phi_K"]])
         b["theta_C"] = (self.lo[self._idx["theta_C"]], self.hi[self._idx["theta_C"]])
@@ -149,6 +153,38 @@ class FreeProblem(Problem):
             return np.clip(self.evaluate(u0).w, 0.0, 1.0)
         except ShootingError:
             return self._w_seed.copy()
+
+    def start_y(self, u0: np.ndarray, deadline: float | None = None) -> np.ndarray:
+        """The local phase's start (u, w): u0 and its shot periodic state; when that orbit's
+        displacement misses x_f by more than a wing length (a climb from a hover-like orbit), a
+        continuation in the target: SLSQP (:func:`flapgym.baselines.local.local_solve_full`,
+        at most :data:`CONTINUATION_ITER` iterations each) on the same problem with x_f moved in
+        equal steps from the orbit's own displacement to the task's, each from the last."""
+        from flapgym.baselines.local import local_solve_full
+
+        y = np.concatenate([u0, self.start_w(u0)])
+        try:
+            F = self.residuals_full(y)
+        except ShootingError:
+            return y
+        sc = self.eq_scales()
+        miss = float(np.max(np.abs(F[0:2])))
+        if miss <= self.length_scale or np.max(np.abs(F[2:6] / sc[2:])) > 1e-6:
+            return y  # near enough, or no periodic state to continue from
+        steps = int(min(8, 1 + math.ceil(miss / self.length_scale)))
+        x_own = F[0:2] + self.x_f[[0, 2]]
+        n = self.n
+        for k in range(1, steps + 1):
+            xf = self.x_f.copy()
+            xf[[0, 2]] = x_own + (k / steps) * (self.x_f[[0, 2]] - x_own)
+            sub = FreeProblem(self.insect.name, self.task, self.abdomen, n_samples=self.n_samples,
+                              options=self.options, x_f=xf)
+            r = local_solve_full(sub, y[:n], w0=y[n:], maxiter=CONTINUATION_ITER, deadline=deadline)
+            self.n_sim += sub.n_sim
+            y = np.concatenate([r["u"], r["w"]])
+            if r["status"] == -2:  # the time budget ran out
+                break
+        return y
 
     # -- one wingbeat -----------------------------------------------------------------
     def _residual_rows(self, y0s: np.ndarray, yTs: np.ndarray, kins: np.ndarray) -> np.ndarray:
@@ -314,10 +350,11 @@ class FreeProblem(Problem):
         }
 
     def polish(self, u: np.ndarray, w: np.ndarray | None, *, rtol: float = 1e-10, tol: float = 2e-6,
-               max_iter: int = 4) -> tuple[np.ndarray, dict[str, Any]]:
+               max_iter: int = 6) -> tuple[np.ndarray, dict[str, Any]]:
         """At ``rtol``: shoot the state at u; while a residual of the 6 equality rows exceeds
-        ``tol`` (scaled), take minimum-norm Gauss-Newton steps in (u, w) (Jacobian at ``rtol``)
-        and keep a step only if it lowers the residual; then :meth:`verify` on 1001 samples."""
+        ``tol`` (scaled), take minimum-norm Gauss-Newton steps in (u, w) (Jacobian at ``rtol``;
+        variables on their bounds held) and keep a step only if it lowers the residual; then
+        :meth:`verify` on 1001 samples."""
         tight = Simulator(self.insect, self.options, rtol=rtol)
         u = self.project(u)
         w = self._w_seed.copy() if w is None else np.clip(np.asarray(w, dtype=float), 0.0, 1.0)
@@ -337,9 +374,11 @@ class FreeProblem(Problem):
             try:
                 c = rows(u, w)
                 for _ in range(max_iter):
-                    if np.max(np.abs(c)) <= tol:
+                    if np.max(np.abs(c)) <= tol and np.max(np.abs(c * sc)) <= 0.5 * FEAS_TOL:
                         break
-                    D = self.jacobian_full(np.concatenate([u, w]), sim=tight)[0:6] / sc[:, None]
+                    yy = np.concatenate([u, w])
+                    D = self.jacobian_full(yy, sim=tight)[0:6] / sc[:, None]
+                    D[:, (yy <= 1e-9) | (yy >= 1.0 - 1e-9)] = 0.0  # a variable on its bound stays there
                     dy = -np.linalg.lstsq(D, c, rcond=None)[0]
                     un, wn = self.project(u + dy[: self.n]), np.clip(w + dy[self.n :], 0.0, 1.0)
                     cn = rows(un, wn)

@@ -170,16 +170,20 @@ def local_solve(prob: Problem, u0: np.ndarray, *, maxiter: int = 150, ftol: floa
 
 
 def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol: float = 1e-10,
-                     deadline: float | None = None,
+                     deadline: float | None = None, w0: np.ndarray | None = None,
                      callback: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
     """SLSQP over ``y = (u, w, sigma)``, w the normalised (v0_x, v0_z): the velocity
     periodicity is two more equality constraints instead of being shot for in every
-    evaluation. v0 starts at the shot periodic velocity of u0 (v0 = 0 if shooting fails).
-    Same result dict as :func:`local_solve`."""
+    evaluation. v0 starts at ``w0`` if given, else at the shot periodic velocity of u0 (v0 = 0
+    if shooting fails; ``prob.start_y``). Same result dict as :func:`local_solve`."""
     prob.reset()
     n = prob.n
     u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
-    y0 = np.concatenate([u0, prob.start_w(u0)])
+    if w0 is None:
+        y0 = prob.start_y(u0, deadline=deadline)
+        u0 = y0[:n]
+    else:
+        y0 = np.concatenate([u0, np.clip(np.asarray(w0, dtype=float), 0.0, 1.0)])
     F0 = prob.residuals_full(y0)
     Js = float(objective_J(F0[-2], F0[-1]))
     if not (math.isfinite(Js) and Js > 0):

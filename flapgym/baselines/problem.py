@@ -393,6 +393,10 @@ class Problem:
             v_start = np.zeros(3)
         return np.clip(self.w_of_v(v_start), 0.0, 1.0)
 
+    def start_y(self, u0: np.ndarray, deadline: float | None = None) -> np.ndarray:
+        """The full formulation's start ``(u, w)`` from u0: u0 and :meth:`start_w`."""
+        return np.concatenate([u0, self.start_w(u0)])
+
     def v_of_w(self, w: np.ndarray) -> np.ndarray:
         """v0 (3,) from its normalised x and z components w in [0, 1]^2 (bounds [-2, 2] m/s)."""
         lo, hi = V0_BOUNDS

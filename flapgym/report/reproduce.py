@@ -335,7 +335,7 @@ def check_rl_folder(rl: str | Path, flag: str = "rl") -> dict[str, Any]:
 def sec_free_flight(ctx) -> dict[str, Any]:
     from flapgym.stability.free_flight import free_flight_report
 
-    return free_flight_report(ctx["out"])
+    return free_flight_report(ctx["out"], quick=ctx.get("quick", True))
 
 
 def sec_rl(ctx) -> dict[str, Any]:
@@ -472,7 +472,8 @@ def reproduce(out: str | Path, quick: bool = True, rl: str | Path | None = None,
     import flapgym
 
     t0 = time.time()
-    ctx = {"out": out, "rl": rl, "closed_loop": closed_loop_data, "reopt": {} if quick else _reoptimise(out, progress)}
+    ctx = {"out": out, "rl": rl, "closed_loop": closed_loop_data, "reopt": {} if quick else _reoptimise(out, progress),
+           "quick": quick}
     names = [n for n, _ in SECTIONS if only is None or n in only]
     try:
         from tqdm import tqdm

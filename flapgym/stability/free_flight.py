@@ -221,7 +221,7 @@ def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
     head = (f"Largest pitch multiplier of the hover orbit (the paper's thorax row): {pm['undulating']:.3f} with the "
             f"prescribed undulation, {pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 "
             "(butterfly flight is pitch-unstable without active abdomen control) is ")
-    tail = " Passive abdomen and energy-optimised free trims: not computed."
+    tail = " Passive abdomen flown free: not computed here; the energy-optimised free trims: their own table."
     if all(v > 1.0 for v in pm.values()):
         worse = " (the undulation makes it worse)" if pm["undulating"] > pm["fixed"] else ""
         return (head + "confirmed for these orbits: an open-loop abdomen, undulating or fixed, leaves the pitch "
@@ -411,6 +411,17 @@ def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:
         "multipliers (12 tangent coordinates less the three position ones, by central differences of the flow; "
         "labels from the eigenvectors; docs/free_flight.md). These are not energy-minimising trims.", "",
         orbit_table(orbits), "", orbit_verdict(orbits), ""]
+    trims = trim_rows(floquet=not quick)
+    live = live_monarch_pitch()
+    md[-len(figs) - 1:-len(figs) - 1] = [
+        "Free trims (`flapgym optimize --body free`: energy-minimising gaits whose wingbeat returns attitude, "
+        "velocity and angular velocity and moves by the task's x_f; shipped with their orbits): J against the "
+        "prescribed optimum of the same task and abdomen setting, the emergent thorax pitch against the live "
+        "monarch's (section 2.4 motion capture)"
+        + (", their Floquet multipliers (the full report)." if not quick else
+           "; the multipliers are in the full report (`flapgym reproduce` without --quick)."), "",
+        trim_table(trims, live), ""] + ([trim_verdict(trims), ""] if not quick else [])
     data = {"cases": [{k: v for k, v in r.items() if k != "series"} for r in rows], "orbits": orbits,
+            "trims": trims, "live_pitch": live,
             "source": "published gaits (paper Table 1), flapgym free-thorax model"}
     return {"md": "\n".join(md), "data": data, "figures": figs}

@@ -47,6 +47,20 @@ def test_local_phase_lowers_the_periodicity_residual():
     assert r1 < 1e-2 * r0, (r0, r1)
 
 
+@pytest.mark.slow
+def test_continuation_reaches_the_climb_target():
+    """From the prescribed climb optimum's wing motion, whose periodic free state climbs almost
+    vertically (it misses the climb's forward displacement by more than a wing length), the
+    continuation in x_f ends on a point whose equality residual is far below the start's miss."""
+    prob = FreeProblem("monarch", "climb", True)
+    u0 = prob.u_of(load_gait("monarch-climb-optimized"))
+    y_shot = np.concatenate([u0, prob.start_w(u0)])
+    miss = _scaled(prob, prob.residuals_full(y_shot))
+    assert miss > 1.0  # more than a wing length
+    y = prob.start_y(u0)
+    assert _scaled(prob, prob.residuals_full(y)) < 1e-3 * miss
+
+
 def test_jacobian_matches_central_differences():
     """The batched forward-difference Jacobian of the free residuals against central differences."""
     prob = FreeProblem("monarch", "hover", False)

@@ -215,7 +215,7 @@ def test_cli_json(tmp_path, capsys):
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     assert {"J", "dx", "dv", "gait", "constraint_violation", "wall_s", "starts_done", "status", "message"} <= set(d)
-    assert set(d["gait"]) >= set(flapgym.Gait.__dataclass_fields__) - {"x_f", "notes", "name"}
+    assert set(d["gait"]) >= set(flapgym.Gait.__dataclass_fields__) - {"x_f", "notes", "name", "orbit"}
 
 
 def test_budget_stops_the_run(tmp_path):
