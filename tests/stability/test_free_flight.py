@@ -94,3 +94,22 @@ def test_orbit_verdict_reads_the_pitch_multipliers():
     # another thorax row's orbits do not stand in for the paper row's pair
     assert "not tested" in orbit_verdict([orb("undulating", 1.2, "virtual-work"), orb("fixed", 1.1)])
     assert "stable with the abdomen undulating only" in orbit_verdict([orb("undulating", 0.9), orb("fixed", 1.1)])
+
+
+def test_trim_verdict_reads_the_multipliers():
+    """The free trims' comparison says which orbit is stable and by how much, from the moduli given."""
+    from flapgym.stability.free_flight import trim_table, trim_verdict
+
+    def trim(ab, moduli, labels, ratio=1.03):
+        return {"task": "hover", "abdomen": ab, "found": True, "J": 0.03, "J_prescribed": 0.03 / ratio,
+                "J_ratio": ratio, "pitch_mean": 1.0, "pitch_amplitude": 0.2, "pitch_min": 0.8, "pitch_max": 1.2,
+                "periodicity_residual": 1e-9,
+                "floquet": {"moduli": moduli, "labels": labels, "stable": max(moduli) < 1.0}}
+
+    both = trim_verdict([trim("undulating", [1.7, 0.5], ["pitch", "heave"]), trim("fixed", [1.5, 0.4], ["yaw", "pitch"])])
+    assert "Both orbits are unstable" in both and "fixed-abdomen orbit's largest multiplier is smaller by 0.2" in both
+    one = trim_verdict([trim("undulating", [0.9, 0.5], ["pitch", "heave"]), trim("fixed", [1.5], ["pitch"])])
+    assert "Only the undulating-abdomen orbit is stable" in one
+    assert "No free trim" in trim_verdict([{"task": "hover", "abdomen": "fixed", "found": False}])
+    table = trim_table([{"task": "climb", "abdomen": "fixed", "found": False}])
+    assert "| climb | fixed | no trim shipped |" in table and "| hover | passive | not computed here |" in table
