@@ -52,6 +52,8 @@ THORAX_LAW = ("theta_Bm", "theta_B0", "theta_Ba")
 LONGITUDINAL_ROWS = (4, 6, 8, 10)
 #: SLSQP iterations of each continuation step of :meth:`FreeProblem.start_y`
 CONTINUATION_ITER = 100
+#: a continuation step is kept when its scaled equality residual is at most this (else halved)
+CONTINUATION_TOL = 1e-4
 #: published gait of each task: its thorax law at t = 0 and v0 are the default state guess
 _SEED_GAIT = {"hover": "monarch-hover", "climb": "monarch-climb"}
 
@@ -148,6 +150,11 @@ class FreeProblem(Problem):
         ls, f = self.length_scale, self.insect.f_n
         return np.array([ls, ls, 1.0, ls * f, ls * f, f])
 
+    def working_feasible(self, F: np.ndarray) -> bool:
+        """|X| <= 1e-5 m and the scaled periodicity rows (:meth:`eq_scales`) <= 1e-5 (the
+        polish at rel 1e-10 then brings them within the feasibility tolerance)."""
+        return bool(np.max(np.abs(F[0:2])) <= 1e-5 and np.max(np.abs(F[2:6] / self.eq_scales()[2:])) <= 1e-5)
+
     def start_w(self, u0: np.ndarray) -> np.ndarray:
         try:
             return np.clip(self.evaluate(u0).w, 0.0, 1.0)
@@ -159,31 +166,42 @@ class FreeProblem(Problem):
         displacement misses x_f by more than a wing length (a climb from a hover-like orbit), a
         continuation in the target: SLSQP (:func:`flapgym.baselines.local.local_solve_full`,
         at most :data:`CONTINUATION_ITER` iterations each) on the same problem with x_f moved in
-        equal steps from the orbit's own displacement to the task's, each from the last."""
+        steps from the orbit's own displacement to the task's, each from the last point still on
+        an orbit (scaled residual <= :data:`CONTINUATION_TOL`; a step that loses it is halved)."""
         from flapgym.baselines.local import local_solve_full
 
-        y = np.concatenate([u0, self.start_w(u0)])
         try:
-            F = self.residuals_full(y)
+            ev = self.evaluate(u0)  # its periodic state, possibly a little outside the state's box
         except ShootingError:
-            return y
-        sc = self.eq_scales()
-        miss = float(np.max(np.abs(F[0:2])))
-        if miss <= self.length_scale or np.max(np.abs(F[2:6] / sc[2:])) > 1e-6:
-            return y  # near enough, or no periodic state to continue from
-        steps = int(min(8, 1 + math.ceil(miss / self.length_scale)))
-        x_own = F[0:2] + self.x_f[[0, 2]]
+            return np.concatenate([u0, self._w_seed])
+        y = np.concatenate([u0, np.clip(ev.w, 0.0, 1.0)])
+        miss = float(np.max(np.abs(ev.X)))
+        if miss <= self.length_scale or np.any(ev.w < -0.25) or np.any(ev.w > 1.25):
+            return y  # near enough, or an orbit far outside the bounds (a tumbling one) to continue from
+        step = 1.0 / int(min(8, 1 + math.ceil(miss / self.length_scale)))
+        x_own = ev.X + self.x_f[[0, 2]]
         n = self.n
-        for k in range(1, steps + 1):
+        sc = self.eq_scales()
+        lam = 0.0
+        while lam < 1.0 and step >= 1.0 / 64:
+            nxt = min(1.0, lam + step)
             xf = self.x_f.copy()
-            xf[[0, 2]] = x_own + (k / steps) * (self.x_f[[0, 2]] - x_own)
+            xf[[0, 2]] = x_own + nxt * (self.x_f[[0, 2]] - x_own)
             sub = FreeProblem(self.insect.name, self.task, self.abdomen, n_samples=self.n_samples,
                               options=self.options, x_f=xf)
             r = local_solve_full(sub, y[:n], w0=y[n:], maxiter=CONTINUATION_ITER, deadline=deadline)
             self.n_sim += sub.n_sim
-            y = np.concatenate([r["u"], r["w"]])
             if r["status"] == -2:  # the time budget ran out
                 break
+            yn = np.concatenate([r["u"], r["w"]])
+            try:
+                ok = float(np.max(np.abs(sub.residuals_full(yn)[0:6] / sc))) <= CONTINUATION_TOL
+            except ShootingError:
+                ok = False
+            if ok:
+                y, lam = yn, nxt
+            else:
+                step *= 0.5  # the step lost the orbit: a shorter one from the last point on it
         return y
 
     # -- one wingbeat -----------------------------------------------------------------

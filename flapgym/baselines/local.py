@@ -248,7 +248,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
              "dv": float(np.max(np.abs(Fz[2:ne]))), "viol": viol, "n_sim": prob.n_sim}
         history.append(h)
         last["y"] = np.array(z[:m], dtype=float)
-        if h["dx"] <= 1e-5 and h["dv"] <= 1e-5 and viol <= 1e-9 and (not best or J < best["J"]):
+        if prob.working_feasible(Fz) and viol <= 1e-9 and (not best or J < best["J"]):
             best.update(J=J, y=np.array(z[:m], dtype=float))
         if callback:
             callback(h)
@@ -266,7 +266,7 @@ def local_solve_full(prob: Problem, u0: np.ndarray, *, maxiter: int = 200, ftol:
         try:
             Fy = prob.residuals_full(y)
             J = objective_J(Fy[-2], Fy[-1])
-            if best and (max(np.max(np.abs(Fy[0:ne])), 0) > 1e-5 or J > best["J"]):
+            if best and (not prob.working_feasible(Fy) or J > best["J"]):
                 y = best["y"]
         except ShootingError:
             y = best["y"] if best else last["y"]

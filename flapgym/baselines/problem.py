@@ -393,6 +393,11 @@ class Problem:
             v_start = np.zeros(3)
         return np.clip(self.w_of_v(v_start), 0.0, 1.0)
 
+    def working_feasible(self, F: np.ndarray) -> bool:
+        """Whether :meth:`residuals_full` rows ``F`` are periodic enough to be the local phase's
+        best iterate: |X| and |G| <= 1e-5 (m, m/s)."""
+        return bool(np.max(np.abs(F[0:2])) <= 1e-5 and np.max(np.abs(F[2:2 + self.n_state])) <= 1e-5)
+
     def start_y(self, u0: np.ndarray, deadline: float | None = None) -> np.ndarray:
         """The full formulation's start ``(u, w)`` from u0: u0 and :meth:`start_w`."""
         return np.concatenate([u0, self.start_w(u0)])

@@ -54,8 +54,7 @@ def test_continuation_reaches_the_climb_target():
     continuation in x_f ends on a point whose equality residual is far below the start's miss."""
     prob = FreeProblem("monarch", "climb", True)
     u0 = prob.u_of(load_gait("monarch-climb-optimized"))
-    y_shot = np.concatenate([u0, prob.start_w(u0)])
-    miss = _scaled(prob, prob.residuals_full(y_shot))
+    miss = float(np.max(np.abs(prob.evaluate(u0).X))) / prob.length_scale
     assert miss > 1.0  # more than a wing length
     y = prob.start_y(u0)
     assert _scaled(prob, prob.residuals_full(y)) < 1e-3 * miss
