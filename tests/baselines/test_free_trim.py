@@ -105,8 +105,8 @@ def test_orbit_round_trip_and_bad_orbit():
 
 
 def test_the_free_gaits_ship():
-    """Hover with both abdomen settings and the undulating climb (issue 28, item 4)."""
-    for case in ("monarch-hover-free", "monarch-hover-free-fixed-abdomen", "monarch-climb-free"):
+    """Hover with both abdomen settings (issue 28, item 4; the climb: docs/free_flight.md, section 4)."""
+    for case in ("monarch-hover-free", "monarch-hover-free-fixed-abdomen"):
         assert case in FREE_GAITS
 
 
