@@ -38,14 +38,35 @@ def trim_runs(runs: Path | None) -> list[dict]:
     starts, closest) with their CPU seconds from ``runs/cpu.json`` (case -> s), if given."""
     if runs is None or not runs.is_dir():
         return []
+    from flapgym.baselines.files import read_starts
+    from flapgym.baselines.optimizer import _closest
+
     cpu = json.loads((runs / "cpu.json").read_text()) if (runs / "cpu.json").exists() else {}
     out = []
-    for p in sorted(runs.glob("*/result.json")):
-        d = json.loads(p.read_text())
-        out.append({"case": d["problem"]["case"], "status": d["status"], "message": d["message"], "J": d["J"],
-                    "starts_done": d["starts_done"], "evaluations": d["evaluations"], "closest": d.get("closest"),
-                    "settings": {k: d["settings"].get(k) for k in ("starts", "n_design", "maxiter", "seed", "workers")},
-                    "cpu_s": cpu.get(d["problem"]["case"])})
+    for c in sorted(runs.glob("*/config.json")):
+        p = c.parent / "result.json"
+        if p.exists():
+            d = json.loads(p.read_text())
+            out.append({"case": d["problem"]["case"], "status": d["status"], "message": d["message"], "J": d["J"],
+                        "starts_done": d["starts_done"], "evaluations": d["evaluations"], "closest": d.get("closest"),
+                        "settings": {k: d["settings"].get(k) for k in ("starts", "n_design", "maxiter", "seed", "workers")},
+                        "cpu_s": cpu.get(d["problem"]["case"])})
+            continue
+        # a run stopped before its end: what its starts.jsonl holds (nothing finished is lost)
+        cfg = json.loads(c.read_text())
+        recs = [r for _, r in sorted(read_starts(c.parent / "starts.jsonl").items())]
+        feas = [r for r in recs if r.get("feasible")]
+        cl = _closest(recs)
+        msg = (f"run stopped after {len(recs)} finished start(s); "
+               + (f"best feasible J = {min(r['J'] for r in feas):.6g}" if feas else
+                  "no feasible gait" + ("" if cl is None else
+                                        f"; smallest periodicity residual {cl['periodicity_residual']:.3g} "
+                                        f"(start {cl['start']}, J {cl['J']:.4g}), active: "
+                                        + (", ".join(cl["active_bounds"]) or "none"))))
+        out.append({"case": cfg["problem"]["case"], "status": None, "message": msg, "J": None, "starts_done": len(recs),
+                    "evaluations": sum(int(r.get("n_sim", 0)) for r in recs), "closest": cl,
+                    "settings": {k: cfg["settings"].get(k) for k in ("starts", "n_design", "maxiter", "seed", "workers")},
+                    "cpu_s": None})
     return out
 
 

@@ -42,6 +42,8 @@ from flapgym.sim.free import difference, free_state, state_parts
 from flapgym.sim.shooting import shoot
 from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator
 
+REFERENCE_SAMPLES = 1001  # the verified J's grid (paper section 7's trapezoid)
+
 __all__ = ["FreeProblem", "STATE_NAMES", "THORAX_LAW", "LONGITUDINAL_ROWS", "periodicity_residual", "seed_gaits"]
 
 #: the free trim's initial-state variables (rad, m/s, m/s, rad/s; thorax frame for the rate)
@@ -275,7 +277,7 @@ class FreeProblem(Problem):
 
     # -- shooting for the state at fixed wing motion ------------------------------------
     def shoot_state(self, u: np.ndarray, w_guess: np.ndarray | None = None, *, sim: Simulator | None = None,
-                    tol: float = 1e-10, max_iter: int = 30) -> tuple[np.ndarray, float]:
+                    tol: float = 1e-10, max_iter: int = 30, n_samples: int | None = None) -> tuple[np.ndarray, float]:
         """Newton shooting (:func:`flapgym.sim.shooting.shoot`, forward differences, Broyden
         updates) on w for the wingbeat map's longitudinal tangent residual at fixed u:
         returns (w, the scaled residual norm). Raises :class:`ShootingError` if it fails."""
@@ -285,7 +287,7 @@ class FreeProblem(Problem):
         def resid(z):
             y0 = self.y0_of_w(z)[None]
             try:
-                r = self._run(kin, y0, sim)
+                r = self._run(kin, y0, sim, n_samples)
             except ShootingError as e:
                 return None, None, None, str(e)
             return self._residual_rows(y0, r.y_T, kin)[0, 2:] / sc, None, None
@@ -338,7 +340,7 @@ class FreeProblem(Problem):
         x_f = None if not np.any(xt) else tuple(xt.tolist())
         return Gait.from_params(self.params(u), v0=(float(s[1]), 0.0, float(s[2])), x_f=x_f, orbit=orbit, **kw)
 
-    def verify(self, u: np.ndarray, w: np.ndarray, *, rtol: float = 1e-10, n_samples: int = 1001,
+    def verify(self, u: np.ndarray, w: np.ndarray, *, rtol: float = 1e-10, n_samples: int = REFERENCE_SAMPLES,
                sim: Simulator | None = None) -> dict[str, Any]:
         """One free wingbeat of (u, w) at ``rtol`` on the reference grid: the gait (with its
         orbit), J, dx (3, m: x(T) - x(0) - x_f), dR (3, rad), dv (3, m/s), dW (3, rad/s) (the
@@ -378,8 +380,11 @@ class FreeProblem(Problem):
         w = self._w_seed.copy() if w is None else np.clip(np.asarray(w, dtype=float), 0.0, 1.0)
         save = self._w_warm
         try:
+            # on verify's grid: the sample times are step ends of the integrator, and a strongly
+            # unstable orbit's residual at rel 1e-10 depends on them at the 1e-5 level
+            ns = REFERENCE_SAMPLES
             try:
-                w, _ = self.shoot_state(u, w, sim=tight, tol=1e-11)
+                w, _ = self.shoot_state(u, w, sim=tight, tol=1e-11, n_samples=ns)
             except ShootingError:
                 pass  # keep SLSQP's state: verify reports its residual
             sc = self.eq_scales()
@@ -387,7 +392,7 @@ class FreeProblem(Problem):
             def rows(uu, ww):
                 kin = self.kin(uu)[None]
                 y0 = self.y0_of_w(ww)[None]
-                return self._residual_rows(y0, self._run(kin, y0, tight).y_T, kin)[0] / sc
+                return self._residual_rows(y0, self._run(kin, y0, tight, ns).y_T, kin)[0] / sc
 
             try:
                 c = rows(u, w)
@@ -398,9 +403,12 @@ class FreeProblem(Problem):
                     D = self.jacobian_full(yy, sim=tight)[0:6] / sc[:, None]
                     D[:, (yy <= 1e-9) | (yy >= 1.0 - 1e-9)] = 0.0  # a variable on its bound stays there
                     dy = -np.linalg.lstsq(D, c, rcond=None)[0]
-                    un, wn = self.project(u + dy[: self.n]), np.clip(w + dy[self.n :], 0.0, 1.0)
-                    cn = rows(un, wn)
-                    if not np.max(np.abs(cn)) < np.max(np.abs(c)):
+                    for s in (1.0, 0.5, 0.25, 0.125):  # halved until the residual falls
+                        un, wn = self.project(u + s * dy[: self.n]), np.clip(w + s * dy[self.n :], 0.0, 1.0)
+                        cn = rows(un, wn)
+                        if np.max(np.abs(cn)) < np.max(np.abs(c)):
+                            break
+                    else:
                         break
                     u, w, c = un, wn, cn
             except (ShootingError, np.linalg.LinAlgError):
