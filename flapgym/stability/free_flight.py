@@ -325,7 +325,7 @@ def trim_table(rows: Sequence[dict[str, Any]], live: dict[str, Any] | None = Non
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if not r.get("found"):
-            out.append(f"| {r['task']} | {r['abdomen']} | no trim shipped | | | | | | | | |")
+            out.append(f"| {r['task']} | {r['abdomen']} | no trim shipped: no periodic orbit found inside the paper's bounds (docs/free_flight.md, section 4) | | | | | | | | |")
             continue
         f = r.get("floquet")
         mods = "n/a" if f is None else ", ".join(f"{m:.3g} ({lab})" for m, lab in zip(f["moduli"][:4], f["labels"][:4]))
