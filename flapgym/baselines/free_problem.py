@@ -35,11 +35,14 @@ from typing import Any
 import numpy as np
 
 from flapgym.baselines.problem import TASKS, Evaluation, Problem, ShootingError
+from flapgym.baselines.settings import FEAS_TOL
 from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import PARAM_NAMES, PHI_MAX, PSI_MAX, V0_BOUNDS, FreeOrbit, Gait, bounds
 from flapgym.sim.free import difference, free_state, state_parts
 from flapgym.sim.shooting import shoot
 from flapgym.sim.simulate import STATUS_MESSAGES, ModelOptions, Simulator
+
+REFERENCE_SAMPLES = 1001  # the verified J's grid (paper section 7's trapezoid)
 
 __all__ = ["FreeProblem", "STATE_NAMES", "THORAX_LAW", "LONGITUDINAL_ROWS", "periodicity_residual", "seed_gaits"]
 
@@ -49,6 +52,10 @@ STATE_NAMES = ("pitch_0", "v0_x", "v0_z", "omega0_y")
 THORAX_LAW = ("theta_Bm", "theta_B0", "theta_Ba")
 #: tangent rows of the wingbeat map's residual that a symmetric trim makes zero: dR2, v1, v3, W2
 LONGITUDINAL_ROWS = (4, 6, 8, 10)
+#: SLSQP iterations of each continuation step of :meth:`FreeProblem.start_y`
+CONTINUATION_ITER = 100
+#: a continuation step is kept when its scaled equality residual is at most this (else halved)
+CONTINUATION_TOL = 1e-4
 #: published gait of each task: its thorax law at t = 0 and v0 are the default state guess
 _SEED_GAIT = {"hover": "monarch-hover", "climb": "monarch-climb"}
 
@@ -90,12 +97,13 @@ class FreeProblem(Problem):
     n_state = len(STATE_NAMES)
 
     def __init__(self, insect: str = "monarch", task: str = "hover", abdomen: bool = True, *,
-                 n_samples: int = 201, options: ModelOptions | None = None, **kw: Any):
+                 n_samples: int = 201, options: ModelOptions | None = None, x_f: Any = None, **kw: Any):
         if task not in TASKS or kw:
             raise FlapgymValueError(f"the free-thorax trim flies the tasks {sorted(TASKS)} "
                                     f"(a fixed displacement per wingbeat), not {task!r}")
         opts = dataclasses.replace(options or ModelOptions(), body="free")
-        super().__init__(insect, task, abdomen, n_samples=n_samples, options=opts)
+        # x_f: another displacement than the task's (the continuation steps of start_y)
+        super().__init__(insect, task, abdomen, n_samples=n_samples, options=opts, x_f=x_f)
         b = bounds(self.insect.f_n)
         b["phi_K"] = (self.lo[self._idx["phi_K"]], self.hi[self._idx["phi_K"]])
         b["theta_C"] = (self.lo[self._idx["theta_C"]], self.hi[self._idx["theta_C"]])
@@ -144,11 +152,59 @@ class FreeProblem(Problem):
         ls, f = self.length_scale, self.insect.f_n
         return np.array([ls, ls, 1.0, ls * f, ls * f, f])
 
+    def working_feasible(self, F: np.ndarray) -> bool:
+        """|X| <= 1e-5 m and the scaled periodicity rows (:meth:`eq_scales`) <= 1e-5 (the
+        polish at rel 1e-10 then brings them within the feasibility tolerance)."""
+        return bool(np.max(np.abs(F[0:2])) <= 1e-5 and np.max(np.abs(F[2:6] / self.eq_scales()[2:])) <= 1e-5)
+
     def start_w(self, u0: np.ndarray) -> np.ndarray:
         try:
             return np.clip(self.evaluate(u0).w, 0.0, 1.0)
         except ShootingError:
             return self._w_seed.copy()
+
+    def start_y(self, u0: np.ndarray, deadline: float | None = None) -> np.ndarray:
+        """The local phase's start (u, w): u0 and its shot periodic state; when that orbit's
+        displacement misses x_f by more than a wing length (a climb from a hover-like orbit), a
+        continuation in the target: SLSQP (:func:`flapgym.baselines.local.local_solve_full`,
+        at most :data:`CONTINUATION_ITER` iterations each) on the same problem with x_f moved in
+        steps from the orbit's own displacement to the task's, each from the last point still on
+        an orbit (scaled residual <= :data:`CONTINUATION_TOL`; a step that loses it is halved)."""
+        from flapgym.baselines.local import local_solve_full
+
+        try:
+            ev = self.evaluate(u0)  # its periodic state, possibly a little outside the state's box
+        except ShootingError:
+            return np.concatenate([u0, self._w_seed])
+        y = np.concatenate([u0, np.clip(ev.w, 0.0, 1.0)])
+        miss = float(np.max(np.abs(ev.X)))
+        if miss <= self.length_scale or np.any(ev.w < -0.25) or np.any(ev.w > 1.25):
+            return y  # near enough, or an orbit far outside the bounds (a tumbling one) to continue from
+        step = 1.0 / int(min(8, 1 + math.ceil(miss / self.length_scale)))
+        x_own = ev.X + self.x_f[[0, 2]]
+        n = self.n
+        sc = self.eq_scales()
+        lam = 0.0
+        while lam < 1.0 and step >= 1.0 / 64:
+            nxt = min(1.0, lam + step)
+            xf = self.x_f.copy()
+            xf[[0, 2]] = x_own + nxt * (self.x_f[[0, 2]] - x_own)
+            sub = FreeProblem(self.insect.name, self.task, self.abdomen, n_samples=self.n_samples,
+                              options=self.options, x_f=xf)
+            r = local_solve_full(sub, y[:n], w0=y[n:], maxiter=CONTINUATION_ITER, deadline=deadline)
+            self.n_sim += sub.n_sim
+            if r["status"] == -2:  # the time budget ran out
+                break
+            yn = np.concatenate([r["u"], r["w"]])
+            try:
+                ok = float(np.max(np.abs(sub.residuals_full(yn)[0:6] / sc))) <= CONTINUATION_TOL
+            except ShootingError:
+                ok = False
+            if ok:
+                y, lam = yn, nxt
+            else:
+                step *= 0.5  # the step lost the orbit: a shorter one from the last point on it
+        return y
 
     # -- one wingbeat -----------------------------------------------------------------
     def _residual_rows(self, y0s: np.ndarray, yTs: np.ndarray, kins: np.ndarray) -> np.ndarray:
@@ -221,7 +277,7 @@ class FreeProblem(Problem):
 
     # -- shooting for the state at fixed wing motion ------------------------------------
     def shoot_state(self, u: np.ndarray, w_guess: np.ndarray | None = None, *, sim: Simulator | None = None,
-                    tol: float = 1e-10, max_iter: int = 30) -> tuple[np.ndarray, float]:
+                    tol: float = 1e-10, max_iter: int = 30, n_samples: int | None = None) -> tuple[np.ndarray, float]:
         """Newton shooting (:func:`flapgym.sim.shooting.shoot`, forward differences, Broyden
         updates) on w for the wingbeat map's longitudinal tangent residual at fixed u:
         returns (w, the scaled residual norm). Raises :class:`ShootingError` if it fails."""
@@ -231,7 +287,7 @@ class FreeProblem(Problem):
         def resid(z):
             y0 = self.y0_of_w(z)[None]
             try:
-                r = self._run(kin, y0, sim)
+                r = self._run(kin, y0, sim, n_samples)
             except ShootingError as e:
                 return None, None, None, str(e)
             return self._residual_rows(y0, r.y_T, kin)[0, 2:] / sc, None, None
@@ -284,7 +340,7 @@ class FreeProblem(Problem):
         x_f = None if not np.any(xt) else tuple(xt.tolist())
         return Gait.from_params(self.params(u), v0=(float(s[1]), 0.0, float(s[2])), x_f=x_f, orbit=orbit, **kw)
 
-    def verify(self, u: np.ndarray, w: np.ndarray, *, rtol: float = 1e-10, n_samples: int = 1001,
+    def verify(self, u: np.ndarray, w: np.ndarray, *, rtol: float = 1e-10, n_samples: int = REFERENCE_SAMPLES,
                sim: Simulator | None = None) -> dict[str, Any]:
         """One free wingbeat of (u, w) at ``rtol`` on the reference grid: the gait (with its
         orbit), J, dx (3, m: x(T) - x(0) - x_f), dR (3, rad), dv (3, m/s), dW (3, rad/s) (the
@@ -314,17 +370,21 @@ class FreeProblem(Problem):
         }
 
     def polish(self, u: np.ndarray, w: np.ndarray | None, *, rtol: float = 1e-10, tol: float = 2e-6,
-               max_iter: int = 4) -> tuple[np.ndarray, dict[str, Any]]:
+               max_iter: int = 6) -> tuple[np.ndarray, dict[str, Any]]:
         """At ``rtol``: shoot the state at u; while a residual of the 6 equality rows exceeds
-        ``tol`` (scaled), take minimum-norm Gauss-Newton steps in (u, w) (Jacobian at ``rtol``)
-        and keep a step only if it lowers the residual; then :meth:`verify` on 1001 samples."""
+        ``tol`` (scaled), take minimum-norm Gauss-Newton steps in (u, w) (Jacobian at ``rtol``;
+        variables on their bounds held) and keep a step only if it lowers the residual; then
+        :meth:`verify` on 1001 samples."""
         tight = Simulator(self.insect, self.options, rtol=rtol)
         u = self.project(u)
         w = self._w_seed.copy() if w is None else np.clip(np.asarray(w, dtype=float), 0.0, 1.0)
         save = self._w_warm
         try:
+            # on verify's grid: the sample times are step ends of the integrator, and a strongly
+            # unstable orbit's residual at rel 1e-10 depends on them at the 1e-5 level
+            ns = REFERENCE_SAMPLES
             try:
-                w, _ = self.shoot_state(u, w, sim=tight, tol=1e-11)
+                w, _ = self.shoot_state(u, w, sim=tight, tol=1e-11, n_samples=ns)
             except ShootingError:
                 pass  # keep SLSQP's state: verify reports its residual
             sc = self.eq_scales()
@@ -332,18 +392,23 @@ class FreeProblem(Problem):
             def rows(uu, ww):
                 kin = self.kin(uu)[None]
                 y0 = self.y0_of_w(ww)[None]
-                return self._residual_rows(y0, self._run(kin, y0, tight).y_T, kin)[0] / sc
+                return self._residual_rows(y0, self._run(kin, y0, tight, ns).y_T, kin)[0] / sc
 
             try:
                 c = rows(u, w)
                 for _ in range(max_iter):
-                    if np.max(np.abs(c)) <= tol:
+                    if np.max(np.abs(c)) <= tol and np.max(np.abs(c * sc)) <= 0.5 * FEAS_TOL:
                         break
-                    D = self.jacobian_full(np.concatenate([u, w]), sim=tight)[0:6] / sc[:, None]
+                    yy = np.concatenate([u, w])
+                    D = self.jacobian_full(yy, sim=tight)[0:6] / sc[:, None]
+                    D[:, (yy <= 1e-9) | (yy >= 1.0 - 1e-9)] = 0.0  # a variable on its bound stays there
                     dy = -np.linalg.lstsq(D, c, rcond=None)[0]
-                    un, wn = self.project(u + dy[: self.n]), np.clip(w + dy[self.n :], 0.0, 1.0)
-                    cn = rows(un, wn)
-                    if not np.max(np.abs(cn)) < np.max(np.abs(c)):
+                    for s in (1.0, 0.5, 0.25, 0.125):  # halved until the residual falls
+                        un, wn = self.project(u + s * dy[: self.n]), np.clip(w + s * dy[self.n :], 0.0, 1.0)
+                        cn = rows(un, wn)
+                        if np.max(np.abs(cn)) < np.max(np.abs(c)):
+                            break
+                    else:
                         break
                     u, w, c = un, wn, cn
             except (ShootingError, np.linalg.LinAlgError):

@@ -47,6 +47,19 @@ def test_local_phase_lowers_the_periodicity_residual():
     assert r1 < 1e-2 * r0, (r0, r1)
 
 
+@pytest.mark.slow
+def test_continuation_reaches_the_climb_target():
+    """From the prescribed climb optimum's wing motion, whose periodic free state climbs almost
+    vertically (it misses the climb's forward displacement by more than a wing length), the
+    continuation in x_f ends on a point whose equality residual is far below the start's miss."""
+    prob = FreeProblem("monarch", "climb", True)
+    u0 = prob.u_of(load_gait("monarch-climb-optimized"))
+    miss = float(np.max(np.abs(prob.evaluate(u0).X))) / prob.length_scale
+    assert miss > 1.0  # more than a wing length
+    y = prob.start_y(u0)
+    assert _scaled(prob, prob.residuals_full(y)) < 1e-3 * miss
+
+
 def test_jacobian_matches_central_differences():
     """The batched forward-difference Jacobian of the free residuals against central differences."""
     prob = FreeProblem("monarch", "hover", False)
@@ -92,8 +105,8 @@ def test_orbit_round_trip_and_bad_orbit():
 
 
 def test_the_free_gaits_ship():
-    """Hover with both abdomen settings and the undulating climb (issue 28, item 4)."""
-    for case in ("monarch-hover-free", "monarch-hover-free-fixed-abdomen", "monarch-climb-free"):
+    """Hover with both abdomen settings (issue 28, item 4; the climb: docs/free_flight.md, section 4)."""
+    for case in ("monarch-hover-free", "monarch-hover-free-fixed-abdomen"):
         assert case in FREE_GAITS
 
 
