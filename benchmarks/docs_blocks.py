@@ -19,8 +19,9 @@ a figure in the docs is either generated or a copy of a recorded one.
 from __future__ import annotations
 
 import argparse
-import json
 import bisect
+import json
+import math
 import re
 import statistics
 import sys
@@ -318,7 +319,8 @@ def recorded_numbers(results: Path = RESULTS, only: str | None = None) -> list[f
             for line in p.read_text().splitlines():
                 if only is None or only in line:
                     text.update(_text_numbers(line))
-    return sorted(vals | {100 * v for v in vals} | text)
+    found = vals | {100 * v for v in vals} | text
+    return sorted(v for v in found if math.isfinite(v))  # a NaN (e.g. a settle never reached) would break the bisection
 
 
 def held(quoted: str, values: list[float]) -> bool:

@@ -105,3 +105,14 @@ def test_check_command_exits_nonzero_on_a_stale_block(blocks, tree):
     r = subprocess.run([sys.executable, str(tree / "benchmarks" / "docs_blocks.py"), "--check"],
                        capture_output=True, text=True)
     assert r.returncode == 1 and "docs/agents.md: block rl-protocol differs" in r.stdout, r.stdout
+
+
+def test_a_nan_in_a_results_file_does_not_hide_the_other_figures(blocks, tmp_path):
+    """A NaN (a settle time never reached) sorted into the recorded numbers broke the bisection
+    of held(): figures that the results files do hold were reported as unheld."""
+    (tmp_path / "a.json").write_text('{"settle": NaN, "ratio": [1.0045, 0.5, 3.25]}')
+    (tmp_path / "b.md").write_text("| 100 | 1.0049 x |\n")
+    vals = blocks.recorded_numbers(tmp_path)
+    assert all(v == v for v in vals)
+    assert blocks.held("1.0045", vals) and blocks.held("1.0049", vals) and blocks.held("3.25", vals)
+    assert not blocks.held("1.0047", vals)
