@@ -117,6 +117,12 @@ def block(out: Path) -> str:
                   "multipliers of the orbit's wingbeat, 12 tangent coordinates less the three position ones, "
                   "eq 14 as printed):", "", orbit_table(d["rows"]), "",
                   orbit_verdict(d["rows"]), ""]
+    pv = out / "passive.json"
+    if pv.exists():  # written by benchmarks/free_passive.py
+        from flapgym.stability.free_passive import passive_markdown
+
+        ref = json.loads(o.read_text())["rows"] if o.exists() else []
+        parts += [passive_markdown(json.loads(pv.read_text()), ref), ""]
     t = out / "trim.json"
     if t.exists():
         from flapgym.stability.free_flight import trim_table, trim_verdict

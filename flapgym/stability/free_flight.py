@@ -221,7 +221,7 @@ def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
     head = (f"Largest pitch multiplier of the hover orbit (the paper's thorax row): {pm['undulating']:.3f} with the "
             f"prescribed undulation, {pm['fixed']:.3f} with the abdomen fixed. The claim of the paper's refs 32, 33 "
             "(butterfly flight is pitch-unstable without active abdomen control) is ")
-    tail = " Passive abdomen flown free: not computed here; the energy-optimised free trims: their own table."
+    tail = " Passive abdomen flown free: the passive table; the energy-optimised free trims: their own table."
     if all(v > 1.0 for v in pm.values()):
         worse = " (the undulation makes it worse)" if pm["undulating"] > pm["fixed"] else ""
         return (head + "confirmed for these orbits: an open-loop abdomen, undulating or fixed, leaves the pitch "
@@ -237,9 +237,10 @@ def orbit_verdict(orbits: Sequence[dict[str, Any]]) -> str:
 TRIM_CASES: tuple[tuple[str, str], ...] = (("hover", "undulating"), ("hover", "fixed"), ("climb", "undulating"),
                                            ("climb", "fixed"))
 #: where the passive abdomen flown with a free body (the fitted spring-damper, the best spring) joins the
-#: trim table: its rows carry ``abdomen="passive"`` and the same keys (not computed here)
+#: trim table: its rows carry ``abdomen="passive"`` and the same keys (no optimised passive trim)
 PASSIVE_ROW = {"abdomen": "passive", "computed": False,
-               "note": "passive abdomen with a free body (fitted spring-damper, best spring): not computed here"}
+               "note": "no optimised trim: the passive abdomen's free orbits of the published motion (fitted spring-damper, "
+                       "best spring) are in the passive table (flapgym.stability.free_passive)"}
 
 
 def _first_harmonic(t: np.ndarray, y: np.ndarray, T: float) -> tuple[float, float]:
@@ -334,7 +335,7 @@ def trim_table(rows: Sequence[dict[str, Any]], live: dict[str, Any] | None = Non
         out.append(f"| {r['task']} | {r['abdomen']} | {r['J']:.5g} | {r['J_prescribed']:.5g} | {r['J_ratio']:.4f} | "
                    f"{_deg(r['pitch_mean'])} +- {_deg(r['pitch_amplitude'])} | {_deg(r['pitch_min'])} to {_deg(r['pitch_max'])} | "
                    f"{r['periodicity_residual']:.1e} | {mods} | {pm} | {st} |")
-    out.append(f"| hover | {PASSIVE_ROW['abdomen']} | not computed here | | | | | | | | |")
+    out.append(f"| hover | {PASSIVE_ROW['abdomen']} | no optimised trim: see the passive abdomen's free orbits | | | | | | | | |")
     if live is not None:
         out.append(f"| live monarch (section 2.4) | undulating | | | | {_deg(live['mean'])} +- {_deg(live['amplitude'])} "
                    f"({_deg(live['mean_adjusted'])} +- {_deg(live['amplitude_adjusted'])} as the paper simulated it) | | | | | |")
@@ -421,7 +422,17 @@ def free_flight_report(out: Path, quick: bool = True) -> dict[str, Any]:
         + (", their Floquet multipliers (the full report)." if not quick else
            "; the multipliers are in the full report (`flapgym reproduce` without --quick)."), "",
         trim_table(trims, live), ""] + ([trim_verdict(trims), ""] if not quick else [])
+    passive = None
+    if quick:
+        md[-len(figs) - 1:-len(figs) - 1] = [
+            "The passive abdomen with a free body (the fitted spring-damper and the best spring of a stiffness sweep, "
+            "their free orbits and multipliers in 14 tangent coordinates) is in the full report.", ""]
+    else:
+        from flapgym.stability.free_passive import free_passive_rows, passive_markdown
+
+        passive = free_passive_rows()
+        md[-len(figs) - 1:-len(figs) - 1] = [passive_markdown(passive, orbits), ""]
     data = {"cases": [{k: v for k, v in r.items() if k != "series"} for r in rows], "orbits": orbits,
-            "trims": trims, "live_pitch": live,
+            "trims": trims, "live_pitch": live, "passive": passive,
             "source": "published gaits (paper Table 1), flapgym free-thorax model"}
     return {"md": "\n".join(md), "data": data, "figures": figs}

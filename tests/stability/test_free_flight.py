@@ -112,4 +112,4 @@ def test_trim_verdict_reads_the_multipliers():
     assert "Only the undulating-abdomen orbit is stable" in one
     assert "No free trim" in trim_verdict([{"task": "hover", "abdomen": "fixed", "found": False}])
     table = trim_table([{"task": "climb", "abdomen": "fixed", "found": False}])
-    assert "| climb | fixed | no trim shipped: no periodic orbit found inside the paper's bounds" in table and "| hover | passive | not computed here |" in table
+    assert "| climb | fixed | no trim shipped: no periodic orbit found inside the paper's bounds" in table and "| hover | passive | no optimised trim: see the passive abdomen's free orbits |" in table
