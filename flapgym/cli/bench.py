@@ -97,7 +97,8 @@ def _cpu_per_call(fn, repeats: int, seconds: float) -> float:
 def measure_free(gait: str = "monarch-hover", repeats: int = 7, seconds: float = 0.4) -> dict:
     """CPU seconds per wingbeat of the free thorax and of the prescribed model on the same gait,
     side by side in one process on one thread (``Simulator.run``, the same entry for both;
-    the free flight from the gait's own initial thorax state); their ratios."""
+    the free flight from the gait's own initial thorax state), their repeats interleaved;
+    their ratios (medians of the paired repeats')."""
     import numba
 
     import flapgym
@@ -116,11 +117,15 @@ def measure_free(gait: str = "monarch-hover", repeats: int = 7, seconds: float =
     try:
         numba.set_num_threads(1)
         for name, kw in (("trajectory", dict(objective=False, n_samples=2)), ("objective", dict(objective=True))):
-            pres = _cpu_per_call(lambda: sim.run(kin, y0, model="prescribed", **kw), repeats, seconds)
-            free = _cpu_per_call(lambda: sim.run(kin, yf, model="free", **kw), repeats, seconds)
-            out[f"{name}_cpu_s_prescribed"] = pres
-            out[f"{name}_cpu_s_free"] = free
-            out[f"{name}_ratio"] = free / pres
+            # the two models' repeats interleaved, so that a load change on a shared machine
+            # falls on both; the ratio is the median of the paired repeats' ratios
+            pres, free = [], []
+            for _ in range(repeats):
+                pres.append(_cpu_per_call(lambda: sim.run(kin, y0, model="prescribed", **kw), 1, seconds))
+                free.append(_cpu_per_call(lambda: sim.run(kin, yf, model="free", **kw), 1, seconds))
+            out[f"{name}_cpu_s_prescribed"] = statistics.median(pres)
+            out[f"{name}_cpu_s_free"] = statistics.median(free)
+            out[f"{name}_ratio"] = statistics.median(f / p for f, p in zip(free, pres))
     finally:
         numba.set_num_threads(prev)
     rp = sim.run(kin, y0, model="prescribed", objective=False)

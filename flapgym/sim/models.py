@@ -291,19 +291,28 @@ def derivative_after_switches(model, y, K6, Dn, nf, A, corr, out):
     """dy/dt at the corrected end of a step with switches, without a new evaluation.
 
     From the end-of-step derivative K6 (old signs): add the jumps at the end node
-    (new signs) and A times the velocity correction; positions' derivative is the
+    (new signs) and A times the velocity-like correction; positions' derivative is the
     corrected velocity itself. First order in the correction (~1e-5 m/s). Returns False
-    (nothing written) for models where a fresh evaluation is needed instead."""
-    if model == MODEL_PASSIVE or model == MODEL_FREE or is_variational(model):
+    (nothing written) for models where a fresh evaluation is needed instead.
+
+    The free thorax (``y`` folded: theta = 0, so theta' = W) also leaves out the change of
+    dy/dt with the attitude's correction (the I2 of the W rows, one order of tau below the
+    rate's); R's entries have zero derivative."""
+    if model == MODEL_PASSIVE or is_variational(model):
         return False
-    for i in range(6):
+    for i in range(y.shape[0]):
         acc = K6[i]
         for f in range(nf):
             acc += Dn[f, 3, i]
         out[i] = acc
-    for i in range(3):
-        out[i] = y[3 + i]
-        out[3 + i] += A[i, 0] * corr[3] + A[i, 1] * corr[4] + A[i, 2] * corr[5]
+    nv = n_vel(model)
+    for i in range(nv):
+        iv = vel_index(model, i)
+        out[pos_index(model, i)] = y[iv]
+        acc = A[i, 0] * corr[vel_index(model, 0)]
+        for c in range(1, nv):
+            acc += A[i, c] * corr[vel_index(model, c)]
+        out[iv] += acc
     return True
 
 
@@ -358,6 +367,13 @@ def _jacobian_fd(model, t, y, kin, ins, aux, f0, A, tmp, dy):
     return nv
 
 
+#: The free thorax's share of the A term ``A I2`` that a switch correction counts as error
+#: (:func:`jump_correction`): A is reused for up to T/32 (:func:`jacobian_max_age`) and varies
+#: on the wingbeat's time scale, by about 2 pi / 32 = 0.2 of its size in that time; 0.3 holds
+#: the free flight's default accuracy where it was with the unit-mixing norm (measured on
+#: 80 free wingbeats against rel-1e-10 solutions, docs/performance.md).
+FREE_A_DRIFT = 0.3
+
 # 4-point Gauss-Legendre on [0, 1]
 _GL_X = np.array([0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263])
 _GL_W = np.array([0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269])
@@ -377,6 +393,12 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err, wk):
     ``I2 + A I3``. ``err`` gains a bound on what is neglected (the A^2 term and an
     |A| tau fraction of I1); the integrator holds it to the tolerance. ``wk`` (>= 4, 4) is
     work space (this runs ~10^3 times per wingbeat: no allocation here).
+
+    The free thorax's A couples quantities of two units (m/s and rad/s: d Wdot / d xdot is
+    about 1400 rad/(m s) on the hover gait, 50 times the velocity block), so the norm
+    ``|A|`` of that fraction would mix them and charge every row with the pitch row's
+    coupling. Its rows take their own coupling instead, ``sum_j |A_ij| |I1_j| tau``, at
+    :data:`FREE_A_DRIFT` (same units as the row; the other models keep the norm).
     """
     if sp <= s0:
         return
@@ -423,7 +445,13 @@ def jump_correction(model, Dn, s0, sp, h, A, out, err, wk):
         iv = vel_index(model, i)
         out[iv] += I1[i] + AI2 + A2I3
         out[pos_index(model, i)] += I2[i] + AI3[i]
-        err[iv] += abs(A2I3) + 0.1 * an * tau * abs(I1[i])
+        if model == MODEL_FREE:
+            cpl = 0.0
+            for j in range(nv):
+                cpl += abs(A[i, j]) * abs(I1[j])
+            err[iv] += abs(A2I3) + FREE_A_DRIFT * tau * cpl
+        else:
+            err[iv] += abs(A2I3) + 0.1 * an * tau * abs(I1[i])
 
 
 # ---- variational model (MODEL_VARIATIONAL) -------------------------------------------
