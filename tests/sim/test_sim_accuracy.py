@@ -88,3 +88,19 @@ def test_diverging_simulation_reports_status_not_crash():
     assert r.status != 0 and not r.success and r.message
     with pytest.raises(flapgym.SimulationError):
         flapgym.simulate(None, g, v0=(1e200, 0, 1e200), outputs=False)
+
+
+@pytest.mark.parametrize("gait", ["monarch-hover", "monarch-climb"])
+def test_free_thorax_default_accuracy_against_rel_1e10(gait):
+    """The free thorax meets the same targets (1e-5 m/s, 1e-6 m per wingbeat) with the switch
+    corrections' error bound taken row by row (docs/performance.md, Free flight)."""
+    from flapgym.sim.free import initial_free_state
+
+    g = flapgym.load_gait(gait)
+    kin = g.kin()
+    y0 = initial_free_state(kin, v0=g.v0)
+    r = Simulator("monarch").run(kin, y0, model="free", objective=False, n_samples=2)
+    ref = Simulator("monarch", ModelOptions().tight(1e-10)).run(kin, y0, model="free", objective=False, n_samples=2)
+    assert r.ok[0] and ref.ok[0]
+    assert np.max(np.abs(r.v_T - ref.v_T)) <= 1e-5
+    assert np.max(np.abs(r.x_T - ref.x_T)) <= 1e-6
