@@ -309,12 +309,16 @@ def _mext(t, y, kin, ins, aux):
 
 
 @njit(**_JIT)
-def rhs_free(t, y, kin, ins, aux, dy):
-    """dy/dt of the 21-number free-thorax state (module docstring) with the signs in ``aux``."""
-    fr = free_frames(kin, t, y)
-    v = (y[3], y[4], y[5])
-    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, symmetric(y) and mirrored_wings(fr))
-    xdd, Wd = free_accel(ins, fr, FR, MR, FL, ML, _mext(t, y, kin, ins, aux))
+def one_wing(y, fr):
+    """Whether one wing's forces give the other's by mirroring: the state only pitching
+    (:func:`symmetric`) and the frames' wings mirror images (no left-right differences)."""
+    return symmetric(y) and mirrored_wings(fr)
+
+
+@njit(**_JIT)
+def write_free_rates(y, fr, xdd, Wd, dy):
+    """The free thorax's rows of dy/dt (0..20): position, velocity ``xdd``, R (zero: the group
+    step moves it), angular velocity ``Wd`` and the chart coordinate's dexp^-1 equation."""
     th = dexpinv((y[18], y[19], y[20]), fr[1])
     for i in range(3):
         dy[i] = y[3 + i]
@@ -326,13 +330,23 @@ def rhs_free(t, y, kin, ins, aux, dy):
 
 
 @njit(**_JIT)
+def rhs_free(t, y, kin, ins, aux, dy):
+    """dy/dt of the 21-number free-thorax state (module docstring) with the signs in ``aux``."""
+    fr = free_frames(kin, t, y)
+    v = (y[3], y[4], y[5])
+    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, one_wing(y, fr))
+    xdd, Wd = free_accel(ins, fr, FR, MR, FL, ML, _mext(t, y, kin, ins, aux))
+    write_free_rates(y, fr, xdd, Wd, dy)
+
+
+@njit(**_JIT)
 def sample_outputs_free(t, x, v, y, kin, ins, aux, out):
     """The sampled quantities of :func:`flapgym.physics.dynamics.outputs_from` on a free-thorax
     state ``y`` (true signs in ``aux``): joint torques from the W_i rows, energy, powers;
     ``tau_B`` is the thorax's Newton-Euler imbalance: zero to rounding with the virtual-work W row,
     ``-(Q_R M_R + Q_L M_L)`` with the paper's."""
     fr0 = free_frames(kin, t, y)
-    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, symmetric(y) and mirrored_wings(fr0))
+    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, one_wing(y, fr0))
     xdd, Wd = free_accel(ins, fr0, FR, MR, FL, ML, _mext(t, y, kin, ins, aux))
     fr = (fr0[0], fr0[1], Wd, fr0[3], fr0[4], fr0[5], fr0[6], fr0[7], fr0[8], fr0[9], fr0[10], fr0[11])
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)

@@ -32,7 +32,9 @@ from __future__ import annotations
 from numba import njit
 
 from flapgym.physics.dynamics import _joint_torque, _m3, _v3, outputs_from, wing_forces_sym
-from flapgym.physics.free import dexpinv, free_accel, free_frames, free_jump_map, mass_terms, solve_rows, symmetric
+from flapgym.physics.free import (
+    free_accel, free_frames, free_jump_map, mass_terms, one_wing, solve_rows, write_free_rates,
+)
 from flapgym.physics.layout import I_JA, I_MA, I_MUA, I_NUA
 from flapgym.physics.passive import spring_torque
 from flapgym.physics.so3 import add, cross, dot, mtv, mv, rot_y, scale, sub
@@ -94,16 +96,9 @@ def rhs_free_passive(t, y, kin, ins, aux, dy):
     spring-damper law in ``kin``, the signs in ``aux``."""
     fr = free_passive_frames(kin, t, y)
     v = (y[3], y[4], y[5])
-    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, symmetric(y))
+    FR, MR, FL, ML = wing_forces_sym(ins, fr, v, aux, one_wing(y, fr))
     xdd, Wd, thA2 = free_passive_accel(ins, fr, FR, MR, FL, ML, spring_torque(kin, y[FREE_TA], y[FREE_TAD]))
-    th = dexpinv((y[18], y[19], y[20]), fr[1])  # the free thorax's chart equation
-    for i in range(3):
-        dy[i] = y[3 + i]
-        dy[3 + i] = xdd[i]
-        dy[15 + i] = Wd[i]
-        dy[18 + i] = th[i]
-    for i in range(6, 15):
-        dy[i] = 0.0
+    write_free_rates(y, fr, xdd, Wd, dy)
     dy[FREE_TA] = y[FREE_TAD]
     dy[FREE_TAD] = thA2
 
@@ -114,7 +109,7 @@ def sample_outputs_free_passive(t, x, v, y, kin, ins, aux, out):
     with the passive abdomen (true signs in ``aux``): the joint torques from the W_i rows (the
     abdomen's pitch component is the spring-damper's torque, to rounding), energy, powers."""
     fr0 = free_passive_frames(kin, t, y)
-    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, symmetric(y))
+    FR, MR, FL, ML = wing_forces_sym(ins, fr0, v, aux, one_wing(y, fr0))
     xdd, Wd, thA2 = free_passive_accel(ins, fr0, FR, MR, FL, ML, spring_torque(kin, y[FREE_TA], y[FREE_TAD]))
     fr = (fr0[0], fr0[1], Wd, fr0[3], fr0[4], fr0[5], fr0[6], fr0[7], fr0[8], fr0[9], fr0[10], (0.0, thA2, 0.0))
     outputs_from(ins, fr, x, v, xdd, FR, MR, FL, ML, out)

@@ -83,9 +83,9 @@ def test_each_wing_flies_its_own_symmetric_gait():
 
 
 def _fly(model, gait, y0, periods=1, rtol=None):
-    sim = Simulator("monarch", ModelOptions(body="free") if model == "free" else ModelOptions(), rtol=rtol)
+    sim = Simulator("monarch", ModelOptions(body="free") if model.startswith("free") else ModelOptions(), rtol=rtol)
     kin = gait.kin()
-    if model == "passive":  # a soft spring on the free abdomen pitch (any law: the identities hold for each)
+    if model in ("passive", "free-passive"):  # a soft spring on the free abdomen pitch (any law: the identities hold for each)
         kin[L.K_SPRING_K] = 1e-4
     T = gait.T
     st, yT, ye, _ = sim.flow(kin, y0, 0.0, periods * T, model=model, t_eval=np.linspace(0.0, periods * T, 21))
@@ -94,6 +94,8 @@ def _fly(model, gait, y0, periods=1, rtol=None):
 
 
 def _start(model, gait):
+    if model == "free-passive":  # the abdomen starting on the gait's law
+        return initial_free_state(gait.kin(), (0.0, 0.0, 0.0), gait.v0, passive=True)
     if model == "free":
         return initial_free_state(gait.kin(), (0.0, 0.0, 0.0), gait.v0)
     if model == "passive":  # the abdomen starting on the gait's law
@@ -101,7 +103,7 @@ def _start(model, gait):
     return np.r_[0.0, 0.0, 0.0, gait.v0]
 
 
-@pytest.mark.parametrize("model", ["prescribed", "passive", "free"])
+@pytest.mark.parametrize("model", ["prescribed", "passive", "free", "free-passive"])
 def test_mirrored_gaits_fly_mirrored_flights(model):
     """d and -d: lateral position and velocity (and for the free thorax roll and yaw: M R M,
     W1, W3) opposite, longitudinal equal to round-off, along the whole flight."""
@@ -109,7 +111,7 @@ def test_mirrored_gaits_fly_mirrored_flights(model):
     b = HOVER.replace(**{k: -v for k, v in DIFFS.items()})
     _, ya = _fly(model, a, _start(model, a))
     _, yb = _fly(model, b, _start(model, b))
-    if model == "free":
+    if model.startswith("free"):
         pa, pb = state_parts(ya), state_parts(yb)
         sx = np.abs(pa["x"]).max()
         assert np.abs(pa["x"][:, 1]).max() > 1e-5  # the flight is not symmetric
