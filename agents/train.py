@@ -252,13 +252,14 @@ def check_args(args: argparse.Namespace) -> dict[str, Any]:
 
     import flapgym.envs  # noqa: F401  (registers the ids)
 
-    ids = sorted(k for k in gym.registry if k.startswith("flapgym/"))
+    # the ids without their common prefix, so that the one-line error holds them all
+    ids = "flapgym/{" + ", ".join(sorted(k.split("/", 1)[1] for k in gym.registry if k.startswith("flapgym/"))) + "}"
     try:
         gym.spec(args.env)
     except gym.error.Error as e:
-        raise TrainError(f"--env {args.env!r}: {e} (flapgym ids: {', '.join(ids)})") from None
+        raise TrainError(f"--env {args.env!r}: {e} (flapgym ids: {ids})") from None
     if not args.env.startswith("flapgym/"):
-        raise TrainError(f"--env {args.env!r} is not a flapgym environment; flapgym ids: {', '.join(ids)}")
+        raise TrainError(f"--env {args.env!r} is not a flapgym environment: {ids}")
     check_out_dir("--out", args.out)
     return env_kwargs
 

@@ -253,19 +253,10 @@ class AngularVelocityKicks(VelocityKicks):
     about a uniformly random axis (thorax frame), applied after the wingbeat that ends at the
     boundary, as :class:`~flapgym.envs.gust.VelocityKicks`."""
 
-    def initialize_episode(self, engine, rows, rngs) -> None:
-        (n0, n1), (w0, w1), (s0, s1) = self.kicks, self.kick_window, self.kick_speed
-        for i, rng in zip(rows, rngs):
-            n = int(rng.integers(n0, n1 + 1))
-            self.kick_at[i], self.kick_dv[i], self.applied[i], self.last_kick[i] = -1, 0.0, 0.0, 0
-            if n:
-                at = np.sort(rng.choice(np.arange(w0, w1 + 1), size=n, replace=False))
-                speed = rng.uniform(s0, s1, size=n)
-                axis = rng.standard_normal((n, 3))
-                axis /= np.linalg.norm(axis, axis=1, keepdims=True)
-                self.kick_at[i, :n] = at
-                self.kick_dv[i, :n] = speed[:, None] * axis
-                self.last_kick[i] = at[-1]
+    def directions(self, rng, n: int) -> np.ndarray:
+        """``n`` uniformly random unit axes (n, 3), thorax frame."""
+        axis = rng.standard_normal((n, 3))
+        return axis / np.linalg.norm(axis, axis=1, keepdims=True)
 
     def after_step(self, engine, rows, data) -> None:
         hit = (self.kick_at[rows] == engine.k[rows][:, None]) & ~data.ended[:, None]

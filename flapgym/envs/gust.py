@@ -116,10 +116,15 @@ class VelocityKicks(Disturbance):
             if n:
                 at = np.sort(rng.choice(np.arange(w0, w1 + 1), size=n, replace=False))
                 speed = rng.uniform(s0, s1, size=n)
-                ang = rng.uniform(0.0, 2.0 * math.pi, size=n)
                 self.kick_at[i, :n] = at
-                self.kick_dv[i, :n] = np.stack([speed * np.cos(ang), np.zeros(n), speed * np.sin(ang)], axis=1)
+                self.kick_dv[i, :n] = speed[:, None] * self.directions(rng, n)
                 self.last_kick[i] = at[-1]
+
+    def directions(self, rng, n: int) -> np.ndarray:
+        """``n`` unit kick directions (n, 3), drawn after the kicks' boundaries and sizes: in the
+        x-z plane at a uniform angle (the longitudinal plane of a symmetric gait)."""
+        ang = rng.uniform(0.0, 2.0 * math.pi, size=n)
+        return np.stack([np.cos(ang), np.zeros(n), np.sin(ang)], axis=1)
 
     def after_step(self, engine, rows, data) -> None:
         """Kick the rows whose wingbeat just ended at a kick boundary (and inside the envelope)."""

@@ -57,7 +57,10 @@ BASE = {
     "envelope": ["--out", "envelope-out"],
     "optimize": ["--insect", "monarch", "--task", "cruise", "--out", "optimize-out"],
 }
-EXTRA = {("simulate", "--samples"): ["--periods", "1"], ("passive", "--k"): [], ("passive", "--c"): []}
+EXTRA = {("simulate", "--samples"): ["--periods", "1"], ("passive", "--k"): [], ("passive", "--c"): [],
+         # the spring flags of simulate and floquet act on the passive abdomen only
+         **{(cmd, f): ["--passive-abdomen"] for cmd in ("simulate",) for f in ("--k", "--c", "--tau0")},
+         **{("floquet", f): ["--body", "free", "--passive-abdomen"] for f in ("--k", "--c", "--tau0")}}
 
 
 def test_the_ranges_are_found():

@@ -38,9 +38,11 @@ def test_zero_action_flies_the_trim_orbit(abdomen):
     for i in range(5):
         obs, r, term, trunc, info = env.step(a)
         assert not term
-        # on the orbit to the trim's periodicity (rel 1e-6 integration): mm/s, microradians
-        assert info["attitude_error"] < 1e-5 and np.linalg.norm(info["position_error"]) < 1e-6
-        assert np.linalg.norm(info["dv"]) < 1e-5
+        # on the orbit to the integration's accuracy: a free wingbeat at the env's tolerance errs by up
+        # to ~2e-5 m/s (docs/performance.md, Free flight), and the unstable orbit (largest multiplier
+        # 1.71) grows it; an orbit lost would show errors of order 1 rad and 0.1 m/s
+        assert info["attitude_error"] < 5e-5 and np.linalg.norm(info["position_error"]) < 5e-6
+        assert np.linalg.norm(info["dv"]) < 5e-5
         # the documented value: alive - energy_weight s(1) = 1 - 0.3 / 2, the other terms ~0
         assert abs(info["reward_energy"] + 0.15) < 1e-5
         assert abs(r - 0.85) < 1e-4
