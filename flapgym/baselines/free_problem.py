@@ -238,12 +238,8 @@ class FreeProblem(Problem):
             kin = self.kin(u)[None]
             y0 = self.y0_of_w(w)[None]
             r = self._run(kin, y0)
-            F = np.concatenate([self._residual_rows(y0, r.y_T, kin)[0], [r.energy_integral[0], r.torque_integral[0]]])
-            if not np.all(np.isfinite(F)):
-                raise ShootingError("simulation failed: non-finite result")
-            self._fcache[key] = F
-            if len(self._fcache) > 64:
-                self._fcache.popitem(last=False)
+            F = self._keep_residuals(key, np.concatenate([self._residual_rows(y0, r.y_T, kin)[0],
+                                                          [r.energy_integral[0], r.torque_integral[0]]]))
         return F
 
     def jacobian_full(self, y: np.ndarray, sim: Simulator | None = None) -> np.ndarray:

@@ -425,13 +425,18 @@ class Problem:
             out = self._flight(kin, v, True)
             yT = out.y_T[0]
             xt = self.target(kin)
-            F = np.array([yT[0] - xt[0], yT[2] - xt[2], yT[3] - v[0], yT[5] - v[2],
-                          out.energy_integral[0], out.torque_integral[0]])
-            if not np.all(np.isfinite(F)):
-                raise ShootingError("simulation failed: non-finite result")
-            self._fcache[key] = F
-            if len(self._fcache) > 64:
-                self._fcache.popitem(last=False)
+            F = self._keep_residuals(key, np.array([yT[0] - xt[0], yT[2] - xt[2], yT[3] - v[0], yT[5] - v[2],
+                                                    out.energy_integral[0], out.torque_integral[0]]))
+        return F
+
+    def _keep_residuals(self, key: bytes, F: np.ndarray) -> np.ndarray:
+        """``F`` cached under ``key`` (the 64 newest kept); a non-finite residual raises
+        :class:`ShootingError` instead."""
+        if not np.all(np.isfinite(F)):
+            raise ShootingError("simulation failed: non-finite result")
+        self._fcache[key] = F
+        if len(self._fcache) > 64:
+            self._fcache.popitem(last=False)
         return F
 
     def jacobian_full(self, y: np.ndarray) -> np.ndarray:
