@@ -107,11 +107,13 @@ def block(out: Path) -> str:
         parts += ["**Floquet multipliers of the first free wingbeat** (12 tangent coordinates, eq 14 as printed, "
                   "the paper's thorax row):", "", floquet_table(d["rows"]), ""]
     o = out / "orbits.json"
+    orbit_rows: list = []  # the passive table's reference orbits too
     if o.exists():
         from flapgym.stability.free_flight import orbit_verdict
         from flapgym.stability.free_floquet import orbit_table
 
         d = json.loads(o.read_text())
+        orbit_rows = d["rows"]
         parts += ["**Periodic free orbits of the published wing and abdomen motion** (Newton shooting on the initial "
                   "pitch, v1, v3, W2; periodic in attitude, velocity and angular velocity, not in position; "
                   "multipliers of the orbit's wingbeat, 12 tangent coordinates less the three position ones, "
@@ -121,8 +123,7 @@ def block(out: Path) -> str:
     if pv.exists():  # written by benchmarks/free_passive.py
         from flapgym.stability.free_passive import passive_markdown
 
-        ref = json.loads(o.read_text())["rows"] if o.exists() else []
-        parts += [passive_markdown(json.loads(pv.read_text()), ref), ""]
+        parts += [passive_markdown(json.loads(pv.read_text()), orbit_rows), ""]
     t = out / "trim.json"
     if t.exists():
         from flapgym.stability.free_flight import trim_table, trim_verdict
@@ -167,6 +168,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     a.out.mkdir(parents=True, exist_ok=True)
     if not a.docs_only:
+        from flapgym.baselines.files import atomic_write
+
         for part in a.parts:
             path = a.out / f"{part}.json"
             if path.exists() and not a.fresh:
@@ -176,9 +179,7 @@ def main(argv=None) -> int:
             d = compute(part, a.trim_runs)
             d["generated"] = time.strftime("%Y-%m-%d", time.gmtime())
             d["cpu_s"] = time.process_time() - c0
-            tmp = path.with_suffix(".tmp")
-            tmp.write_text(json.dumps(d, indent=1))
-            tmp.replace(path)
+            atomic_write(path, json.dumps(d, indent=1))
             print(f"[{part}] wrote {path} ({d['cpu_s']:.0f} CPU s)", flush=True)
     text = block(a.out)
     if a.write_docs:

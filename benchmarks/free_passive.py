@@ -27,9 +27,9 @@ BEGIN, END = "<!-- free-passive:begin -->", "<!-- free-passive:end -->"
 
 
 def _save(path: Path, d: dict) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(d, indent=1))
-    tmp.replace(path)
+    from flapgym.baselines.files import atomic_write
+
+    atomic_write(path, json.dumps(d, indent=1))
 
 
 def main(argv=None) -> int:
