@@ -67,6 +67,14 @@ class FlightEngine:
         self.last_y0 = np.zeros((n, 6))
         self.last_wind = np.zeros((n, 3))
         self._obs_bounds = t.observation_bounds()
+        #: each row's last observation (what reset or step returned; a residual base reads it)
+        self.obs = np.zeros((n, self.obs_dim), dtype=np.float32)
+        #: the controller the actions are corrections to (``residual`` option), or None
+        self.residual = None
+        if opt.residual is not None:
+            from flapgym.envs.residual import residual_base
+
+            self.residual = residual_base(self, opt.residual)
 
     # -- what the task and its data provide (kept here for callers of the engine) -------
     insect = property(lambda self: self.task.insect)
@@ -104,7 +112,9 @@ class FlightEngine:
         """Reset the given rows (each with its own generator); returns their observations."""
         rows = np.asarray(rows, dtype=np.int64)
         self.task.initialize_episode(self, rows, rngs)
-        return self.observe(rows)[0]
+        obs = self.observe(rows)[0]
+        self.obs[rows] = obs
+        return obs
 
     def observe(self, rows: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Observations (n, obs_dim) float32 of the rows (all by default) and per-row flags
@@ -115,13 +125,18 @@ class FlightEngine:
     def step(self, actions: np.ndarray, rows: np.ndarray | None = None,
              rngs: Sequence[np.random.Generator] | None = None) -> dict[str, Any]:
         """One wingbeat of the given rows (all by default). ``actions`` (n, k) float64,
-        already finite and in [-1, 1]; ``rngs`` one generator per row (disturbances).
+        already finite and in [-1, 1]; ``rngs`` one generator per row (disturbances). With a
+        ``residual`` base the wingbeat flies clip(base(obs) + action, -1, 1), obs the row's
+        last observation (:mod:`flapgym.envs.residual`).
 
         Returns a dict of arrays with a leading n axis: ``obs``, ``reward``, ``terminated``
         and ``info`` (a dict of arrays).
         """
         rows = np.arange(self.num) if rows is None else np.asarray(rows, dtype=np.int64)
         task = self.task
+        if self.residual is not None:
+            base = np.asarray(self.residual.predict(self.obs[rows])[0], dtype=float)
+            actions = np.clip(actions + base, -1.0, 1.0)
         params, v0_action = task.action_gaits(self, rows, actions)
         kins = kin_rows(params[:, :19], params[:, 19:] if params.shape[1] > 19 else None)
         wind = task.before_step(self, rows, rngs)
@@ -138,6 +153,7 @@ class FlightEngine:
             terminated, success = task.get_termination(data), task.is_success(data)
         task.after_step(self, rows, data, raw, actions)
         obs, clipped = self.observe(rows)
+        self.obs[rows] = obs
         info: dict[str, Any] = dict(terms)
         info.update(raw, obs_clipped=clipped, wingbeat=self.k[rows].copy(), is_success=success)
         return {"obs": obs, "reward": R.total(terms, task.reward_terms), "terminated": terminated, "info": info}

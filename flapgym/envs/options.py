@@ -126,6 +126,10 @@ class EnvOptions:
     - ``sim_rtol``, ``n_samples``: integrator tolerance and samples per wingbeat.
     - ``success_velocity_tol`` (m/s; None: 1.6e-3 l f_n, monarch 1.0 mm/s) and
       ``success_position_tol`` (m; None: l / 6, monarch 1.0 cm): ``info["is_success"]``.
+    - ``residual`` (None): a baseline controller whose action the agent's action corrects
+      (``"lqr"`` on the gust and free hover tasks, ``"scheduled-lqr"`` on the cruise task):
+      the wingbeat flies clip(base(obs) + a, -1, 1), so a = 0 is that controller
+      (:mod:`flapgym.envs.residual`; residual RL).
     - ``reward`` (:class:`RewardConfig`), ``envelope`` (:class:`Envelope`).
     """
 
@@ -143,6 +147,7 @@ class EnvOptions:
     n_samples: int = DEFAULT_N_SAMPLES
     success_velocity_tol: float | None = None
     success_position_tol: float | None = None
+    residual: str | None = None
     reward: RewardConfig = field(default_factory=RewardConfig)
     envelope: Envelope = field(default_factory=Envelope)
 
@@ -184,6 +189,11 @@ class EnvOptions:
             v = getattr(self, k)
             if v is not None and not (_is_real(v) and math.isfinite(v) and v > 0):
                 raise FlapgymValueError(f"{k} must be > 0 (or None for the default), got {v!r}")
+        if self.residual is not None:
+            from flapgym.envs.residual import RESIDUAL_BASES
+
+            if self.residual not in RESIDUAL_BASES:
+                raise FlapgymValueError(f"residual must be None or one of {list(RESIDUAL_BASES)}, got {self.residual!r}")
         rt = self.sim_rtol
         if not (_is_real(rt) and math.isfinite(rt) and 0 < rt <= MAX_SIM_RTOL):
             raise FlapgymValueError(f"sim_rtol must be a number in (0, {MAX_SIM_RTOL:g}], got {rt!r}")

@@ -142,7 +142,7 @@ class FlightVectorEnv(VectorEnv):
                 self._rngs[i] = seeding.np_random(seeds[i])[0]
         self._reset_rows(rows)
         self._started = True
-        obs, _ = self.engine.observe()
+        obs = self.engine.obs.copy()
         return obs, self._reset_info(rows)
 
     def step(self, actions: Any):
@@ -178,7 +178,7 @@ class FlightVectorEnv(VectorEnv):
             self._merge(info, restart, self._reset_info(restart))
         done = terminated | truncated
         self._ended = done.copy()
-        obs, _ = self.engine.observe()
+        obs = self.engine.obs.copy()
         if mode == AutoresetMode.SAME_STEP and done.any():
             ended = np.flatnonzero(done)
             final_obs = np.full(n, None, dtype=object)
@@ -193,7 +193,7 @@ class FlightVectorEnv(VectorEnv):
                 if not info["_" + key].any():
                     del info[key], info["_" + key]
             self._reset_rows(ended)
-            obs, _ = self.engine.observe()
+            obs = self.engine.obs.copy()
             info["final_obs"], info["_final_obs"] = final_obs, done.copy()
             info["final_info"], info["_final_info"] = final_info, done.copy()
             self._merge(info, ended, self._reset_info(ended))

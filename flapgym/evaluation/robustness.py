@@ -126,12 +126,9 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
     if s == "open-loop":
         return s, OpenLoopController(env)
     if s == "lqr":
-        from flapgym.baselines.lqr import FREE_ENV_INPUTS, design_lqr
+        from flapgym.envs.residual import lqr_controller
 
-        eng = _engine(env)
-        if eng.options.body == "free":
-            return s, design_lqr(eng.insect, eng.ref_gait, inputs=FREE_ENV_INPUTS, body="free").controller(env)
-        return s, design_lqr(eng.insect, eng.ref_gait, task=eng.task.name).controller(env)
+        return s, lqr_controller(_engine(env))
     p = Path(s)
     if p.suffix == ".zip" and p.is_file():
         cls = _sb3_class(p)

@@ -1,0 +1,78 @@
+"""Residual actions (``residual=`` option, flapgym.envs.residual): a = 0 on the residual env
+flies the baseline controller exactly, and a correction adds to the baseline's action."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import flapgym.envs  # noqa: F401
+from flapgym.errors import FlapgymValueError
+from flapgym.evaluation.robustness import load_controller
+
+CASES = [("flapgym/MonarchHoverGust-v0", "lqr", "lqr", {}),
+         ("flapgym/MonarchFreeHoverGust-v0", "lqr", "lqr", {}),
+         ("flapgym/MonarchCruise-v0", "scheduled-lqr", None, {"step_windows": ((1, 2), (3, 3))})]
+
+
+def _baseline(env, name):
+    if name is None:
+        from flapgym.baselines.cruise import cruise_controller
+
+        return cruise_controller("scheduled-lqr", env)
+    return load_controller(name, env)[1]
+
+
+@pytest.mark.parametrize("env_id,residual,controller,kw", CASES, ids=[c[0].split("/")[1] for c in CASES])
+def test_zero_residual_is_the_baseline(env_id, residual, controller, kw):
+    """The same seed: the baseline on the plain env and a = 0 on the residual env fly the same
+    wingbeats (same observations, rewards and flown gaits), with kicks and gusts."""
+    n, steps = 3, 6
+    plain = gym.make_vec(env_id, num_envs=n, **kw)
+    res = gym.make_vec(env_id, num_envs=n, residual=residual, **kw)
+    try:
+        ctrl = _baseline(plain, controller)
+        o1, _ = plain.reset(seed=11)
+        o2, _ = res.reset(seed=11)
+        np.testing.assert_array_equal(o1, o2)
+        zero = np.zeros((n, res.single_action_space.shape[0]), np.float32)
+        moved = False
+        for _ in range(steps):
+            a, _ = ctrl.predict(o1)
+            moved |= bool(np.any(np.abs(a) > 1e-3))
+            o1, r1, t1, _, i1 = plain.step(a)
+            o2, r2, t2, _, i2 = res.step(zero)
+            np.testing.assert_array_equal(o1, o2)
+            np.testing.assert_array_equal(r1, r2)
+            np.testing.assert_array_equal(i1["gait_params"], i2["gait_params"])
+        assert moved, "the baseline never acted: the test would not tell the residual from open loop"
+    finally:
+        plain.close()
+        res.close()
+
+
+def test_residual_adds_to_the_base():
+    """a flies clip(base + a): a correction on top of the LQR is the LQR's action plus it."""
+    env_id = "flapgym/MonarchHoverGust-v0"
+    plain = gym.make(env_id)
+    res = gym.make(env_id, residual="lqr")
+    ctrl = load_controller("lqr", plain)[1]
+    o, _ = plain.reset(seed=3)
+    res.reset(seed=3)
+    da = np.full(plain.action_space.shape, 0.05, np.float32)
+    a, _ = ctrl.predict(o)
+    _, r1, _, _, i1 = plain.step(np.clip(a + da, -1, 1))
+    _, r2, _, _, i2 = res.step(da)
+    np.testing.assert_allclose(i1["gait_params"], i2["gait_params"], rtol=0, atol=1e-6)
+    assert r1 == pytest.approx(r2, abs=1e-6)
+
+
+@pytest.mark.parametrize("env_id,residual,match", [
+    ("flapgym/MonarchCruise-v0", "lqr", "scheduled-lqr"),
+    ("flapgym/MonarchHoverGust-v0", "scheduled-lqr", "cruise task"),
+    ("flapgym/MonarchHoverGust-v0", "pid", "residual must be None or one of"),
+])
+def test_bad_residual(env_id, residual, match):
+    with pytest.raises(FlapgymValueError, match=match):
+        gym.make(env_id, residual=residual)
