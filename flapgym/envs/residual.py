@@ -28,7 +28,7 @@ from typing import Any
 
 from flapgym.errors import FlapgymValueError
 
-__all__ = ["RESIDUAL_BASES", "residual_base", "lqr_controller"]
+__all__ = ["RESIDUAL_BASES", "residual_base", "lqr_controller", "ResidualPolicy", "run_residual"]
 
 #: the baselines an env's actions can be residuals to
 RESIDUAL_BASES = ("lqr", "scheduled-lqr")
@@ -68,3 +68,48 @@ def residual_base(engine: Any, name: str):
             raise FlapgymValueError("residual='lqr' needs a flight task (the one-shot gait env has no state to feed back)")
         return lqr_controller(engine)
     raise FlapgymValueError(f"residual must be None or one of {list(RESIDUAL_BASES)}, got {name!r}")
+
+
+class ResidualPolicy:
+    """A policy trained on a residual env, flown on the plain env: ``predict`` returns
+    clip(base(obs) + policy(obs), -1, 1), the action the residual env flies (so the plain env
+    with this policy and the residual env with ``policy`` fly the same wingbeats).
+
+    :func:`flapgym.evaluation.robustness.load_controller` wraps a model zip in one when the
+    run's ``config.yml`` (next to the zip or one folder up) names a ``residual`` base and the
+    env it is flown on has none."""
+
+    def __init__(self, policy: Any, base: Any, name: str):
+        self.policy, self.base, self.name = policy, base, str(name)
+        self.observation_space = getattr(policy, "observation_space", None)
+        self.action_space = getattr(policy, "action_space", None)
+
+    def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
+        import numpy as np
+
+        a, state = self.policy.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+        o = np.asarray(obs, dtype=np.float32)
+        b, _ = self.base.predict(o)
+        out = np.clip(np.asarray(b, dtype=float) + np.asarray(a, dtype=float), -1.0, 1.0)
+        return out.astype(np.float32), state
+
+
+def run_residual(model_path: Any) -> str | None:
+    """The ``residual`` env keyword a model zip was trained with, from its run's
+    ``config.yml`` (agents/train.py writes it next to ``best_model.zip``'s folder), or None."""
+    from pathlib import Path
+
+    p = Path(model_path)
+    for d in (p.parent, p.parent.parent):
+        conf = d / "config.yml"
+        if conf.is_file():
+            import yaml
+
+            try:
+                data = yaml.safe_load(conf.read_text()) or {}
+            except (OSError, yaml.YAMLError):
+                return None
+            kw = data.get("env_kwargs") if isinstance(data, dict) else None
+            r = kw.get("residual") if isinstance(kw, dict) else None
+            return None if r is None else str(r)
+    return None

@@ -139,7 +139,16 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
             raise FlapgymValueError(
                 f"controller {p}: the model's spaces (obs {tuple(model.observation_space.shape)}, action "
                 f"{tuple(model.action_space.shape)}) do not match the env's (obs {want}, action ({eng.action_dim},))")
-        return f"{p.parent.name}/{p.name}", model  # the run folder names it: best_model.zip of which run
+        name = f"{p.parent.name}/{p.name}"  # the run folder names it: best_model.zip of which run
+        from flapgym.envs.residual import ResidualPolicy, residual_base, run_residual
+
+        trained, flown = run_residual(p), eng.task.options.residual
+        if trained is not None and flown is None:  # trained as a correction: fly base + it
+            return name, ResidualPolicy(model, residual_base(eng, trained), trained)
+        if flown is not None and trained != flown:
+            raise FlapgymValueError(f"controller {p}: trained with residual={trained!r} (its run's config.yml), "
+                                    f"flown on an env with residual={flown!r}; fly it on the plain env")
+        return name, model
     raise FlapgymValueError(f"controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
 
 

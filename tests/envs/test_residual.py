@@ -76,3 +76,40 @@ def test_residual_adds_to_the_base():
 def test_bad_residual(env_id, residual, match):
     with pytest.raises(FlapgymValueError, match=match):
         gym.make(env_id, residual=residual)
+
+
+def test_residual_policy_flies_the_residual_env(tmp_path):
+    """A policy trained on the residual env, loaded from its run folder onto the plain env,
+    flies what the residual env flies (load_controller wraps it as base + policy); a model
+    trained without the base is refused on a residual env."""
+    import torch
+    import yaml
+    from sb3_contrib import ARS
+
+    env_id = "flapgym/MonarchHoverGust-v0"
+    res = gym.make(env_id, residual="lqr")
+    model = ARS("LinearPolicy", res, seed=0, policy_kwargs={"with_bias": True})
+    g = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        for p in model.policy.parameters():
+            p.copy_(0.02 * torch.randn(p.shape, generator=g))
+    run = tmp_path / "run"
+    (run / "best_by_reward").mkdir(parents=True)
+    zp = run / "best_by_reward" / "best_model.zip"
+    model.save(zp)
+    (run / "config.yml").write_text(yaml.safe_dump({"env_kwargs": {"residual": "lqr"}}))
+    plain = gym.make(env_id)
+    _, ctrl = load_controller(str(zp), plain)
+    o1, _ = plain.reset(seed=5)
+    o2, _ = res.reset(seed=5)
+    for _ in range(4):
+        a1, _ = ctrl.predict(o1)
+        a2, _ = model.predict(o2, deterministic=True)
+        assert np.any(np.abs(a2) > 1e-3)  # the correction is not zero
+        o1, r1, *_ = plain.step(a1)
+        o2, r2, *_ = res.step(a2)
+        np.testing.assert_allclose(o1, o2, rtol=0, atol=1e-6)
+        assert r1 == pytest.approx(r2, abs=1e-6)
+    (run / "config.yml").write_text(yaml.safe_dump({"env_kwargs": {}}))
+    with pytest.raises(FlapgymValueError, match="trained with residual=None"):
+        load_controller(str(zp), res)

@@ -68,3 +68,8 @@ flapgym/MonarchCruise-v0:
   <<: *ars_flight
   learning_rate: lin_0.01
   delta_std: lin_0.01
+  # residual RL: the action corrects the gain-scheduled LQR (residual=scheduled-lqr,
+  # flapgym.envs.residual), so zero_policy starts from that baseline (settles in 3 wingbeats at
+  # 1.02 x the optimizer's J) instead of the open loop, which a 15-minute run from zero left
+  # settling in 19 wingbeats (tuning seed 0, docs/envelope.md)
+  env_kwargs: {residual: scheduled-lqr}
