@@ -1,22 +1,4 @@
-# ARS (sb3-contrib's augmented random search) with a linear policy, rl-zoo3 format, keyed by env id:
-#   python agents/train.py --env flapgym/MonarchHoverGust-v0 --algo ars --seed 100 --budget-min 60 --out runs/ars-gust-s100
-# On the gust task the action is already a correction around the shipped optimizer gait (a = 0
-# flies it), so a linear policy a = W obs + b is that gait plus linear state feedback: the shape
-# of the LQR baseline (docs/closed_loop.md). zero_policy starts from W = 0, b = 0 (open loop).
-# Each candidate flies n_eval_episodes whole disturbed episodes (120 wingbeats) on n_envs envs.
-flapgym/MonarchHoverGust-v0:
-  policy: LinearPolicy
-  n_timesteps: 4000000  # --budget-min 60 stops it first on the 2-core machine
-  n_envs: 2
-  n_delta: 8
-  n_top: 4
-  learning_rate: 0.02
-  delta_std: 0.03
-  n_eval_episodes: 2
-  zero_policy: true
-  normalize: false
-  policy_kwargs: {with_bias: true}
-
+# ARS (sb3-contrib's augmented random search) with a linear policy, rl-zoo3 format, keyed by env id.
 # The flight tasks (hover, climb; agents/train.py's default algorithm for them): the action
 # is the whole gait over the full admissible range (a = 0 is the middle of the range, not a
 # known gait), so a linear policy is a gait (the bias) plus linear feedback on the
@@ -73,3 +55,23 @@ flapgym/MonarchCruise-v0:
   # 1.02 x the optimizer's J) instead of the open loop, which a 15-minute run from zero left
   # settling in 19 wingbeats (tuning seed 0, docs/envelope.md)
   env_kwargs: {residual: scheduled-lqr}
+
+# The gust tasks, as residual RL: the action corrects the LQR (residual=lqr,
+# flapgym.envs.residual), so zero_policy starts as the LQR and a linear policy a = W obs + b is
+# the LQR plus a learned linear correction.
+#   python agents/train.py --env flapgym/MonarchHoverGust-v0 --algo ars --seed 100 --budget-min 15 --out runs/ars-gust-s100
+# From the open loop (W = 0 without the base) the 60-minute runs held position 2x less tightly
+# than the LQR (docs/closed_loop.md). Each candidate flies n_eval_episodes = 2 disturbed
+# 120-wingbeat episodes, the 32 of a population from the same two reset draws (common random
+# numbers), as rows of the batched vector env.
+flapgym/MonarchHoverGust-v0: &ars_gust
+  <<: *ars_flight
+  n_envs: 32
+  n_eval_episodes: 2
+  learning_rate: lin_0.02
+  delta_std: lin_0.02
+  env_kwargs: {residual: lqr}
+
+# The free hover with kicks and gusts (22 actions incl. the left-right wing differences): the
+# LQR is the 12-state free-thorax design (docs/closed_loop.md, Free hover).
+flapgym/MonarchFreeHoverGust-v0: *ars_gust
