@@ -113,3 +113,16 @@ def test_residual_policy_flies_the_residual_env(tmp_path):
     (run / "config.yml").write_text(yaml.safe_dump({"env_kwargs": {}}))
     with pytest.raises(FlapgymValueError, match="trained with residual=None"):
         load_controller(str(zp), res)
+
+
+def test_docs_example_runs():
+    """docs/envs.md's residual example runs as written."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "envs.md").read_text()
+    part = text[text.index("**Residual actions**"):]
+    code = re.search(r"```python\n(.*?)```", part, flags=re.S).group(1)
+    ns: dict = {}
+    exec(compile(code, "docs/envs.md: Residual actions", "exec"), ns)
+    assert np.isfinite(ns["reward"])
