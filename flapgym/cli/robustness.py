@@ -34,7 +34,9 @@ def register(subparsers: Any) -> None:
             "the LQR on the wingbeat map; or a Stable-Baselines3 model .zip) on the batched vector env. A "
             f"trial succeeds when it stays in the flight envelope and, within {c.settle_within} wingbeats of "
             f"its last kick, reaches and keeps |e| <= {c.position_tol * 100:g} cm and |dv| <= {c.dv_tol:g} m/s "
-            "per wingbeat to the end of the episode. See docs/closed_loop.md."
+            "per wingbeat to the end of the episode; on a free-thorax env also with the attitude within "
+            f"{c.attitude_tol_deg:g} deg of the trim's from then on (the angular-velocity settle: wingbeats until "
+            f"|W - omega0| stays <= {c.rate_tol:g} rad/s). See docs/closed_loop.md."
         ),
     )
     p.add_argument("--env", default=DEFAULT_ENV, help=f"env id (default {DEFAULT_ENV})")
@@ -95,13 +97,14 @@ def run(args: argparse.Namespace) -> int:
     print(f"{args.env}: {args.trials * len(args.seed)} trials per controller ({args.trials} x seed {seeds})")
     att = all("attitude_error_rms_deg" in s for s in summaries)  # a free-thorax env
     print(f"{'controller':>16s} {'success (95% CI)':>24s} {'settle (wb / s)':>16s} {'|e| rms (cm)':>13s} "
-          f"{'|e| mean (cm)':>14s} {'J ratio':>8s}" + (f" {'attitude rms (deg)':>19s}" if att else ""))
+          f"{'|e| mean (cm)':>14s} {'J ratio':>8s}"
+          + (f" {'rate settle (wb)':>17s} {'attitude rms (deg)':>19s}" if att else ""))
     for s in summaries:
         lo, hi = s["success_ci"]
         print(f"{s['controller']:>16s} {s['success_rate']:8.1%} ({lo:5.1%}-{hi:5.1%}) "
               f"{s['settle_wingbeats_median']:7.1f} / {s['settle_s_median']:5.2f} {s['position_error_rms'] * 100:13.3f} "
               f"{s['position_error_mean'] * 100:14.3f} {s['J_ratio']:8.4f}"
-              + (f" {s['attitude_error_rms_deg']:19.3f}" if att else ""))
+              + (f" {s['rate_settle_wingbeats_median']:17.1f} {s['attitude_error_rms_deg']:19.3f}" if att else ""))
     if plot:
         print(f"wrote {plot}")
     return 0

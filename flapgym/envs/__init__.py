@@ -66,6 +66,8 @@ CRUISE_DEFAULTS = {"nominal_scale": 0.5, "reset_noise_scale": 0.0}
 #: option defaults); not in ENV_IDS (the goldens and reward thresholds cover the paper's tasks)
 FREE_IDS = {"flapgym/MonarchFreeHover-v0": ("flapgym.envs.free_hover:FreeHoverTask", MAX_EPISODE_STEPS, {}),
             "flapgym/MonarchFreeHoverGust-v0": ("flapgym.envs.free_hover:FreeHoverGustTask", GUST_EPISODE_STEPS,
+                                                GUST_DEFAULTS),
+            "flapgym/MonarchFreeHoverHard-v0": ("flapgym.envs.free_hover:FreeHoverHardTask", GUST_EPISODE_STEPS,
                                                 GUST_DEFAULTS)}
 
 

@@ -61,8 +61,8 @@ from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import DIFF_NAMES
 from flapgym.physics import layout as L
 
-__all__ = ["FreeHoverTask", "FreeHoverGustTask", "AngularVelocityKicks", "FREE_TRIM_TASK", "MAX_TILT",
-           "SUCCESS_ATTITUDE_TOL", "attitude_angles"]
+__all__ = ["FreeHoverTask", "FreeHoverGustTask", "FreeHoverHardTask", "AngularVelocityKicks", "FREE_TRIM_TASK",
+           "MAX_TILT", "SUCCESS_ATTITUDE_TOL", "attitude_angles", "HARD_NOISE", "HARD_VARIATION", "vary_insect"]
 
 #: the shipped trims' task name (``optimizer_gait(FREE_TRIM_TASK, abdomen)``)
 FREE_TRIM_TASK = "monarch-hover-free"
@@ -210,14 +210,18 @@ class FreeHoverTask(FlightTask):
         """The free wingbeat; with wind, flown from the air-relative velocity and shifted back
         (module docstring)."""
         if wind is None:
-            return eng.sim.run(kins, states)
+            return self.run_free(eng, kins, states)
         air = states.copy()
         air[:, 3:6] -= wind
-        res = eng.sim.run(kins, air)
+        res = self.run_free(eng, kins, air)
         T = 1.0 / kins[:, L.K_F]
         res.y_T[:, :3] += wind * T[:, None]
         res.y_T[:, 3:6] += wind
         return res
+
+    def run_free(self, eng, kins, states):
+        """The free wingbeats of this step's rows: the engine's simulator (one insect)."""
+        return eng.sim.run(kins, states)
 
     def measure(self, eng, rows, params, kins, x0, v0, wind, res):
         self.J_scale = self.J_trim(eng)
@@ -306,3 +310,164 @@ class FreeHoverGustTask(FreeHoverTask):
         raw["kick"] = self.kick.applied[rows].copy()
         raw["rate_kick"] = self.rate_kick.applied[rows].copy()
         raw["last_kick_wingbeat"] = np.maximum(self.kick.last_kick[rows], self.rate_kick.last_kick[rows])
+
+
+#: the hard regime's sensor noise (standard deviations; ``FreeHoverHardTask`` keywords): position 1 mm,
+#: velocity 1 cm/s, attitude 1 deg per thorax axis, angular velocity 0.5 rad/s per thorax axis
+HARD_NOISE = {"position_noise": 1e-3, "velocity_noise": 0.01, "attitude_noise": math.radians(1.0), "rate_noise": 0.5}
+#: the hard regime's insect variation: masses m_B, m_A, m_R and the wing length each x U(1 - h, 1 + h)
+HARD_VARIATION = 0.1
+
+
+def vary_insect(insect: Any, scale: Sequence[float]) -> Any:
+    """``insect`` with m_B, m_A, m_R and the wing length multiplied by ``scale`` (4,). The wing is
+    scaled geometrically: its chord polynomials are in ``length_unit``, so scaling ``length_unit``
+    and ``l`` alike gives c'(r) = s c(r / s) (area s^2 S, inertia J_R from the new m_R and
+    planform, centroid s nu_R); the packed stations, the blade elements and the tolerances' length
+    scale (:func:`flapgym.sim.pack_insect`) follow ``l``. The body and abdomen dimensions are
+    kept (their inertias follow their masses)."""
+    fb, fa, fr, fl = (float(x) for x in scale)
+    return dataclasses.replace(insect, m_B=insect.m_B * fb, m_A=insect.m_A * fa, m_R=insect.m_R * fr,
+                               l=insect.l * fl, length_unit=insect.length_unit * fl)
+
+
+class FreeHoverHardTask(FreeHoverGustTask):
+    """The hard regime of the free hover (``flapgym/MonarchFreeHoverHard-v0``): the gust task's
+    disturbances with the kicks doubled, sensor noise on every observed quantity, and the insect
+    varied per episode. Keywords as :class:`FreeHoverGustTask` (defaults ``kick_speed`` (0.04,
+    0.2) m/s, ``rate_kick_speed`` (0.4, 2.0) rad/s: twice the gust task's) and:
+
+    - ``position_noise`` (1e-3 m), ``velocity_noise`` (0.01 m/s: 1.6 % of v_ref, about what a 1 mm
+      position fix differenced over 1.7 wingbeats gives), ``attitude_noise`` (0.01745 rad = 1 deg)
+      and ``rate_noise`` (0.5 rad/s): standard deviations of Gaussian noise on the observed
+      position error and velocity (each inertial axis), attitude (the observed R columns are
+      those of R exp(hat(n)), n ~ N(0, attitude_noise^2 I) in the thorax frame: a random small
+      rotation) and angular velocity (each thorax axis). The previous action, the controller's own
+      output, is observed exactly. The noise is drawn once per observation instant (at reset and
+      after every wingbeat) from the row's generator and held: :meth:`get_observation`
+      (``engine.observe``) returns the same noisy observation however often it is called, so every
+      controller (and a residual policy's base) sees the same one;
+    - ``insect_variation`` (0.1): at reset each row's insect gets m_B, m_A, m_R and the wing length
+      each multiplied by its own U(1 - h, 1 + h) (:func:`vary_insect`), drawn from the row's
+      generator after the disturbances; the row flies its own :class:`~flapgym.sim.Simulator`
+      (made at reset, kept for the episode) and its energy is charged with its own mass. The trim,
+      the action map, the reward's J_trim and the controllers stay those of the nominal insect.
+      ``info["insect_scale"]`` holds the row's four factors.
+
+    With every noise 0, ``insect_variation=0`` and the gust task's kick speeds it flies the gust
+    task bit for bit from the same seed (no extra draws are made).
+    """
+
+    def __init__(self, spec: Any = None, options: Any = None, *, attitude_weight: float = 0.15,
+                 attitude_scale: float = 0.1, kicks: Sequence[int] = (1, 3), kick_window: Sequence[int] = (5, 60),
+                 kick_speed: Sequence[float] = (0.04, 0.2), rate_kicks: Sequence[int] = (1, 3),
+                 rate_kick_window: Sequence[int] = (5, 60), rate_kick_speed: Sequence[float] = (0.4, 2.0),
+                 position_noise: float = HARD_NOISE["position_noise"],
+                 velocity_noise: float = HARD_NOISE["velocity_noise"],
+                 attitude_noise: float = HARD_NOISE["attitude_noise"], rate_noise: float = HARD_NOISE["rate_noise"],
+                 insect_variation: float = HARD_VARIATION):
+        vals = {"position_noise": (position_noise, "m"), "velocity_noise": (velocity_noise, "m/s"),
+                "attitude_noise": (attitude_noise, "rad"), "rate_noise": (rate_noise, "rad/s"),
+                "insect_variation": (insect_variation, "fraction")}
+        for k, (v, unit) in vals.items():
+            ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) and math.isfinite(v)
+            hi = 0.5 if k == "insect_variation" else None
+            if not ok or v < 0 or (hi is not None and v > hi):
+                raise FlapgymValueError(f"{k} must be a finite number {'in [0, 0.5]' if hi else '>= 0'} ({unit}), "
+                                        f"got {v!r}")
+        self.noise_std = np.array([position_noise, velocity_noise, attitude_noise, rate_noise], dtype=float)
+        self.insect_variation = float(insect_variation)
+        super().__init__(spec, options, attitude_weight=attitude_weight, attitude_scale=attitude_scale, kicks=kicks,
+                         kick_window=kick_window, kick_speed=kick_speed, rate_kicks=rate_kicks,
+                         rate_kick_window=rate_kick_window, rate_kick_speed=rate_kick_speed)
+
+    def bind(self, num: int) -> None:
+        super().bind(num)
+        self.noise = np.zeros((num, 12))  # position (m), velocity (m/s), rotation vector (rad), rate (rad/s)
+        self.insect_scale = np.ones((num, 4))
+        self.row_sims: list[Any] = [None] * num  # None: the engine's (nominal) simulator
+        self._rngs: list[Any] = [None] * num
+        self._rows = np.arange(num)
+
+    # -- the varied insect ------------------------------------------------------------
+    def row_simulator(self, eng: Any, i: int) -> Any:
+        """The simulator row ``i`` flies (its varied insect's, or the engine's)."""
+        s = self.row_sims[i]
+        return eng.sim if s is None else s
+
+    def flight_mass(self, eng, rows):
+        if self.insect_variation == 0.0:
+            return eng.mass
+        return np.array([self.row_simulator(eng, i).mass for i in rows])
+
+    def before_step(self, eng, rows, rngs):
+        self._rows = rows  # the rows run_free flies (fly has no rows argument)
+        return super().before_step(eng, rows, rngs)
+
+    def run_free(self, eng, kins, states):
+        if self.insect_variation == 0.0:
+            return eng.sim.run(kins, states)
+        parts = [self.row_simulator(eng, i).run(kins[j:j + 1], states[j:j + 1]) for j, i in enumerate(self._rows)]
+        return _stack_runs(parts)
+
+    # -- episode ----------------------------------------------------------------------
+    def initialize_episode(self, eng, rows, rngs):
+        """As the gust task's; then, per row from its generator, the insect's four factors and the
+        first observation's noise."""
+        super().initialize_episode(eng, rows, rngs)
+        h = self.insect_variation
+        from flapgym.sim import Simulator
+
+        for i, rng in zip(rows, rngs):
+            self._rngs[i] = rng
+            if h > 0.0:
+                self.insect_scale[i] = rng.uniform(1.0 - h, 1.0 + h, size=4)
+                self.row_sims[i] = Simulator(vary_insect(self.insect, self.insect_scale[i]), self.model_options(),
+                                             n_samples=self.options.n_samples)
+        self._draw_noise(rows)
+
+    def after_step(self, eng, rows, d, raw, actions):
+        super().after_step(eng, rows, d, raw, actions)
+        raw["insect_scale"] = self.insect_scale[rows].copy()
+        self._draw_noise(rows)
+
+    def _draw_noise(self, rows) -> None:
+        """The next observation's noise of each row, from the row's generator (nothing drawn when
+        every sigma is 0)."""
+        if not np.any(self.noise_std):
+            return
+        sig = np.repeat(self.noise_std, 3)
+        for i in rows:
+            self.noise[i] = sig * self._rngs[i].standard_normal(12)
+
+    # -- observation ------------------------------------------------------------------
+    def get_observation(self, eng, rows):
+        """The free hover's observation of the noisy state: position error + n_x, velocity + n_v,
+        R exp(hat(n_R)), W + n_W (the held draws); the previous action exact."""
+        if not np.any(self.noise_std):
+            return super().get_observation(eng, rows)
+        from flapgym.physics.so3 import expm_so3
+
+        nz = self.noise[rows]
+        e = eng.x[rows] - eng.k[rows, None] * self.target_step + nz[:, 0:3]
+        E = expm_so3(nz[:, 6:9])
+        # elementwise sums, not BLAS: a row's numbers must not depend on the batch (vector env = sync)
+        Rr = np.sum(self.R[rows][:, :, :, None] * E[:, None, :, :], axis=2)
+        raw = np.hstack([(eng.v[rows] + nz[:, 3:6]) / self.v_ref, e / self.l, Rr[:, :, 0], Rr[:, :, 1],
+                         (self.W[rows] + nz[:, 9:12]) / self.rate_unit, eng.prev_action[rows]])
+        lo, hi = eng.obs_bounds()
+        obs = np.clip(raw, lo, hi)
+        return obs.astype(np.float32), np.any(obs != raw, axis=1)
+
+
+def _stack_runs(parts: Sequence[Any]) -> Any:
+    """One :class:`~flapgym.sim.RunResult` of the rows of one-row results ``parts`` (in order)."""
+    from flapgym.sim import RunResult
+
+    p0 = parts[0]
+    cat = {k: np.concatenate([getattr(p, k) for p in parts]) for k in
+           ("y_T", "J", "energy_integral", "torque_integral", "mean_power", "mean_energy", "status", "ok", "nfev",
+            "n_steps", "n_rejected")}
+    y = cat["y_T"]
+    return RunResult._fast(x_T=y[:, :3], v_T=y[:, 3:6], periods=p0.periods, n_samples=p0.n_samples, t=None, y=None,
+                           outputs=None, **cat)

@@ -240,7 +240,7 @@ class Task:
         # the energy the reward charges: eq 20's integral with the linear trend of the
         # potential -m g z taken out over a wingbeat whose vertical displacement misses the
         # task's (dx[:, 2] = 0 for a periodic gait, so then it is the eq-19 energy exactly)
-        eint_reward = eint + eng.mass * G * dx[:, 2] * T / 2 if cfg.detrend_energy else eint
+        eint_reward = eint + self.flight_mass(eng, rows) * G * dx[:, 2] * T / 2 if cfg.detrend_energy else eint
         e = self.position_error(eng, rows, x_T, dx)
         bnd, jump = self.boundary_jump(eng, rows, kins)
         c_cont = np.sqrt(np.sum((jump[:, :6] / cfg.angle_scale) ** 2, axis=1)
@@ -263,6 +263,11 @@ class Task:
                    angle_jump=jump[:, :6], rate_jump=jump[:, 6:], continuity_jump=c_cont,
                    sim_status=status, sim_failed=~ok, out_of_envelope=out_of_envelope)
         return d, raw
+
+    def flight_mass(self, eng: Any, rows: np.ndarray) -> Any:
+        """The mass (kg) the rows fly with: the engine's insect's (a task that varies the insect
+        per row returns one per row)."""
+        return eng.mass
 
     def get_termination(self, d: R.StepData) -> np.ndarray:
         """Terminated rows: the simulation failed or the wingbeat ended outside the envelope."""

@@ -24,11 +24,24 @@ nominal gait's J, undisturbed), ``kick_magnitudes`` (m/s, the kicks of each tria
 95 % bootstrap intervals (``*_ci``, 2000 resamples of the trials) for the RMS, the mean,
 the settle medians and J_ratio.
 
-On a free-thorax env (``flapgym/MonarchFreeHover-v0``, ``flapgym/MonarchFreeHoverGust-v0``) the
-record adds the attitude error (rad, the rotation angle from the trim's attitude at every
-boundary) and the summary ``attitude_error_rms_deg`` with its interval; ``J_ratio`` is over the
-trim's J flown from its orbit, and ``"lqr"`` is the free-thorax LQR
-(:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`).
+On a free-thorax env (``flapgym/MonarchFreeHover-v0``, ``flapgym/MonarchFreeHoverGust-v0``,
+``flapgym/MonarchFreeHoverHard-v0``) the record adds, at every boundary, the attitude error (rad,
+the rotation angle of R0^T R from the trim's attitude R0) and the angular-velocity error
+|W - omega0| (rad/s, thorax frame, against the trim's omega0 at the boundary), and:
+
+- **success** also asks the attitude error to stay within ``attitude_tol_deg`` (5 deg) at every
+  boundary from the settle boundary on (before it, during the recovery, it may be larger);
+- the **angular-velocity settle** ``rate_settle_wingbeats``: the wingbeats after the last kick
+  until |W - omega0| stays at or below ``rate_tol`` (0.1 rad/s, 1.4 % of the trim's 7 rad/s pitch
+  rate at the boundary, a tenth of the default angular kicks' largest) to the end of the episode,
+  the rule of the position settle on the rate alone;
+- summary keys ``attitude_error_rms_deg`` (over every recorded boundary), ``rate_settle_wingbeats_median``
+  (over the successful trials whose rate settles) and ``rate_settled`` (trials whose rate settles),
+  with 95 % bootstrap intervals; ``J_ratio`` is over the trim's J flown from its orbit, and
+  ``"lqr"`` is the free-thorax LQR (:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`).
+
+The criterion's own numbers are under ``criterion`` (``attitude_tol_deg`` and
+``rate_tol_rad_per_s`` apply on free-thorax envs only).
 """
 
 from __future__ import annotations
@@ -54,11 +67,27 @@ _BOOT = 2000
 @dataclass(frozen=True)
 class SuccessCriterion:
     """Settling band and deadline: ``position_tol`` (m), ``dv_tol`` (m/s per wingbeat),
-    ``settle_within`` (wingbeats after the last kick)."""
+    ``settle_within`` (wingbeats after the last kick); on free-thorax envs also
+    ``attitude_tol_deg`` (deg, the attitude error's band from the settle boundary on) and
+    ``rate_tol`` (rad/s, the band of |W - omega0| the angular-velocity settle is measured in)."""
 
     position_tol: float = 0.01
     dv_tol: float = 1e-3
     settle_within: int = 30
+    attitude_tol_deg: float = 5.0
+    rate_tol: float = 0.1
+
+    def __post_init__(self) -> None:
+        for k, hi, unit in (("position_tol", None, "m"), ("dv_tol", None, "m/s"), ("attitude_tol_deg", 180.0, "deg"),
+                            ("rate_tol", None, "rad/s")):
+            v = getattr(self, k)
+            ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) and math.isfinite(v)
+            if not ok or v <= 0 or (hi is not None and v > hi):
+                rng = f"in (0, {hi:g}]" if hi is not None else "> 0"
+                raise FlapgymValueError(f"{k} must be a finite number {rng} ({unit}), got {v!r}")
+        w = self.settle_within
+        if isinstance(w, bool) or not isinstance(w, (int, np.integer)) or w < 1:
+            raise FlapgymValueError(f"settle_within must be an integer >= 1 (wingbeats), got {w!r}")
 
 
 def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -167,6 +196,8 @@ class RobustnessResult:
     env_kwargs: dict = field(default_factory=dict)
     seeds: list = field(default_factory=list)  # the protocol seeds pooled here
     attitude_error: np.ndarray | None = None  # (N, K) rad, free-thorax envs only
+    rate_error: np.ndarray | None = None  # (N, K) rad/s, |W - omega0|, free-thorax envs only
+    rate_settle_wingbeats: np.ndarray | None = None  # (N,) float, NaN if never settled; free-thorax envs only
 
     @property
     def trials(self) -> int:
@@ -179,8 +210,9 @@ class RobustnessResult:
         if any(p.controller != p0.controller or p.env_id != p0.env_id for p in parts):
             raise FlapgymValueError("only results of one controller on one env can be pooled")
         keys = ("success", "terminated", "settle_wingbeats", "settle_s", "position_error", "dv", "J", "last_kick")
-        if all(p.attitude_error is not None for p in parts):
-            keys += ("attitude_error",)
+        for k in _FREE_KEYS:
+            if all(getattr(p, k) is not None for p in parts):
+                keys += (k,)
         cat = {k: np.concatenate([getattr(p, k) for p in parts]) for k in keys}
         return cls(env_id=p0.env_id, controller=p0.controller, seed=p0.seed, criterion=p0.criterion,
                    kicks=[k for p in parts for k in p.kicks], J_nominal=p0.J_nominal, env_kwargs=p0.env_kwargs,
@@ -200,6 +232,8 @@ class RobustnessResult:
             "settle_s_median": float(np.median(ss)) if ss.size else float("nan"),
             "J_ratio": float(np.nanmean(self.J[idx]) / self.J_nominal),
             **({} if self.attitude_error is None else {"attitude_error_rms_deg": _rms_deg(self.attitude_error[idx])}),
+            **({} if self.rate_settle_wingbeats is None else
+               {"rate_settle_wingbeats_median": _median_finite(self.rate_settle_wingbeats[idx][s])}),
         }
 
     def summary(self, bootstrap: int = _BOOT) -> dict[str, Any]:
@@ -214,6 +248,9 @@ class RobustnessResult:
         keys = ("settle_wingbeats_median", "settle_s_median", "position_error_rms", "position_error_mean", "J_ratio")
         if self.attitude_error is not None:
             keys += ("attitude_error_rms_deg",)
+        if self.rate_settle_wingbeats is not None:
+            keys += ("rate_settle_wingbeats_median",)
+            out["rate_settled"] = int(np.isfinite(self.rate_settle_wingbeats).sum())
         for key in keys:
             out[key] = st[key]
         rng = np.random.default_rng(self.seed)
@@ -225,11 +262,22 @@ class RobustnessResult:
             out[key + "_ci"] = [float(np.percentile(vals, 2.5)), float(np.percentile(vals, 97.5))] if vals.size else [float("nan")] * 2
         out["terminated"] = int(self.terminated.sum())
         out["kick_magnitudes"] = [list(map(float, k)) for k in self.kicks]
-        out["criterion"] = {"position_tol_m": self.criterion.position_tol, "dv_tol_m_per_s": self.criterion.dv_tol,
-                            "settle_within_wingbeats": self.criterion.settle_within}
+        c = self.criterion
+        out["criterion"] = {"position_tol_m": c.position_tol, "dv_tol_m_per_s": c.dv_tol,
+                            "settle_within_wingbeats": c.settle_within, "attitude_tol_deg": c.attitude_tol_deg,
+                            "rate_tol_rad_per_s": c.rate_tol}
         out["J_nominal"] = self.J_nominal
         out["env_kwargs"] = self.env_kwargs
         return out
+
+
+#: the free-thorax records :meth:`RobustnessResult.concat` pools when every part has them
+_FREE_KEYS = ("attitude_error", "rate_error", "rate_settle_wingbeats")
+
+
+def _median_finite(a: np.ndarray) -> float:
+    a = a[np.isfinite(a)]
+    return float(np.median(a)) if a.size else float("nan")
 
 
 def _rms_deg(a: np.ndarray) -> float:
@@ -245,16 +293,36 @@ def _trial_seeds(seed: int, n: int) -> list[int]:
 trial_seeds = _trial_seeds
 
 
-def _settle(e: np.ndarray, dv: np.ndarray, T: np.ndarray, last: int, crit: SuccessCriterion):
-    """(settle wingbeats after the last kick or NaN, seconds) for one trial's boundaries 1..K."""
-    good = (e <= crit.position_tol) & (dv <= crit.dv_tol)
-    K = good.size
+def _settle_boundary(good: np.ndarray, last: int) -> int | None:
+    """The first boundary k > ``last`` from which ``good`` (boundaries 1..K) holds to the end, or None."""
     # bad boundaries after the kick: the settle boundary is one past the last of them
     bad = np.flatnonzero(~good[last:])  # index j <-> boundary last + 1 + j
     k = last + 1 if bad.size == 0 else last + 2 + int(bad[-1])
-    if k > K:
+    return None if k > good.size else k
+
+
+def _settle(e: np.ndarray, dv: np.ndarray, T: np.ndarray, last: int, crit: SuccessCriterion):
+    """(settle wingbeats after the last kick or NaN, seconds) for one trial's boundaries 1..K."""
+    k = _settle_boundary((e <= crit.position_tol) & (dv <= crit.dv_tol), last)
+    if k is None:
         return float("nan"), float("nan")
     return float(k - last), float(np.sum(T[last:k]))
+
+
+def _trial(e: np.ndarray, dv: np.ndarray, T: np.ndarray, last: int, crit: SuccessCriterion,
+           attitude: np.ndarray | None = None, rate: np.ndarray | None = None) -> tuple[float, float, bool, float]:
+    """One trial that stayed in the envelope, boundaries 1..K: (settle wingbeats or NaN, settle
+    seconds, success, angular-velocity settle wingbeats or NaN). ``attitude`` (rad) and ``rate``
+    (|W - omega0|, rad/s): a free-thorax trial's (the module docstring's rules)."""
+    sw, ss = _settle(e, dv, T, last, crit)
+    ok = math.isfinite(sw) and sw <= crit.settle_within
+    if ok and attitude is not None:  # from the settle boundary last + sw (index last + sw - 1) on
+        ok = bool(np.all(attitude[last + int(sw) - 1:] <= math.radians(crit.attitude_tol_deg)))
+    rs = float("nan")
+    if rate is not None:
+        k = _settle_boundary(rate <= crit.rate_tol, last)
+        rs = float("nan") if k is None else float(k - last)
+    return sw, ss, ok, rs
 
 
 def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: int = 64, seed: int = 0, *,
@@ -298,6 +366,8 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
         JJ = np.full((trials, K), np.nan)
         TT = np.full((trials, K), np.nan)
         AA = np.full((trials, K), np.nan) if free else None
+        WW = np.full((trials, K), np.nan) if free else None
+        W0 = np.asarray(eng.task.W0, dtype=float) if free else None
         term = np.zeros(trials, bool)
         last = np.zeros(trials, dtype=np.int64)
         kicks: list[list[float]] = [[] for _ in range(trials)]
@@ -321,6 +391,7 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
                 TT[r, k] = 1.0 / info["gait_params"][:m][live, 0]
                 if free:
                     AA[r, k] = info["attitude_error"][:m][live]
+                    WW[r, k] = np.linalg.norm(info["omega"][:m][live] - W0, axis=1)
                 if "kick" in info:  # the gust task; other flight envs have no kicks (last kick: the start)
                     kick = np.linalg.norm(info["kick"][:m], axis=1)
                     for j in np.flatnonzero(live & (kick > 0)):
@@ -335,14 +406,18 @@ def evaluate(controller: Any = "open-loop", env_id: str = DEFAULT_ENV, trials: i
         venv.close()
     sw = np.full(trials, np.nan)
     ss = np.full(trials, np.nan)
+    rs = np.full(trials, np.nan) if free else None
+    success = np.zeros(trials, bool)
     for i in range(trials):
         if not term[i]:
-            sw[i], ss[i] = _settle(E[i], DV[i], TT[i], int(last[i]), criterion)
-    success = ~term & np.isfinite(sw) & (sw <= criterion.settle_within)
+            sw[i], ss[i], success[i], r_i = _trial(E[i], DV[i], TT[i], int(last[i]), criterion,
+                                                   AA[i] if free else None, WW[i] if free else None)
+            if free:
+                rs[i] = r_i
     return RobustnessResult(env_id=env_id, controller=name, seed=int(seed), criterion=criterion, success=success,
                             terminated=term, settle_wingbeats=sw, settle_s=ss, position_error=E, dv=DV, J=JJ,
                             last_kick=last, kicks=kicks, J_nominal=J_nom, env_kwargs=kw, seeds=[int(seed)],
-                            attitude_error=AA)
+                            attitude_error=AA, rate_error=WW, rate_settle_wingbeats=rs)
 
 
 def plot_results(results: Sequence[RobustnessResult], out_dir: str | Path, n_bins: int = 6) -> Path:

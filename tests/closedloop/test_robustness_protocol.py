@@ -90,3 +90,55 @@ def test_protocol_accepts_an_sb3_model(tmp_path, capsys):
               "position_error_rms", "position_error_mean", "J_ratio", "kick_magnitudes"):
         assert k in r
     assert r["trials"] == 2 and len(r["kick_magnitudes"]) == 2
+
+
+def test_free_trial_fails_when_the_attitude_leaves_the_band_after_settling():
+    """The free-thorax rule: settled in position and velocity, the trial succeeds only if the
+    attitude error stays within attitude_tol_deg from the settle boundary on; before it (the
+    recovery) it may be larger. The angular-velocity settle is the settle rule on |W - omega0|."""
+    from flapgym.evaluation.robustness import _trial
+
+    crit = SuccessCriterion()
+    K, last = 40, 10
+    T = np.full(K, 0.1)
+    e, dv = np.full(K, 0.001), np.full(K, 1e-4)
+    e[10:15] = 0.05  # out of the position band at boundaries 11..15: settled at boundary 16
+    att = np.full(K, np.radians(1.0))
+    rate = np.full(K, 0.01)
+    rate[10:20] = 0.5  # the rate back in its band from boundary 21 on
+    sw, ss, ok, rs = _trial(e, dv, T, last, crit, att, rate)
+    assert (sw, ok, rs) == (6.0, True, 11.0)
+    att[12] = np.radians(20.0)  # boundary 13, before the settle boundary: allowed
+    assert _trial(e, dv, T, last, crit, att, rate)[2]
+    att[15] = np.radians(5.0)  # the settle boundary itself, at the band's edge: allowed
+    assert _trial(e, dv, T, last, crit, att, rate)[2]
+    att[30] = np.radians(5.01)  # boundary 31, after it: the trial fails, its settle time unchanged
+    sw, ss, ok, rs = _trial(e, dv, T, last, crit, att, rate)
+    assert (sw, ok) == (6.0, False)
+    assert _trial(e, dv, T, last, SuccessCriterion(attitude_tol_deg=6.0), att, rate)[2]
+    rate[-1] = 0.2  # out of the rate band at the last boundary: the rate never settles
+    assert np.isnan(_trial(e, dv, T, last, crit, att, rate)[3])
+    # without the free records the rule is the prescribed one
+    assert _trial(e, dv, T, last, crit)[:3] == (6.0, pytest.approx(0.6), True)
+
+
+def test_success_criterion_names_a_bad_field():
+    for kw, name in (({"attitude_tol_deg": 0.0}, "attitude_tol_deg"), ({"attitude_tol_deg": 200.0}, "attitude_tol_deg"),
+                     ({"rate_tol": -1.0}, "rate_tol"), ({"position_tol": float("nan")}, "position_tol"),
+                     ({"settle_within": 0}, "settle_within")):
+        with pytest.raises(FlapgymValueError, match=name):
+            SuccessCriterion(**kw)
+
+
+def test_open_loop_on_the_orbit_without_disturbances_succeeds_at_once():
+    """From the trim's orbit with no kicks and no gusts the free trim stays on its orbit (to the
+    integration's accuracy) over a few wingbeats: every trial settles at the first boundary in
+    position, velocity and rate, the attitude error is ~0, and it succeeds."""
+    kw = {"kicks": (0, 0), "rate_kicks": (0, 0), "gust_std": 0.0}
+    r = evaluate("open-loop", "flapgym/MonarchFreeHoverGust-v0", trials=2, seed=3, steps=6, env_kwargs=kw)
+    assert r.success.all() and not r.terminated.any()
+    assert np.all(r.settle_wingbeats == 1.0) and np.all(r.rate_settle_wingbeats == 1.0)
+    assert np.nanmax(r.attitude_error) < 1e-3 and np.nanmax(r.rate_error) < 1e-2
+    s = r.summary(bootstrap=20)
+    assert s["rate_settle_wingbeats_median"] == 1.0 and s["rate_settled"] == 2
+    assert s["criterion"]["attitude_tol_deg"] == 5.0 and s["criterion"]["rate_tol_rad_per_s"] == 0.1
