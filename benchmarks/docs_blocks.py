@@ -226,8 +226,59 @@ def block_free_hover() -> str:
     return "\n".join(lines)
 
 
+def free_hover_table_rows() -> list[dict]:
+    """The free hover table's rows (benchmarks/free_hover.py --table), one file per (regime, controller)."""
+    return [json.loads(p.read_text()) for p in sorted((RESULTS / "closed_loop" / "free_hover_table").glob("*-*.json"))]
+
+
+def free_hover_table_notes(rows: list[dict] | None = None) -> list[str]:
+    """What the free hover table's rows do not show: controllers not measured, and each row's CPU time."""
+    rows = free_hover_table_rows() if rows is None else rows
+    names = {r["controller"] for r in rows}
+    notes = []
+    if "mpc" not in names:
+        notes.append("MPC: not in the table yet (`load_controller` knew no `mpc` when it was run; "
+                     "`python benchmarks/free_hover.py --table --controllers mpc --write-docs` adds its rows).")
+    if not names - {"open-loop", "lqr", "mpc"}:
+        notes.append("RL: not in the table yet (`--model PATH.zip [--model-env-kwargs JSON]` adds a trained policy's rows).")
+    cpu = ", ".join(f"{r['regime']} {r['controller']} {r['cpu_s']:.0f} s" for r in rows)
+    if rows:
+        notes.append(f"CPU seconds per row ({rows[0]['trials']} trials, one core, process time): {cpu}.")
+    return notes
+
+
+def block_free_hover_table() -> str:
+    """The free hover's controller table, two regimes (flapgym.report.closed_loop renders it)."""
+    from flapgym.report.closed_loop import free_hover_table_markdown
+
+    rows = free_hover_table_rows()
+    if not rows:
+        return "(not measured yet: `python benchmarks/free_hover.py --table --write-docs`)"
+    return free_hover_table_markdown(rows, free_hover_table_notes(rows))
+
+
+def block_free_hover_ablation() -> str:
+    """The hard regime's parts one at a time (benchmarks/free_hover.py --ablation)."""
+    f = RESULTS / "closed_loop" / "free_hover_hard_ablation.json"
+    if not f.exists():
+        return "(not measured yet: `python benchmarks/free_hover.py --ablation lqr`)"
+    d = json.loads(f.read_text())
+    out = [d["what"] + ".", "", "| controller | case | success rate | terminated | wingbeats flown (median) | "
+           "position error RMS (mm) | attitude error RMS (deg) | J / J_trim |", "|---|---|---|---|---|---|---|---|"]
+    for ctrl, cases in d.items():
+        if not isinstance(cases, dict):
+            continue
+        for name, c in cases.items():
+            lo, hi = c["success_ci"]
+            out.append(f"| {ctrl} | {name} | {100 * c['success_rate']:.3g} % [{100 * lo:.1f}, {100 * hi:.1f}] | "
+                       f"{c['terminated']} / {c['trials']} | {c['wingbeats_flown_median']:.0f} | "
+                       f"{1e3 * c['position_error_rms']:.3g} | {c['attitude_error_rms_deg']:.3g} | {c['J_ratio']:.4f} |")
+    return "\n".join(out)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
-    "free-hover": block_free_hover,
+    "free-hover": block_free_hover, "free-hover-table": block_free_hover_table,
+    "free-hover-ablation": block_free_hover_ablation,
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
     "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,

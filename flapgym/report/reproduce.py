@@ -366,13 +366,29 @@ def _ci(ci, scale: float = 1.0, fmt: str = "{:.3g}") -> str:
     return " [" + ", ".join(fmt.format(v * scale) for v in ci) + "]"
 
 
+def _free_hover_table() -> tuple[str, dict[str, Any]]:
+    """The free hover's two-regime controller table shipped with flapgym (docs/closed_loop.md), as
+    markdown and data; the same in quick and full reports (a measurement, not re-flown here)."""
+    from flapgym.report.closed_loop import free_hover_table_markdown, shipped_free_hover_table
+
+    title = "### Free hover: open loop vs LQR vs MPC vs RL, default and hard regimes"
+    d = shipped_free_hover_table()
+    if d is None or not d.get("rows"):
+        return f"{title}\n\nNo shipped table in this installation.\n", {"included": False}
+    md = "\n".join([title, "", f"From `flapgym/data/closed_loop/free_hover_table.json` ({d['source']}).", "",
+                     free_hover_table_markdown(d["rows"], d.get("notes", ())), ""])
+    return md, {"included": True, "rows": d["rows"]}
+
+
 def sec_closed_loop(ctx) -> dict[str, Any]:
-    """The robustness protocol's table (docs/closed_loop.md) from a ``flapgym robustness --json`` file."""
+    """The robustness protocol's table (docs/closed_loop.md) from a ``flapgym robustness --json`` file,
+    and the free hover's two-regime table shipped with flapgym."""
     title = "## Closed-loop flight: open loop vs LQR vs learned controllers"
+    free_md, free_data = _free_hover_table()
     if ctx.get("closed_loop") is None:
         return {"md": f"{title}\n\nNot included: pass `--closed-loop FILE` (the output of `flapgym robustness "
-                      "--controller open-loop lqr MODEL.zip ... --trials 64 --seed 0 1 2 3 4 --json --plot DIR`).\n",
-                "data": {"included": False}, "figures": []}
+                      "--controller open-loop lqr MODEL.zip ... --trials 64 --seed 0 1 2 3 4 --json --plot DIR`).\n\n"
+                      + free_md, "data": {"included": False, "free_hover_table": free_data}, "figures": []}
     path, d = ctx["closed_loop"]  # read and checked by reproduce()
     results = d["results"] if "results" in d else {d["controller"]: d}
     rows = ["| controller | trials | success rate | settle (wingbeats / s, median) | position error RMS (cm) | "
@@ -395,8 +411,8 @@ def sec_closed_loop(ctx) -> dict[str, Any]:
     env = next(iter(results.values())).get("env", "")
     md = "\n".join([title, "", f"From `{path}` (`flapgym robustness`, env `{env}`; 95% confidence intervals in "
                      "brackets: Wilson for the success rate, bootstrap for the others; docs/closed_loop.md).", "",
-                     *rows, "", *[f"![robustness]({f})" for f in figs], ""])
-    data = {"included": True, "env": env,
+                     *rows, "", *[f"![robustness]({f})" for f in figs], "", free_md])
+    data = {"included": True, "env": env, "free_hover_table": free_data,
             "controllers": {n: {k: s.get(k) for k in ("trials", "success_rate", "success_ci", "settle_wingbeats_median",
                                                        "settle_s_median", "position_error_rms", "position_error_mean",
                                                        "J_ratio")} for n, s in results.items()}}

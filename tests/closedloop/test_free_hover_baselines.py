@@ -5,6 +5,7 @@ closed-loop multipliers it predicts (within 1e-3), and it holds the trim where o
 from __future__ import annotations
 
 import importlib.util
+import json
 from pathlib import Path
 
 import numpy as np
@@ -85,3 +86,36 @@ def test_cli_prints_the_attitude_column_on_a_free_env(capsys):
     assert rc == 0 and "attitude rms (deg)" in out
     row = [ln for ln in out.splitlines() if ln.strip().startswith("open-loop")][0]
     assert float(row.split()[-1]) > 5.0  # open loop tumbles: tens of degrees
+
+
+def test_table_rows_resume_from_their_records_and_pool_with_concat(tmp_path, monkeypatch):
+    """benchmarks/free_hover.py --table: a row's seeds are flown once, their records read back
+    bit for bit (a rerun flies nothing), and the row is the pooled RobustnessResult's summary."""
+    from flapgym.evaluation import robustness
+
+    b = _bench()
+    monkeypatch.setattr(b, "TABLE_DIR", tmp_path)
+    row = b.table_row("open-loop", "hard", [10, 11], 2, {})
+    parts = [b.load_result(tmp_path / "hard" / "open-loop" / f"seed-{s}.npz") for s in (10, 11)]
+    assert [p.seeds for p in parts] == [[10], [11]] and parts[0].rate_error.shape == (2, 120)
+    pooled = robustness.RobustnessResult.concat(parts).summary()
+    assert json.dumps({k: row[k] for k in pooled}) == json.dumps(pooled)
+    assert row["trials"] == 4 and row["seeds"] == [10, 11] and row["terminated"] == 4  # open loop tumbles
+
+    def no_flying(*a, **k):
+        raise AssertionError("a finished seed was flown again")
+
+    monkeypatch.setattr(robustness, "evaluate", no_flying)
+    again = b.table_row("open-loop", "hard", [10, 11], 2, {})
+    assert json.dumps(again) == json.dumps(row)
+
+
+def test_shipped_table_is_the_benchmark_rows():
+    """flapgym/data/closed_loop/free_hover_table.json (what the report shows) holds the rows of
+    benchmarks/results/closed_loop/free_hover_table/ (what docs/closed_loop.md shows)."""
+    from flapgym.report.closed_loop import TABLE_KEYS, shipped_free_hover_table
+
+    b = _bench()
+    d = shipped_free_hover_table()
+    want = [{"regime": r["regime"], **{k: r.get(k) for k in TABLE_KEYS}, "cpu_s": r["cpu_s"]} for r in b.table_rows()]
+    assert d is not None and d["rows"] == want

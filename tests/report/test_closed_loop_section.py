@@ -30,8 +30,26 @@ def test_closed_loop_section_tabulates_every_controller(tmp_path):
 
 def test_without_a_file_the_section_says_how_to_include_one(tmp_path):
     r = reproduce(tmp_path / "report", only=["closed_loop"], progress=False)
-    assert r["sections"]["closed_loop"] == {"included": False}
+    assert r["sections"]["closed_loop"]["included"] is False
     assert "--closed-loop FILE" in (tmp_path / "report" / "report.md").read_text()
+
+
+@pytest.mark.parametrize("with_file", [False, True])
+def test_the_free_hover_table_is_in_the_section_with_or_without_a_file(tmp_path, with_file):
+    """The shipped two-regime table (flapgym/data/closed_loop/free_hover_table.json) is rendered
+    as docs/closed_loop.md renders it, quick or full, with or without --closed-loop."""
+    from flapgym.report.closed_loop import free_hover_table_markdown, shipped_free_hover_table
+
+    f = None
+    if with_file:
+        f = tmp_path / "robustness.json"
+        f.write_text(json.dumps({"results": {"lqr": _summary("lqr", 1.0, 0.00116)}, "plot": None}))
+    r = reproduce(tmp_path / "report", only=["closed_loop"], closed_loop=f, progress=False)
+    md = (tmp_path / "report" / "report.md").read_text()
+    d = shipped_free_hover_table()
+    assert d is not None and {row["regime"] for row in d["rows"]} == {"default", "hard"}
+    assert free_hover_table_markdown(d["rows"], d["notes"]) in md
+    assert r["sections"]["closed_loop"]["free_hover_table"]["rows"] == d["rows"]
 
 
 def test_a_file_that_is_not_a_robustness_output_is_refused(tmp_path):
