@@ -83,9 +83,10 @@ def test_cli_prints_the_attitude_column_on_a_free_env(capsys):
     rc = main(["robustness", "--env", "flapgym/MonarchFreeHoverGust-v0", "--controller", "open-loop", "--trials", "2",
                "--num-envs", "2"])
     out = capsys.readouterr().out
-    assert rc == 0 and "attitude rms (deg)" in out
+    assert rc == 0 and "attitude rms (deg)" in out and "rate settle (wb)" in out
     row = [ln for ln in out.splitlines() if ln.strip().startswith("open-loop")][0]
     assert float(row.split()[-1]) > 5.0  # open loop tumbles: tens of degrees
+    assert row.split()[-2] == "nan"  # and never succeeds, so it has no rate settle
 
 
 def test_table_rows_resume_from_their_records_and_pool_with_concat(tmp_path, monkeypatch):
