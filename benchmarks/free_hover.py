@@ -45,6 +45,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import os
 import time
 from pathlib import Path
 
@@ -201,7 +202,7 @@ def table_row(spec: str, regime: str, seeds: list[int], trials: int, env_kwargs:
     row = pooled.summary()
     row["failures"] = failures(pooled)
     row.update(regime=regime, name=name, cpu_s=round(sum(cpu.values()), 1), cpu_s_per_seed=[cpu[s] for s in seeds],
-               cpu="core 0 (taskset -c 0), process CPU seconds")
+               cpu=f"process CPU seconds; this run's cores: {sorted(os.sched_getaffinity(0))}")
     atomic_write(TABLE_DIR / f"{regime}-{name}.json", json.dumps(row, indent=1) + "\n")
     return row
 
