@@ -75,3 +75,9 @@ flapgym/MonarchHoverGust-v0: &ars_gust
 # The free hover with kicks and gusts (22 actions incl. the left-right wing differences): the
 # LQR is the 12-state free-thorax design (docs/closed_loop.md, Free hover).
 flapgym/MonarchFreeHoverGust-v0: *ars_gust
+
+# The hard regime (doubled kicks, sensor noise, the insect +-10 % per episode): the same
+# residual RL on the free-thorax LQR, which is designed on the nominal insect. The observation
+# carries the previous (flown) action, so a linear policy can also feed it back: a linear filter
+# over wingbeats, which an integral correction of a steady lift error needs.
+flapgym/MonarchFreeHoverHard-v0: *ars_gust
