@@ -221,6 +221,28 @@ def _f(x, fmt="{:.3f}"):
     return "-" if x is None else fmt.format(x)
 
 
+def _label(label: str) -> str:
+    """A table's name for a controller: a trained model by its run folder (``RL ars-cruise-s100``)."""
+    return f"RL {Path(label).parent.name}" if str(label).endswith(".zip") else str(label)
+
+
+def _rl_spread(h: dict, names: list[str]) -> list[str]:
+    """The held-out line over the trained models: per-seed medians and worsts, their spread."""
+    med, worst = [], []
+    for n in names:
+        if not str(n).endswith(".zip"):
+            continue
+        v = [r["J_ratio"] for r in h["rows"][n]["speeds"].values() if r["J_ratio"] is not None]
+        if v:
+            med.append(float(np.median(v)))
+            worst.append(float(max(v)))
+    if len(med) < 2:
+        return []
+    return [f"- RL over its {len(med)} training seeds: median of the per-seed medians {np.median(med):.3f} "
+            f"(seeds {min(med):.3f}-{max(med):.3f}; goal <= 1.02), worst {np.median(worst):.3f} median over "
+            f"seeds (seeds {min(worst):.3f}-{max(worst):.3f}; goal <= 1.05)."]
+
+
 def markdown(out: Path) -> str:
     h = json.loads((out / "heldout.json").read_text()) if (out / "heldout.json").exists() else {"rows": {}, "optimizer": {}}
     tr = json.loads((out / "transitions.json").read_text()) if (out / "transitions.json").exists() else {}
@@ -232,7 +254,7 @@ def markdown(out: Path) -> str:
              "Held-out commanded speeds (not on the sweep's grid; abdomen undulating): steady J (mean of wingbeats "
              "101-150, command held, altitude band lifted) over the optimizer's J at exactly that speed; in brackets "
              "the mean forward speed error and climb rate (m/s) over the same wingbeats.", "",
-             "| U (m/s) | optimizer J | " + " | ".join(h["rows"][n]["label"] for n in names) + " |",
+             "| U (m/s) | optimizer J | " + " | ".join(_label(h["rows"][n]["label"]) for n in names) + " |",
              "|---|---|" + "---|" * len(names)]
     for U in speeds:
         cells = []
@@ -244,9 +266,10 @@ def markdown(out: Path) -> str:
     for n in names:
         v = [r["J_ratio"] for r in h["rows"][n]["speeds"].values() if r["J_ratio"] is not None]
         if v:
-            lines.append(f"- {h['rows'][n]['label']}: steady J / optimizer's median {np.median(v):.3f}, worst "
+            lines.append(f"- {_label(h['rows'][n]['label'])}: steady J / optimizer's median {np.median(v):.3f}, worst "
                          f"{max(v):.3f}; worst forward speed error "
                          f"{max(abs(r['speed_error']) for r in h['rows'][n]['speeds'].values()):.3f} m/s.")
+    lines += _rl_spread(h, names)
     if not tr:
         return "\n".join(lines)
     k = next(iter(tr.values()))
@@ -259,7 +282,7 @@ def markdown(out: Path) -> str:
               "| controller | success | settle (wingbeats, median of successes) | transition J / trim J (mean) | "
               "left the envelope | CPU s |", "|---|---|---|---|---|---|"]
     for tag, s in tr.items():
-        lines.append(f"| {s['label']} | {s['success_rate']:.3f} [{s['success_ci'][0]:.3f}, {s['success_ci'][1]:.3f}] | "
+        lines.append(f"| {_label(s['label'])} | {s['success_rate']:.3f} [{s['success_ci'][0]:.3f}, {s['success_ci'][1]:.3f}] | "
                      f"{_f(s['settle_wingbeats_median'], '{:g}')} [{_f(s['settle_wingbeats_ci'][0], '{:g}')}, "
                      f"{_f(s['settle_wingbeats_ci'][1], '{:g}')}] | {_f(s['transition_J_ratio_mean'])} "
                      f"[{_f(s['transition_J_ratio_ci'][0])}, {_f(s['transition_J_ratio_ci'][1])}] | "
