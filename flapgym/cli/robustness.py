@@ -31,7 +31,8 @@ def register(subparsers: Any) -> None:
         "robustness", help=_HELP,
         description=(
             "Runs N disturbed episodes of each controller (open-loop: the nominal gait every wingbeat; lqr: "
-            "the LQR on the wingbeat map; or a Stable-Baselines3 model .zip) on the batched vector env. A "
+            "the LQR on the wingbeat map; mpc: the two-wingbeat model-predictive expert, free hover envs only; or a "
+            "Stable-Baselines3 model .zip) on the batched vector env. A "
             f"trial succeeds when it stays in the flight envelope and, within {c.settle_within} wingbeats of "
             f"its last kick, reaches and keeps |e| <= {c.position_tol * 100:g} cm and |dv| <= {c.dv_tol:g} m/s "
             "per wingbeat to the end of the episode. See docs/closed_loop.md."
@@ -39,7 +40,7 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--env", default=DEFAULT_ENV, help=f"env id (default {DEFAULT_ENV})")
     p.add_argument("--controller", nargs="+", default=["open-loop"], metavar="C",
-                   help="open-loop, lqr or PATH_TO_MODEL.zip (several: one result each)")
+                   help="open-loop, lqr, mpc (free hover envs) or PATH_TO_MODEL.zip (several: one result each)")
     p.add_argument("--trials", type=int, default=64, help=f"episodes per controller, 1 to {MAX_TRIALS} (default 64)")
     p.add_argument("--seed", type=int, nargs="+", default=[0], metavar="S",
                    help=f"seed of the trials' disturbances, 0 to {MAX_SEED} (default 0); several: --trials each, pooled")
@@ -66,9 +67,15 @@ def run(args: argparse.Namespace) -> int:
         check_int("--seed", s, 0, MAX_SEED)
     check_out_dir("--plot", args.plot)  # before the trials fly
     for c in args.controller:  # a missing model file: before the other controllers fly
-        if c not in ("open-loop", "lqr") and not os.path.isfile(c):
+        if c not in ("open-loop", "lqr", "mpc") and not os.path.isfile(c):
             raise FlapgymValueError(f"--controller {c!r}: " + ("no such file" if c.endswith(".zip") else
-                                                               "not open-loop, lqr or a model .zip file"))
+                                                               "not open-loop, lqr, mpc or a model .zip file"))
+    if "mpc" in args.controller:
+        from flapgym.envs import FREE_IDS
+
+        if args.env not in FREE_IDS:
+            raise FlapgymValueError(f"--controller mpc flies the free hover envs ({', '.join(sorted(FREE_IDS))}), "
+                                    f"not --env {args.env}")
     if args.gust_std is not None:
         check_float("--gust-std", args.gust_std, 0.0, 10.0)
     for v in args.kick_speed or ():

@@ -27,8 +27,9 @@ the settle medians and J_ratio.
 On a free-thorax env (``flapgym/MonarchFreeHover-v0``, ``flapgym/MonarchFreeHoverGust-v0``) the
 record adds the attitude error (rad, the rotation angle from the trim's attitude at every
 boundary) and the summary ``attitude_error_rms_deg`` with its interval; ``J_ratio`` is over the
-trim's J flown from its orbit, and ``"lqr"`` is the free-thorax LQR
-(:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`).
+trim's J flown from its orbit, ``"lqr"`` is the free-thorax LQR
+(:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`) and ``"mpc"`` the two-wingbeat MPC expert
+(:mod:`flapgym.baselines.mpc`, free hover envs only).
 """
 
 from __future__ import annotations
@@ -118,8 +119,9 @@ def _sb3_class(path: Path):
 
 
 def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
-    """(name, controller) for ``"open-loop"``, ``"lqr"``, a path to an SB3 model zip, or an
-    object with ``predict``."""
+    """(name, controller) for ``"open-loop"``, ``"lqr"``, ``"mpc"`` (the free hover envs only:
+    :class:`flapgym.baselines.mpc.MPCController` on the free-thorax LQR), a path to an SB3 model
+    zip, or an object with ``predict``."""
     if hasattr(spec, "predict"):
         return type(spec).__name__, spec
     s = str(spec)
@@ -132,6 +134,10 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
         if eng.options.body == "free":
             return s, design_lqr(eng.insect, eng.ref_gait, inputs=FREE_ENV_INPUTS, body="free").controller(env)
         return s, design_lqr(eng.insect, eng.ref_gait, task=eng.task.name).controller(env)
+    if s == "mpc":
+        from flapgym.baselines.mpc import MPCController
+
+        return s, MPCController(env)
     p = Path(s)
     if p.suffix == ".zip" and p.is_file():
         cls = _sb3_class(p)
@@ -143,7 +149,7 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
                 f"controller {p}: the model's spaces (obs {tuple(model.observation_space.shape)}, action "
                 f"{tuple(model.action_space.shape)}) do not match the env's (obs {want}, action ({eng.action_dim},))")
         return f"{p.parent.name}/{p.name}", model  # the run folder names it: best_model.zip of which run
-    raise FlapgymValueError(f"controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
+    raise FlapgymValueError(f"controller must be 'open-loop', 'lqr', 'mpc' or a path to an SB3 model .zip, got {s!r}")
 
 
 @dataclass(frozen=True, eq=False)

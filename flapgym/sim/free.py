@@ -134,31 +134,35 @@ def state_parts(y: Any) -> dict[str, np.ndarray]:
 def retract(y: Any, delta: Any) -> np.ndarray:
     """The state ``y`` (21,) moved by tangent coordinates ``delta`` (12,): x + dx,
     ``R exp(hat(dR))`` (dR in the thorax frame), v + dv, W + dW; with the passive abdomen
-    ``y`` (23,) and ``delta`` (14,), theta_A + dtheta_A and theta_A' + dtheta_A' too."""
+    ``y`` (23,) and ``delta`` (14,), theta_A + dtheta_A and theta_A' + dtheta_A' too. Leading
+    axes broadcast (``y`` (..., 21) and ``delta`` (..., 12) -> (..., 21)), row by row the same
+    numbers."""
     y = np.asarray(y, dtype=float)
     nt = tangent_size(y)
     p = state_parts(y)
     d = np.asarray(delta, dtype=float)
-    if d.shape != (nt,):
-        raise FlapgymValueError(f"delta must have shape ({nt},), got {d.shape}")
-    out = np.zeros(y.shape[-1])
-    out[FREE_X:FREE_X + 3] = p["x"] + d[0:3]
-    out[FREE_R:FREE_R + 9] = (p["R"] @ expm_so3(d[3:6])).ravel()
-    out[FREE_V:FREE_V + 3] = p["v"] + d[6:9]
-    out[FREE_W:FREE_W + 3] = p["omega"] + d[9:12]
-    out[FREE_SIZE:] = y[FREE_SIZE:] + d[TANGENT_SIZE:]
+    if d.ndim < 1 or d.shape[-1] != nt:
+        raise FlapgymValueError(f"delta must have shape ({nt},) (or (..., {nt})), got {d.shape}")
+    out = np.zeros(np.broadcast_shapes(y.shape[:-1], d.shape[:-1]) + (y.shape[-1],))
+    out[..., FREE_X:FREE_X + 3] = p["x"] + d[..., 0:3]
+    out[..., FREE_R:FREE_R + 9] = (p["R"] @ expm_so3(d[..., 3:6])).reshape(out.shape[:-1] + (9,))
+    out[..., FREE_V:FREE_V + 3] = p["v"] + d[..., 6:9]
+    out[..., FREE_W:FREE_W + 3] = p["omega"] + d[..., 9:12]
+    out[..., FREE_SIZE:] = y[..., FREE_SIZE:] + d[..., TANGENT_SIZE:]
     return out
 
 
 def difference(y0: Any, y1: Any) -> np.ndarray:
     """Tangent coordinates (12,; 14 with the passive abdomen) from ``y0`` to ``y1``:
     ``retract(y0, difference(y0, y1)) == y1``; the attitude part is ``log(R0^T R1)`` (thorax frame
-    of y0; rotations below pi)."""
+    of y0; rotations below pi). Leading axes broadcast, as :func:`retract`'s."""
     y0 = np.asarray(y0, dtype=float)
     y1 = np.asarray(y1, dtype=float)
     if tangent_size(y0) != tangent_size(y1):
         raise FlapgymValueError(f"difference of free states of different sizes: {y0.shape[-1]} and {y1.shape[-1]}")
     a = state_parts(y0)
     b = state_parts(y1)
-    return np.concatenate([b["x"] - a["x"], logm_so3(a["R"].T @ b["R"]), b["v"] - a["v"], b["omega"] - a["omega"],
-                           y1[FREE_SIZE:] - y0[FREE_SIZE:]])
+    parts = (b["x"] - a["x"], logm_so3(np.swapaxes(a["R"], -1, -2) @ b["R"]), b["v"] - a["v"],
+             b["omega"] - a["omega"], y1[..., FREE_SIZE:] - y0[..., FREE_SIZE:])
+    lead = np.broadcast_shapes(*(q.shape[:-1] for q in parts))
+    return np.concatenate([np.broadcast_to(q, lead + q.shape[-1:]) for q in parts], axis=-1)
