@@ -59,25 +59,24 @@ checked with it (tests/closedloop/test_mpc.py).
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from flapgym.errors import FlapgymValueError
 from flapgym.model.gait import kin_rows
 
-__all__ = ["MPCController", "DEFAULT_ITERATIONS", "FD_STEP", "ENERGY_WEIGHT", "TRUST", "DV_SCALE"]
+__all__ = ["MPCController", "DEFAULT_ITERATIONS", "FD_STEP", "ENERGY_WEIGHT", "TRUST"]
 
-#: Gauss-Newton iterations per wingbeat (each one batched simulator call)
-DEFAULT_ITERATIONS = 2
+#: Gauss-Newton iterations per wingbeat (each one batched simulator call; a second one moves the
+#: plan's cost by about 1e-5 of it from the warm start: benchmarks/free_mpc.py --timing)
+DEFAULT_ITERATIONS = 1
 #: forward-difference step of the inputs (action units: 1e-2 is 1e-3 of a parameter's interval)
 FD_STEP = 1e-2
 #: weight of (J_1 + J_2) / J_trim in the plan's cost
 ENERGY_WEIGHT = 0.01
 #: largest change of an input per iteration (action units)
 TRUST = 0.5
-#: scale of the velocity change per wingbeat in the cost (m/s; None: no such term)
-DV_SCALE = None
 
 
 def _number(name: str, v: Any, lo: float, hi: float, *, integer: bool = False, lo_open: bool = False) -> float:
@@ -106,8 +105,7 @@ class MPCController:
     """
 
     def __init__(self, env: Any, design: Any = None, *, iterations: int = DEFAULT_ITERATIONS,
-                 energy_weight: float = ENERGY_WEIGHT, fd_step: float = FD_STEP, trust: float = TRUST,
-                 dv_scale: float | None = DV_SCALE):
+                 energy_weight: float = ENERGY_WEIGHT, fd_step: float = FD_STEP, trust: float = TRUST):
         from flapgym.baselines.lqr import FREE_ENV_INPUTS, LQRController, design_lqr
         from flapgym.sim import Simulator
 
@@ -119,12 +117,6 @@ class MPCController:
         self.energy_weight = float(_number("energy_weight", energy_weight, 0.0, 1e6))
         self.fd_step = float(_number("fd_step", fd_step, 0.0, 0.1, lo_open=True))
         self.trust = float(_number("trust", trust, 0.0, 2.0, lo_open=True))
-        #: the velocity-change weight diag(0, 0, dv_scale^-2 on v, 0) (None: no such term)
-        self.Dv = None
-        if dv_scale is not None:
-            w = np.zeros(12)
-            w[6:9] = float(_number("dv_scale", dv_scale, 0.0, 10.0, lo_open=True)) ** -2.0
-            self.Dv = np.diag(w)
         if design is None:
             design = design_lqr(eng.insect, eng.ref_gait, inputs=FREE_ENV_INPUTS, body="free")
         if getattr(design, "body", None) != "free":
@@ -198,17 +190,14 @@ class MPCController:
         ok = res.ok & np.all(np.isfinite(out), axis=1)
         return np.where(ok[:, None], out, np.nan), np.where(ok, res.J, np.nan), ok
 
-    def stage_cost(self, s0: np.ndarray, s1: np.ndarray, s2: np.ndarray, u0: np.ndarray, u1: np.ndarray,
-                   J1: np.ndarray, J2: np.ndarray) -> np.ndarray:
+    def stage_cost(self, s1: np.ndarray, s2: np.ndarray, u0: np.ndarray, u1: np.ndarray, J1: np.ndarray,
+                   J2: np.ndarray) -> np.ndarray:
         """The plan's cost (module docstring) per row."""
         def quad(x, M):
             return np.einsum("ni,ij,nj->n", x, M, x)
 
-        c = (quad(s1, self.Q) + quad(s2, self.P) + quad(u0, self.R) + quad(u1, self.R)
-             + self.energy_weight * (J1 + J2) / self.J_trim)
-        if self.Dv is not None:
-            c = c + quad(s1 - s0, self.Dv) + quad(s2 - s1, self.Dv)
-        return c
+        return (quad(s1, self.Q) + quad(s2, self.P) + quad(u0, self.R) + quad(u1, self.R)
+                + self.energy_weight * (J1 + J2) / self.J_trim)
 
     def plan_cost(self, obs: np.ndarray, u0: np.ndarray, u1: np.ndarray) -> np.ndarray:
         """The cost (N,) of plans (u0, u1) (N, m) from observations (N, obs_dim), both wingbeats
@@ -216,7 +205,7 @@ class MPCController:
         s0 = self.states(obs)
         s1, J1, ok1 = self.fly(s0, u0)
         s2, J2, ok2 = self.fly(np.where(ok1[:, None], s1, 0.0), u1)
-        c = self.stage_cost(s0, s1, s2, np.atleast_2d(u0), np.atleast_2d(u1), J1, J2)
+        c = self.stage_cost(s1, s2, np.atleast_2d(u0), np.atleast_2d(u1), J1, J2)
         return np.where(ok1 & ok2 & np.isfinite(c), c, np.inf)
 
     def lqr_plan(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -291,9 +280,6 @@ class MPCController:
             c2 = f1[i] + A @ (f0[i] - s1g[i])  # s_2 = c2 + A B0 d0 + B1 d1
             # the cost's quadratic terms as (weight, d residual / d (d0, d1), residual at d = 0)
             terms = [(self.Q, np.hstack([B0[i], Z]), f0[i]), (self.P, np.hstack([AB0, B1[i]]), c2)]
-            if self.Dv is not None:  # the velocity changes s_1 - s_0 and s_2 - s_1
-                terms += [(self.Dv, np.hstack([B0[i], Z]), f0[i] - s0[i]),
-                          (self.Dv, np.hstack([AB0 - B0[i], B1[i]]), c2 - f0[i])]
             u = np.r_[u0[i], u1[i]]
             H = np.kron(np.eye(2), R)
             g = H @ u + 0.5 * wJ * np.r_[j0[i], j1[i]]

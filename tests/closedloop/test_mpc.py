@@ -62,7 +62,7 @@ def test_linear_regime_without_energy_the_first_action_is_the_lqr(setup):
     from flapgym.baselines.mpc import MPCController
 
     venv, mpc, obs = setup
-    lin = MPCController(venv, mpc.design, energy_weight=0.0, dv_scale=None, iterations=2)
+    lin = MPCController(venv, mpc.design, energy_weight=0.0, iterations=2)
     eng = mpc.engine
     o = np.array(obs, dtype=float)
     o[:, 0] += np.array([1.0, -1.0, 0.5]) * 2e-3 / eng.v_ref  # 2 mm/s: the bounds far, the map near linear
@@ -95,7 +95,7 @@ def test_bad_settings_name_the_field(setup):
 
     venv, mpc, _ = setup
     for kw, field in (({"iterations": 0}, "iterations"), ({"energy_weight": -1.0}, "energy_weight"),
-                      ({"fd_step": 0.0}, "fd_step"), ({"trust": math.nan}, "trust"), ({"dv_scale": -1e-3}, "dv_scale")):
+                      ({"fd_step": 0.0}, "fd_step"), ({"trust": math.nan}, "trust")):
         with pytest.raises(FlapgymValueError, match=field):
             MPCController(venv, mpc.design, **kw)
 
