@@ -226,8 +226,51 @@ def block_free_hover() -> str:
     return "\n".join(lines)
 
 
+def _pct(p: list, digits: int = 2) -> str:
+    """The 50 and 99 percentiles of a [50, 90, 99, ...] list in m/s, as "a / b" in mm/s."""
+    return f"{1e3 * p[0]:.{digits}f} / {1e3 * p[2]:.{digits}f}"
+
+
+def block_free_mpc() -> str:
+    """The free hover's MPC expert against the LQR and open loop (benchmarks/free_mpc.py)."""
+    b = _json("closed_loop/free_mpc.json")
+    t, pr = b["timing"], b["protocol"]
+    c = pr["controllers"]
+    lines = [f"| `{b['env']}`, seed {pr['seed']} | trials | success rate | terminated | position error RMS (mm) | "
+             "attitude error RMS (deg) | settle (wingbeats, median) | J / J_trim | trials failing on a late dv |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, key in (("open loop", "open-loop"), ("LQR", "lqr"), ("MPC", "mpc")):
+        r = c[key]
+        ci = r["success_ci"]
+        st = r["settle_wingbeats_median"]
+        lines.append(f"| {name} | {pr['trials']} | {100 * r['success_rate']:.3g} % [{100 * ci[0]:.1f}, {100 * ci[1]:.1f}] | "
+                     f"{r['terminated']} | {1e3 * r['position_error_rms']:.3g} | {r['attitude_error_rms_deg']:.3g} | "
+                     f"{'-' if st is None or st != st else f'{st:.0f}'} | {r['J_ratio']:.4f} | "
+                     f"{r['failures']['trials_with_a_late_dv_exceedance']} |")
+    lq, mp = t["lqr"], t["mpc"]
+    cv = t["plan_cost_by_iterations"]
+    gain = max(1.0 - m / l for m, l in zip(cv["mpc_1"], cv["lqr"]))
+    w = b["why"]["dv_m_per_s_percentiles_50_90_99_99.9"]
+    lines += ["", f"- CPU per wingbeat per trial (core {', '.join(map(str, t['cpus']))}, {t['trials']} trials flown "
+              f"together, {t['wingbeats']} wingbeats, with the env's step): LQR {1e3 * lq['with_env_step_cpu_s_per_wingbeat_per_trial']:.2f} ms, "
+              f"MPC {1e3 * mp['with_env_step_cpu_s_per_wingbeat_per_trial']:.1f} ms ({t['ratio_with_env_step']:.1f} times; "
+              f"{t['mpc_iterations']} iteration, {t['sim_rows_per_trial_per_wingbeat']} simulated wingbeats per trial "
+              f"and wingbeat).",
+              f"- Off the orbit (a 0.047 m/s velocity kick, a 0.71 rad/s rate kick, a 5.4 mm position error) the MPC's "
+              f"two-wingbeat plan costs at most {100 * gain:.2g} % less than the LQR's flown over the same two wingbeats; "
+              + ("it costs no more in each (the optimisation's identity)." if all(m <= l for m, l in zip(cv["mpc_1"], cv["lqr"]))
+                 else "it costs MORE in some: the optimisation's identity fails."),
+              "- |dv| per wingbeat after the settle deadline, 50 / 99 percentiles (mm/s): the protocol's LQR "
+              + _pct(c["lqr"]["failures"]["late_dv_m_per_s_percentiles_50_90_99_max"])
+              + ", MPC " + _pct(c["mpc"]["failures"]["late_dv_m_per_s_percentiles_50_90_99_max"])
+              + "; the LQR's linear closed loop under the same gusts " + _pct(w["lqr_linear"])
+              + ", the linear MPC told this wingbeat's wind " + _pct(w["mpc_linear_knowing_this_wingbeats_wind"], 3)
+              + ", told the previous wingbeat's " + _pct(w["mpc_linear_knowing_the_previous_wingbeats_wind"]) + "."]
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
-    "free-hover": block_free_hover,
+    "free-hover": block_free_hover, "free-mpc": block_free_mpc,
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
     "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,

@@ -69,7 +69,7 @@ from flapgym.model.gait import kin_rows
 __all__ = ["MPCController", "DEFAULT_ITERATIONS", "FD_STEP", "ENERGY_WEIGHT", "TRUST"]
 
 #: Gauss-Newton iterations per wingbeat (each one batched simulator call; a second one moves the
-#: plan's cost by about 1e-5 of it from the warm start: benchmarks/free_mpc.py --timing)
+#: plan's cost by less than 1e-5 of it: benchmarks/free_mpc.py --timing)
 DEFAULT_ITERATIONS = 1
 #: forward-difference step of the inputs (action units: 1e-2 is 1e-3 of a parameter's interval)
 FD_STEP = 1e-2
