@@ -247,6 +247,10 @@ def block_free_mpc() -> str:
                      f"{r['terminated']} | {1e3 * r['position_error_rms']:.3g} | {r['attitude_error_rms_deg']:.3g} | "
                      f"{'-' if st is None or st != st else f'{st:.0f}'} | {r['J_ratio']:.4f} | "
                      f"{r['failures']['trials_with_a_late_dv_exceedance']} |")
+    if "paired_lqr_mpc" in c:
+        pa = c["paired_lqr_mpc"]
+        lines += ["", f"Paired on the same {pr['trials']} trials: both succeed in {pa['both']}, only the LQR in "
+                  f"{pa['lqr_only']}, only the MPC in {pa['mpc_only']}, neither in {pa['neither']}."]
     lq, mp = t["lqr"], t["mpc"]
     cv = t["plan_cost_by_iterations"]
     gain = max(1.0 - m / l for m, l in zip(cv["mpc_1"], cv["lqr"]))

@@ -11,7 +11,8 @@
    Each controller's summary is written as soon as it is done
    (``benchmarks/results/closed_loop/free_mpc_<controller>.json``); a rerun skips the controllers
    whose file already holds the same trials, seed and settings (an interrupted run loses nothing
-   finished). The comparison, the timing and the failures' cause (the late |dv| exceedances) go to
+   finished). The comparison (and the LQR's and the MPC's successes paired trial by trial), the
+   timing and the failures' cause (the late |dv| exceedances) go to
    ``benchmarks/results/closed_loop/free_mpc.json``.
 3. ``--why``: the failures' cause on the linear closed loop (:func:`why`)::
 
@@ -169,6 +170,7 @@ def protocol(trials: int, seed: int) -> dict:
         out = res.summary()
         out["cpu_s"] = round(time.process_time() - t0, 1)
         out["failures"] = late_dv(res)
+        out["success_per_trial"] = [bool(x) for x in res.success]
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(out, indent=1) + "\n")
         rows[name] = out
@@ -181,7 +183,13 @@ def protocol(trials: int, seed: int) -> dict:
     keys = ("success_rate", "success_ci", "terminated", "position_error_rms", "position_error_rms_ci",
             "attitude_error_rms_deg", "attitude_error_rms_deg_ci", "settle_wingbeats_median", "J_ratio", "cpu_s",
             "failures")
-    return {n: {k: r.get(k) for k in keys} for n, r in rows.items()}
+    table = {n: {k: r.get(k) for k in keys} for n, r in rows.items()}
+    a, b = (np.array(rows[n].get("success_per_trial", []), bool) for n in ("lqr", "mpc"))
+    if a.size == b.size == trials:  # the same trials (seeds): paired
+        table["paired_lqr_mpc"] = {"both": int(np.sum(a & b)), "lqr_only": int(np.sum(a & ~b)),
+                                   "mpc_only": int(np.sum(~a & b)), "neither": int(np.sum(~a & ~b))}
+        print(f"paired success on the same trials: {table['paired_lqr_mpc']}")
+    return table
 
 
 def main(argv=None) -> int:

@@ -18,12 +18,12 @@ Design (docs/closed_loop.md, Free hover), with the reasons:
 - **Decision variables.** The corrections u_0, u_1 of the two wingbeats on the LQR's inputs
   (:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`: beta, phi_m, theta_0, dphi_m, dtheta_0), in the
   env's action coordinates and bounded as its action space ([-1, 1]); every other action entry is 0
-  (the trim's value). Why not all 22: the trim sits on the bounds of f, phi_0, theta_m, psi_0 and
-  the abdomen's and thorax's amplitudes (a correction could move them one way only, and the
-  one-sided ones are where a saturating map has no derivative), and each input costs one more
-  simulated wingbeat per row and horizon wingbeat: the five the LQR stabilises the map with
-  make the 12-state map controllable (``flapgym lqr --body free``), at 12 rows per env row per
-  iteration instead of 46.
+  (the trim's value). Why not all 22: 11 of the 18 symmetric parameters of the trim sit on a bound
+  of the action space (f, phi_K, phi_0, theta_m, psi_m and the thorax's and the abdomen's three),
+  where a correction moves one way only and the map has no derivative, and each input costs one
+  more simulated wingbeat per env row and horizon wingbeat: the five the LQR stabilises the
+  12-state map with (``flapgym lqr --body free``) take 12 rows per env row and iteration, all 22
+  would take 46.
 - **Cost** of a plan, with s_1, s_2 the predicted states at the two boundaries::
 
       s_1' Q s_1 + s_2' P s_2 + u_0' R_a u_0 + u_1' R_a u_1 + energy_weight (J_1 + J_2) / J_trim
@@ -32,9 +32,10 @@ Design (docs/closed_loop.md, Free hover), with the reasons:
   Riccati solution as the terminal weight (the infinite-horizon cost-to-go of the linear map, so
   without the energy term, bounds and nonlinearity the plan's first wingbeat is the LQR's action
   exactly), R_a the LQR's input weight in action units, J_k eq 19's J of wingbeat k and J_trim the
-  trim's (flown from its orbit). The energy weight is small by default (0.01: 1 % more J costs as
-  much as 0.5 mm of position error at one boundary): the trim is J-optimal among the periodic
-  gaits, and a large weight trades position for energy.
+  trim's (flown from its orbit). The energy weight is small by default (0.01: 1 % more J in one
+  wingbeat costs as much as 0.05 mm of position error at the first boundary): the trim is
+  J-optimal among the periodic gaits, so near it the energy term can only pull the plan off the
+  trim (from the orbit by 5e-5 action units at 0.01, 5e-3 at 1).
 - **Solver.** Gauss-Newton SQP in multiple-shooting form, :data:`DEFAULT_ITERATIONS` iterations
   per wingbeat. Each iteration flies ONE batched :meth:`flapgym.sim.Simulator.run` (model
   "free", the env's tolerance; rows independent): for every env row, the first wingbeat from the
