@@ -269,7 +269,9 @@ def block_free_mpc() -> str:
               + ", MPC " + _pct(c["mpc"]["failures"]["late_dv_m_per_s_percentiles_50_90_99_max"])
               + "; the LQR's linear closed loop under the same gusts " + _pct(w["lqr_linear"])
               + ", the linear MPC told this wingbeat's wind " + _pct(w["mpc_linear_knowing_this_wingbeats_wind"], 3)
-              + ", told the previous wingbeat's " + _pct(w["mpc_linear_knowing_the_previous_wingbeats_wind"]) + "."]
+              + ", told the previous wingbeat's " + _pct(w["mpc_linear_knowing_the_previous_wingbeats_wind"])
+              + "; the gust's unforeseeable part (its push that no controller seeing only past wingbeats can cancel) "
+              + _pct(w["unforeseeable_floor"]) + f", {1e3 * w['unforeseeable_floor'][3]:.2f} at 99.9 %."]
     return "\n".join(lines)
 
 

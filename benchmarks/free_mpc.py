@@ -95,7 +95,9 @@ def why() -> dict:
     wingbeat's wind it cancels nearly all of |dv|; told the previous wingbeat's (what an observer
     of the state can know: the wind shows in the state only after the wingbeat it blew in) |dv| is
     larger than the LQR's, as the AR(1) gust's change per wingbeat (sigma sqrt(1 - rho^2)) is what
-    makes it."""
+    makes it. The floor: |G_v (w - rho w_prev)|, the velocity change of the gust's part that the
+    previous wingbeats do not predict (a controller that cancelled everything else would still
+    see it)."""
     from flapgym.baselines.lqr import FREE_ENV_INPUTS, design_lqr
     from flapgym.envs.free_hover import FREE_TRIM_TASK
     from flapgym.envs.gust import optimizer_gait
@@ -116,6 +118,9 @@ def why() -> dict:
         for _ in range(n):
             w_prev = w
             w = rho * w + np.sqrt(1 - rho ** 2) * sigma * rng.standard_normal(3) * np.array([1.0, 0.0, 1.0])
+            if control is None:  # the floor: the part of the gust's push no causal controller can foresee
+                dv.append(np.linalg.norm((G @ (w - rho * w_prev))[6:9]))
+                continue
             s1 = A @ s + B @ control(s, w, w_prev) + G @ w
             dv.append(np.linalg.norm(s1[6:9] - s[6:9]))
             s = s1
@@ -129,7 +134,8 @@ def why() -> dict:
     return {"dv_m_per_s_percentiles_50_90_99_99.9": {
         "lqr_linear": run(lambda s, w, wp: -K @ s),
         "mpc_linear_knowing_this_wingbeats_wind": run(lambda s, w, wp: mpc_known(s, w)),
-        "mpc_linear_knowing_the_previous_wingbeats_wind": run(lambda s, w, wp: mpc_known(s, wp))},
+        "mpc_linear_knowing_the_previous_wingbeats_wind": run(lambda s, w, wp: mpc_known(s, wp)),
+        "unforeseeable_floor": run(None)},
             "wingbeats": 20000, "gust_sigma_m_per_s": 0.5e-3, "gust_rho": 0.9}
 
 
@@ -220,7 +226,8 @@ def main(argv=None) -> int:
         print(f"linear closed loop under the AR(1) gust, |dv| per wingbeat 50/90/99/99.9 %: LQR "
               f"{', '.join(f'{x:.2e}' for x in p['lqr_linear'])}; MPC told this wingbeat's wind "
               f"{', '.join(f'{x:.2e}' for x in p['mpc_linear_knowing_this_wingbeats_wind'])}; told the previous "
-              f"wingbeat's {', '.join(f'{x:.2e}' for x in p['mpc_linear_knowing_the_previous_wingbeats_wind'])}",
+              f"wingbeat's {', '.join(f'{x:.2e}' for x in p['mpc_linear_knowing_the_previous_wingbeats_wind'])}; "
+              f"floor {', '.join(f'{x:.2e}' for x in p['unforeseeable_floor'])}",
               flush=True)
     if a.trials:
         out["protocol"] = {"trials": a.trials, "seed": a.seed, "controllers": protocol(a.trials, a.seed)}
