@@ -38,7 +38,8 @@ the rotation angle of R0^T R from the trim's attitude R0) and the angular-veloci
 - summary keys ``attitude_error_rms_deg`` (over every recorded boundary), ``rate_settle_wingbeats_median``
   (over the successful trials whose rate settles) and ``rate_settled`` (trials whose rate settles),
   with 95 % bootstrap intervals; ``J_ratio`` is over the trim's J flown from its orbit, and
-  ``"lqr"`` is the free-thorax LQR (:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`).
+  ``"lqr"`` is the free-thorax LQR (:data:`flapgym.baselines.lqr.FREE_ENV_INPUTS`) and ``"mpc"``
+  the two-wingbeat MPC expert (:mod:`flapgym.baselines.mpc`, free hover envs only).
 
 The criterion's own numbers are under ``criterion`` (``attitude_tol_deg`` and
 ``rate_tol_rad_per_s`` apply on free-thorax envs only).
@@ -147,8 +148,9 @@ def _sb3_class(path: Path):
 
 
 def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
-    """(name, controller) for ``"open-loop"``, ``"lqr"``, a path to an SB3 model zip, or an
-    object with ``predict``."""
+    """(name, controller) for ``"open-loop"``, ``"lqr"``, ``"mpc"`` (the free hover envs only:
+    :class:`flapgym.baselines.mpc.MPCController` on the free-thorax LQR), a path to an SB3 model
+    zip, or an object with ``predict``."""
     if hasattr(spec, "predict"):
         return type(spec).__name__, spec
     s = str(spec)
@@ -158,6 +160,10 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
         from flapgym.envs.residual import lqr_controller
 
         return s, lqr_controller(_engine(env))
+    if s == "mpc":
+        from flapgym.baselines.mpc import MPCController
+
+        return s, MPCController(env)
     p = Path(s)
     if p.suffix == ".zip" and p.is_file():
         cls = _sb3_class(p)
@@ -178,7 +184,7 @@ def load_controller(spec: Any, env: Any) -> tuple[str, Any]:
             raise FlapgymValueError(f"controller {p}: trained with residual={trained!r} (its run's config.yml), "
                                     f"flown on an env with residual={flown!r}; fly it on the plain env")
         return name, model
-    raise FlapgymValueError(f"controller must be 'open-loop', 'lqr' or a path to an SB3 model .zip, got {s!r}")
+    raise FlapgymValueError(f"controller must be 'open-loop', 'lqr', 'mpc' or a path to an SB3 model .zip, got {s!r}")
 
 
 @dataclass(frozen=True, eq=False)
