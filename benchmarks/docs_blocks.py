@@ -170,9 +170,8 @@ def block_rl_runs() -> str:
     return "\n".join(out)
 
 
-def block_robustness_rl() -> str:
-    """Open loop, LQR and the three ARS gust controllers on the same 320 trials."""
-    rob = _json("closed_loop/robustness_default_320.json")["results"]
+def _robustness_rows(rob: dict, residual: bool = False) -> str:
+    """The protocol's table rows (flapgym robustness --json results), RL rows named by seed."""
     label = {"open-loop": "open loop (optimizer gait)", "lqr": "LQR (beta, phi_m, theta_0)"}
     rows = ["| controller | success rate | settle (wingbeats / s, median) | position error RMS (cm) | "
             "position error mean (cm) | J / J_nominal |", "|---|---|---|---|---|---|"]
@@ -180,9 +179,10 @@ def block_robustness_rl() -> str:
     def ci(v, scale=100.0, fmt="{:.3g}"):
         return "[" + ", ".join(fmt.format(x * scale) for x in v) + "]"
 
+    kind = "residual ARS (LQR + linear correction)" if residual else "ARS linear"
     for k, s in rob.items():
         seed = re.search(r"-s(\d+)", k)
-        name = label.get(k) or (f"ARS linear, seed {seed.group(1)}" if seed else k)
+        name = label.get(k) or (f"{kind}, seed {seed.group(1)}" if seed else k)
         sr = 100 * s["success_rate"]
         rows.append(f"| {name} | {sr:.3g} % {ci(s['success_ci'], 100, '{:.1f}')} | "
                     f"{s['settle_wingbeats_median']:.0f} / {s['settle_s_median']:.2f} | "
@@ -190,6 +190,19 @@ def block_robustness_rl() -> str:
                     f"{100 * s['position_error_mean']:.3g} {ci(s['position_error_mean_ci'])} | "
                     f"{s['J_ratio']:.4f} {ci(s['J_ratio_ci'], 1, '{:.4f}')} |")
     return "\n".join(rows)
+
+
+def block_robustness_rl() -> str:
+    """Open loop, LQR and the three ARS gust controllers on the same 320 trials."""
+    return _robustness_rows(_json("closed_loop/robustness_default_320.json")["results"])
+
+
+def block_robustness_residual() -> str:
+    """The LQR and the three residual ARS gust controllers (LQR + learned correction), 320 trials."""
+    f = RESULTS / "closed_loop" / "robustness_residual_320.json"
+    if not f.exists():
+        return "(not measured yet: see the commands above)"
+    return _robustness_rows(json.loads(f.read_text())["results"], residual=True)
 
 
 def block_cruise() -> str:
@@ -331,6 +344,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
     "main-job": block_main_job,
     "results": block_results, "rl-runs": block_rl_runs, "robustness-rl": block_robustness_rl,
+    "robustness-residual": block_robustness_residual,
     "cruise": block_cruise,
 }
 
