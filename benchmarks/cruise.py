@@ -130,13 +130,15 @@ def transitions_one(name: str, seed: int, trials: int) -> dict:
         K = 150
         E = np.full((trials, K), np.nan)
         J = np.full((trials, K), np.nan)
+        ret = np.zeros(trials)
         alive = np.ones(trials, bool)
         term = np.zeros(trials, bool)
         starts = np.ones(trials, bool)
         for k in range(K):
             a, _ = c.predict(obs, episode_start=starts, deterministic=True)
             starts[:] = False
-            obs, _, te, tr, info = venv.step(a)
+            obs, rew, te, tr, info = venv.step(a)
+            ret[alive] += rew[alive]
             E[alive, k] = info["speed_error"][alive]
             J[alive, k] = info["J"][alive]
             term |= te & alive
@@ -153,7 +155,8 @@ def transitions_one(name: str, seed: int, trials: int) -> dict:
         recs.append({"U_a": float(U_a[i]), "U_b": float(U_b[i]), "step_at": li, "terminated": bool(term[i]),
                      "settle_wingbeats": None if term[i] else settle,
                      "transition_J_ratio": None if term[i] else float(np.mean(J[i, li:li + WINDOW]) / J_star[i]),
-                     "success": bool(not term[i] and settle is not None and settle <= WINDOW)})
+                     "success": bool(not term[i] and settle is not None and settle <= WINDOW),
+                     "return": float(ret[i])})
     return {"controller": name, "label": label, "seed": seed, "trials": recs}
 
 
@@ -214,11 +217,26 @@ def summarise(parts) -> dict:
             "settle_wingbeats_ci": _boot(sw, np.median, rng),
             "transition_J_ratio_mean": float(np.mean(jr)) if jr.size else None,
             "transition_J_ratio_ci": _boot(jr, np.mean, rng),
-            "cpu_s": float(sum(p.get("cpu_s", 0.0) for p in parts))}
+            "cpu_s": float(sum(p.get("cpu_s", 0.0) for p in parts)),
+            "returns": [t.get("return") for t in recs]}
 
 
 def _f(x, fmt="{:.3f}"):
     return "-" if x is None else fmt.format(x)
+
+
+def _ret(s: dict) -> str:
+    r = [x for x in s.get("returns") or [] if x is not None]
+    return f"{np.mean(r):.2f}" if r else "-"
+
+
+def _paired(s: dict, ref: np.ndarray, rng) -> str:
+    r = np.array([np.nan if x is None else x for x in s.get("returns") or []], dtype=float)
+    if r.size == 0 or r.size != ref.size or s["label"] == "scheduled-lqr":
+        return "-"
+    d = r - ref
+    lo, hi = _boot(d, np.mean, rng)
+    return f"{np.mean(d):+.2f} [{lo:+.2f}, {hi:+.2f}]"
 
 
 def _label(label: str) -> str:
@@ -279,14 +297,19 @@ def markdown(out: Path) -> str:
               "stays below 2 % of the change; transition J: mean J of the 40 wingbeats after the step over the trim's "
               "J at the new speed; success: in the envelope and settled within 40 wingbeats. 95 % intervals: Wilson "
               "(success), bootstrap (the others).", "",
+              "Return: the episode's summed reward, the task's own objective (a = 0 scores 0.75 per wingbeat while it "
+              "tracks the command at the optimizer's gait), paired trial by trial against the scheduled LQR on the "
+              "same 320 resets (mean difference, 95 % bootstrap interval).", "",
               "| controller | success | settle (wingbeats, median of successes) | transition J / trim J (mean) | "
-              "left the envelope | CPU s |", "|---|---|---|---|---|---|"]
+              "left the envelope | return (mean) | return - scheduled-lqr's | CPU s |", "|---|---|---|---|---|---|---|---|"]
+    ref = np.array(tr.get("scheduled-lqr", {}).get("returns") or [], dtype=float)
+    rng = np.random.default_rng(0)
     for tag, s in tr.items():
         lines.append(f"| {_label(s['label'])} | {s['success_rate']:.3f} [{s['success_ci'][0]:.3f}, {s['success_ci'][1]:.3f}] | "
                      f"{_f(s['settle_wingbeats_median'], '{:g}')} [{_f(s['settle_wingbeats_ci'][0], '{:g}')}, "
                      f"{_f(s['settle_wingbeats_ci'][1], '{:g}')}] | {_f(s['transition_J_ratio_mean'])} "
                      f"[{_f(s['transition_J_ratio_ci'][0])}, {_f(s['transition_J_ratio_ci'][1])}] | "
-                     f"{s['terminated']} | {s['cpu_s']:.0f} |")
+                     f"{s['terminated']} | {_ret(s)} | {_paired(s, ref, rng)} | {s['cpu_s']:.0f} |")
     return "\n".join(lines)
 
 
