@@ -252,8 +252,10 @@ def check_args(args: argparse.Namespace) -> dict[str, Any]:
 
     import flapgym.envs  # noqa: F401  (registers the ids)
 
-    # the ids without their common prefix, so that the one-line error holds them all
-    ids = "flapgym/{" + ", ".join(sorted(k.split("/", 1)[1] for k in gym.registry if k.startswith("flapgym/"))) + "}"
+    # the ids without their common prefix and version, so that the one-line error holds them all
+    names = sorted(k.split("/", 1)[1] for k in gym.registry if k.startswith("flapgym/"))
+    common = "-v0" if all(n.endswith("-v0") for n in names) else ""
+    ids = "flapgym/{" + ", ".join(n[:len(n) - len(common)] for n in names) + "}" + common
     try:
         gym.spec(args.env)
     except gym.error.Error as e:

@@ -21,7 +21,7 @@ def test_train_runs_on_the_cruise_task(tmp_path):
     assert T.main(["--env", "flapgym/MonarchCruise-v0", "--timesteps", "300", "--seed", "0", "--out", str(out),
                    "--quiet"]) == 0
     cfg = yaml.safe_load((out / "config.yml").read_text())
-    assert cfg["algo"] == "ars" and cfg["env_kwargs"] == {}
+    assert cfg["algo"] == "ars" and cfg["env_kwargs"] == {"residual": "scheduled-lqr"}  # residual RL
     from sb3_contrib import ARS
 
     model = ARS.load(str(out / "final_model.zip"), device="cpu")

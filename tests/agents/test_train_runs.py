@@ -211,7 +211,7 @@ AGENT_CASES = [
     ("summarize", ["--cmp", "{cmp_corrupt}", "--out", "o"], ["compare.json", "JSON syntax error"]),
     ("summarize", ["--cmp", "{cmp_corrupt}", "--out", "{afile}"], ["--out", "not a directory"]),
     ("train", ["--seed", "-1", "--out", "o"], ["--seed", "[0, 4294967295]"]),
-    ("train", ["--env", "CartPole-v1", "--out", "o"], ["not a flapgym environment", "MonarchHover-v0", "MonarchHoverGust-v0}"]),
+    ("train", ["--env", "CartPole-v1", "--out", "o"], ["not a flapgym environment", "MonarchHover,", "MonarchHoverGust}-v0"]),
     ("train", ["--env-kwargs", '{{"bogus": 1}}', "--algo", "sac", "--conf", str(SMOKE), "--out", "o"],
      ["--env-kwargs", "unknown argument(s) ['bogus']"]),
     ("train", ["--n-envs", "0", "--out", "o"], ["--n-envs", "[1, 1024]"]),
