@@ -296,23 +296,14 @@ class FreeProblem(Problem):
         self._w_warm = res.z.copy()
         return res.z.copy(), float(res.residual)
 
-    def evaluate(self, u: np.ndarray) -> Evaluation:
-        """Shoot for the periodic free state at u, then fly one wingbeat with the objective
-        (cached by u); ``X`` the position residual, ``w`` the normalised state, ``v0`` its velocity."""
-        u = np.ascontiguousarray(u, dtype=float)
-        key = u.tobytes()
-        ev = self._cache.get(key)
-        if ev is not None:
-            return ev
-        n0 = self.n_sim
+    def _evaluate(self, u: np.ndarray) -> Evaluation:
+        """Shoot for the periodic free state at u, then fly one wingbeat with the objective;
+        ``X`` the position residual, ``w`` the normalised state, ``v0`` its velocity."""
         w, r = self.shoot_state(u)
         F = self.residuals_full(np.concatenate([u, w]))
         ev = Evaluation(u=u.copy(), v0=self.v_of_w(w), shoot_residual=r, X=F[0:2].copy(), E_int=float(F[-2]),
-                        T_int=float(F[-1]), J=float(self.objective(F)), n_sim=self.n_sim - n0)
+                        T_int=float(F[-1]), J=float(self.objective(F)))
         ev.w = w
-        self._cache[key] = ev
-        if len(self._cache) > 64:
-            self._cache.popitem(last=False)
         return ev
 
     @staticmethod

@@ -89,7 +89,8 @@ class Evaluation:
 
     ``v0`` (3,) the periodic initial velocity v*(p) (m/s), ``shoot_residual`` |v(T) - v0|
     after shooting, ``X`` (2,) the position residual x(T) - x(0) - x_f (x and z, m),
-    ``E_int``/``T_int`` the two integrals of eq 19, ``J`` the objective.
+    ``E_int``/``T_int`` the two integrals of eq 19, ``J`` the objective, ``n_sim`` the
+    simulations it took (set by :meth:`Problem.evaluate`).
     """
 
     u: np.ndarray
@@ -99,7 +100,7 @@ class Evaluation:
     E_int: float
     T_int: float
     J: float
-    n_sim: int
+    n_sim: int = 0
 
 
 class Problem:
@@ -307,25 +308,29 @@ class Problem:
         return v, res.residual, {"y_T": res.point.data}
 
     def evaluate(self, u: np.ndarray) -> Evaluation:
-        """Shoot for v*, then fly one wingbeat with the objective (cached by u)."""
+        """:meth:`_evaluate` at u, cached by u (the 64 newest kept); ``n_sim`` the simulations it took."""
         u = np.ascontiguousarray(u, dtype=float)
         key = u.tobytes()
         ev = self._cache.get(key)
         if ev is not None:
             return ev
         n0 = self.n_sim
+        ev = self._evaluate(u)
+        ev.n_sim = self.n_sim - n0
+        self._cache[key] = ev
+        if len(self._cache) > 64:
+            self._cache.popitem(last=False)
+        return ev
+
+    def _evaluate(self, u: np.ndarray) -> Evaluation:
+        """Shoot for v*, then fly one wingbeat with the objective."""
         kin = self.kin(u)
         v, r, _ = self.shoot(kin)
         out = self._flight(kin, v, True)
         x_T = out.x_T[0]
         X = x_T[list(_IV)] - self.target(kin)[list(_IV)]
-        ev = Evaluation(u=u.copy(), v0=v.copy(), shoot_residual=r, X=X.copy(),
-                        E_int=float(out.energy_integral[0]), T_int=float(out.torque_integral[0]), J=float(out.J[0]),
-                        n_sim=self.n_sim - n0)
-        self._cache[key] = ev
-        if len(self._cache) > 64:
-            self._cache.popitem(last=False)
-        return ev
+        return Evaluation(u=u.copy(), v0=v.copy(), shoot_residual=r, X=X.copy(),
+                          E_int=float(out.energy_integral[0]), T_int=float(out.torque_integral[0]), J=float(out.J[0]))
 
     def gradient(self, u: np.ndarray) -> dict[str, np.ndarray]:
         """Reduced gradients at u: ``E_int``, ``T_int`` (n,), ``X`` (2, n), ``v0`` (2, n) (x, z)."""
