@@ -8,7 +8,6 @@ stale figure in a temporary copy of the tree.
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
 import subprocess
@@ -17,15 +16,14 @@ from pathlib import Path
 
 import pytest
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def blocks():
-    spec = importlib.util.spec_from_file_location("flapgym_docs_blocks", ROOT / "benchmarks" / "docs_blocks.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/docs_blocks.py", "flapgym_docs_blocks")
 
 
 @pytest.fixture()

@@ -21,7 +21,6 @@ to 1e-5). The goldens were recorded from cached kernels; ``tests/conftest.py`` r
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
@@ -30,15 +29,14 @@ from pathlib import Path
 
 import pytest
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parent.parent
 GOLDENS = Path(__file__).resolve().parent / "goldens"
 
 
 def _goldens_module():
-    spec = importlib.util.spec_from_file_location("flapgym_goldens", ROOT / "benchmarks" / "goldens.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/goldens.py", "flapgym_goldens")
 
 
 G = _goldens_module()

@@ -16,6 +16,8 @@ from flapgym.cli import main
 from flapgym.errors import FlapgymValueError
 from flapgym.model.task import TaskSpec, flight_velocity, load_task_spec, speed_task
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -131,13 +133,10 @@ def test_shipped_envelope_is_the_results_copy_and_its_gaits_are_periodic():
 def test_docs_envelope_block_is_current():
     """docs/envelope.md's results block is what benchmarks/envelope.py builds from the shipped results
     (regenerate: python benchmarks/envelope.py --write-docs)."""
-    import importlib.util
 
     from flapgym.report.envelope import BEGIN, END
 
-    spec = importlib.util.spec_from_file_location("envelope_bench", ROOT / "benchmarks" / "envelope.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_script("benchmarks/envelope.py", "envelope_bench")
     text = (ROOT / "docs" / "envelope.md").read_text()
     assert BEGIN in text and END in text
     current = text.split(BEGIN, 1)[1].split(END, 1)[0].strip("\n")

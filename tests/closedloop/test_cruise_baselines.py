@@ -12,6 +12,8 @@ import flapgym.envs  # noqa: F401
 from flapgym.baselines.cruise import CRUISE_CONTROLLERS, cruise_controller
 from flapgym.errors import FlapgymValueError
 
+from _scripts import load_script
+
 ID = "flapgym/MonarchCruise-v0"
 
 
@@ -67,12 +69,7 @@ def test_bad_name_and_env():
 
 
 def test_settle_time_of_the_transition_benchmark():
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location("cruise_bench", Path(__file__).resolve().parents[2] / "benchmarks" / "cruise.py")
-    b = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(b)
+    b = load_script("benchmarks/cruise.py", "cruise_bench")
     e = np.array([0.0, 0.0, 0.5, 0.3, 0.05, 0.01, 0.0, 0.0])  # step at boundary 2: wingbeats 3..8
     assert b.settle_wingbeats(e, 2, 0.02) == 4  # wingbeat 6 (the 4th after the step) and on stay in
     assert b.settle_wingbeats(e, 2, 1.0) == 1

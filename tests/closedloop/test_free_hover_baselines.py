@@ -4,21 +4,19 @@ closed-loop multipliers it predicts (within 1e-3), and it holds the trim where o
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def _bench():
-    spec = importlib.util.spec_from_file_location("free_hover_bench", ROOT / "benchmarks" / "free_hover.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/free_hover.py", "free_hover_bench")
 
 
 @pytest.fixture(scope="module")

@@ -12,21 +12,19 @@ Every observation, reward, flag, J, reward term and raw quantity is unchanged to
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
 import sys
 from pathlib import Path
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def _g():
-    spec = importlib.util.spec_from_file_location("flapgym_goldens", ROOT / "benchmarks" / "goldens.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/goldens.py", "flapgym_goldens")
 
 
 def test_env_goldens_differ_only_by_the_documented_semantics(tmp_path):
