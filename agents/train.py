@@ -22,6 +22,14 @@ are reported beside the best one's (``final_model``). SB3's EvalCallback still r
 episode reward over ``--eval-episodes`` episodes with reset noise, ``evaluations.npz``) and
 keeps its best model in ``best_by_reward/best_model.zip``.
 
+Validation (``--validation-episodes N``, or the config's ``validation_episodes``; the
+residual entries of ``ars.yml`` set 32). On a disturbed or commanded task no evaluation is
+a periodic gait, and the EvalCallback's new random episodes rank luck. With N > 0 the policy
+flies the same N resets at training start, every ``--validation-freq`` steps and at the end
+(flapgym.rl.ValidationCallback, ``validation.jsonl``), and
+``best_by_validation/best_model.zip`` is the one with the highest mean return: for residual
+ARS, which starts as its base controller, never below the base on those episodes.
+
 Checkpoints every ``--checkpoint-freq`` steps, every ``--checkpoint-minutes`` of wall time
 and at the end, written atomically (flapgym.rl.AtomicCheckpoint); ``--resume`` continues
 from the newest readable one (a truncated one is skipped with a message).
@@ -60,7 +68,7 @@ ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 DEFAULT_ALGO = "ars"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
-             "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs"}
+             "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs", "validation_episodes"}
 
 
 #: --seed range (numpy's and torch's seeds are 32-bit)
@@ -204,6 +212,11 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--env-kwargs", type=str, default="{}", help="JSON dict passed to gymnasium.make")
     p.add_argument("--eval-freq", type=int, default=5000, help="evaluate every N steps (per env)")
     p.add_argument("--eval-episodes", type=int, default=3)
+    p.add_argument("--validation-episodes", type=int, default=None,
+                   help="keep the policy with the best mean return on this many fixed validation episodes in "
+                        "OUT/best_by_validation (0: off; default: the config's validation_episodes or 0)")
+    p.add_argument("--validation-freq", type=int, default=50000,
+                   help="validate every N steps (all envs; default 50000)")
     p.add_argument("--steady-wingbeats", type=int, default=60,
                    help="wingbeats of the deterministic rollout that selects the best model")
     p.add_argument("--select-dv", type=float, default=1e-3,
@@ -237,7 +250,8 @@ def check_args(args: argparse.Namespace) -> dict[str, Any]:
     for k in ("select_dv", "select_drift", "select_position", "checkpoint_minutes"):
         if not getattr(args, k) > 0:
             raise TrainError(f"--{k.replace('_', '-')} must be > 0, got {getattr(args, k)}")
-    for k in ("eval_freq", "eval_episodes", "checkpoint_freq", "threads"):
+    check_int("--validation-episodes", args.validation_episodes, 0, MAX_N_ENVS)
+    for k in ("eval_freq", "eval_episodes", "checkpoint_freq", "threads", "validation_freq"):
         if getattr(args, k) < 1:
             raise TrainError(f"--{k.replace('_', '-')} must be >= 1, got {getattr(args, k)}")
     if args.budget_min is not None and not args.budget_min > 0:
@@ -335,6 +349,10 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     total = int(args.timesteps or hp.get("n_timesteps", 100000))
     batched = n_envs == population_rows(args.algo, hp)  # ARS: a row per candidate episode
+    n_val = hp.get("validation_episodes", 0) if args.validation_episodes is None else args.validation_episodes
+    if isinstance(n_val, bool) or not isinstance(n_val, int) or not 0 <= n_val <= MAX_N_ENVS:
+        raise TrainError(f"validation_episodes in the hyperparameter file must be an integer from 0 to {MAX_N_ENVS}, "
+                         f"got {n_val!r}")
     resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs,
                 "vec_env": "batched" if batched else "sequential", "n_timesteps": total,
                 "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
@@ -345,14 +363,16 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     from flapgym.cli._checks import FolderLock
 
     with FolderLock(out, "--out", "agents/train.py"):  # a second run on the same --out is refused
-        return _train(args, out, hp, resolved, env_kwargs, n_envs, total, batched, callbacks)
+        return _train(args, out, hp, resolved, env_kwargs, n_envs, total, batched, callbacks, n_val)
 
 
-def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, batched: bool, callbacks):
+def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, batched: bool, callbacks,
+           n_val: int = 0):
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from flapgym.rl import AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, WallClockBudget
+    from flapgym.rl import (AtomicCheckpoint, LearningStartsNotice, SteadyEvalCallback, ValidationCallback,
+                            WallClockBudget)
     from flapgym.rl.algos import WITHOUT_REPLAY_BUFFER
     from flapgym.rl.callbacks import appending_logger, load_latest_checkpoint, restore_eval_log
 
@@ -392,10 +412,13 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
                              eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
                              deterministic=True, verbose=0)
     restore_eval_log(by_reward, out / "evaluations.npz", log=lambda m: print(m, flush=True))  # kept on resume
+    validation = (ValidationCallback(args.env, env_kwargs, out, max(1, args.validation_freq // n_envs), n_val)
+                  if n_val else None)
     callbacks = CallbackList(callbacks + [
         LearningStartsNotice(),
         budget,
         by_reward,
+        *([validation] if validation else []),
         steady,      # evaluates the final policy at the end of training
         checkpoint,  # and the final checkpoint
     ])
@@ -421,6 +444,13 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
                "best_model": {k: steady.best_record.get(k) for k in keys},
                "final_model": {k: steady.final_record.get(k) for k in keys},
                "checkpoints": [f"model_{s}_steps.zip" for s in checkpoint.saved]}
+    if validation is not None:
+        recs, best = validation.records, validation.best_record
+        summary["validation"] = {"episodes": n_val, "seed": validation.seed, "evaluations": len(recs),
+                                 "best_timesteps": best["timesteps"], "best_mean_return": best["mean_return"],
+                                 "start_mean_return": recs[0]["mean_return"],
+                                 "final_mean_return": recs[-1]["mean_return"],
+                                 "model": "best_by_validation/best_model.zip"}
     from flapgym.rl.evaluation import optimizer_reference
 
     ref = optimizer_reference(args.env, env_kwargs)  # the yardstick of the summary's last line
@@ -439,10 +469,13 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
 def describe(summary: dict[str, Any]) -> str:
     """The end of a run in three lines; the last states the learned gait's J against the
     optimizer's gait of the same problem (``summary["optimizer"]``, shipped with flapgym)."""
-    b, f = summary["best_model"], summary["final_model"]
+    b, f, v = summary["best_model"], summary["final_model"], summary.get("validation")
     why = ("the lowest steady J among evaluations that are periodic and hold the start" if b["criteria_met"] else
            "no evaluation was periodic and within reach of the start: this is the final policy")
-    return "\n".join([
+    lines = [] if v is None else [
+        f"{v['model']}: step {v['best_timesteps']}, mean return {v['best_mean_return']:.5g} on {v['episodes']} fixed "
+        f"validation episodes (start {v['start_mean_return']:.5g}, final {v['final_mean_return']:.5g})"]
+    return "\n".join(lines + [
         f"best_model.zip: step {b['timesteps']}, steady J {b['J_mean']:.5g} ({why})",
         f"final_model.zip: step {f['timesteps']}, steady J {f['J_mean']:.5g}, max |dv| {f['dv_max']:.2g} m/s, "
         f"drift {f['position_drift_per_wingbeat_max']:.2g} m/wingbeat, {f['position_error_max']:.3g} m from the start",

@@ -254,9 +254,11 @@ def free_hover_table_notes(rows: list[dict] | None = None) -> list[str]:
                      "`python benchmarks/free_hover.py --table --controllers mpc --write-docs` adds its rows).")
     if not names - {"open-loop", "lqr", "mpc"}:
         notes.append("RL: not in the table yet (`--model PATH.zip [--model-env-kwargs JSON]` adds a trained policy's rows).")
-    cpu = ", ".join(f"{r['regime']} {r['controller']} {r['cpu_s']:.0f} s" for r in rows)
+    full = max((r["trials"] for r in rows), default=0)  # a row on fewer trials (the MPC's) says so
+    cpu = ", ".join(f"{r['regime']} {r['controller']} {r['cpu_s']:.0f} s"
+                    + ("" if r["trials"] == full else f" ({r['trials']} trials)") for r in rows)
     if rows:
-        notes.append(f"CPU seconds per row ({rows[0]['trials']} trials, one core, process time): {cpu}.")
+        notes.append(f"CPU seconds per row ({full} trials unless marked, one core, process time): {cpu}.")
     return notes
 
 

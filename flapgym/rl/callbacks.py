@@ -1,5 +1,6 @@
 """SB3 training callbacks for flapgym: SAC annealing, best model by the task's objective,
-atomic wall-time checkpoints, a wall-time budget and a notice when learning starts."""
+best model on fixed validation episodes, atomic wall-time checkpoints, a wall-time budget
+and a notice when learning starts."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import CSVOutputFormat
 from stable_baselines3.common.utils import LinearSchedule
 
-__all__ = ["SACAnneal", "SteadyEvalCallback", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
+__all__ = ["SACAnneal", "SteadyEvalCallback", "ValidationCallback", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
            "LearningStartsNotice", "appending_logger", "AppendingCSVOutputFormat", "restore_eval_log"]
 
 
@@ -312,6 +313,104 @@ class SteadyEvalCallback(BaseCallback):
 
     def _on_training_end(self) -> None:
         self.final_record = self.evaluate(final=True)
+
+
+class ValidationCallback(BaseCallback):
+    """Keep the policy with the highest mean return on a fixed set of validation episodes.
+
+    SB3's ``EvalCallback`` flies new random episodes at every evaluation, so on a disturbed
+    or commanded task its best model is the one that met the kindest gusts or commands:
+    the spread of returns between draws exceeds what a small change of the policy is
+    worth. Here every evaluation flies the same ``episodes`` resets (reset seeds
+    :func:`flapgym.evaluation.robustness.trial_seeds` of ``seed``; the robustness
+    protocol's seeds give other resets), one row each of the batched vector env, with the
+    deterministic policy, so two evaluations differ only by the policy (common random
+    numbers). The first evaluation is the policy training starts from (for residual
+    actions with ARS's ``zero_policy``, the base controller itself), so the kept policy
+    never scores below it on these episodes.
+
+    Evaluations run at training start, every ``eval_freq`` calls and at training end. Each
+    appends ``{"timesteps", "mean_return", "returns", "lengths", "best"}`` to
+    ``out/validation.jsonl`` (the per-episode returns let two evaluations be paired), and
+    the best so far is ``out/best_by_validation/best_model.zip``, written atomically. A
+    resumed run restores the best record from the log and skips the start evaluation.
+    """
+
+    def __init__(self, env_id: str, env_kwargs: dict[str, Any] | None, out: Path, eval_freq: int,
+                 episodes: int = 32, seed: int = 7000):
+        super().__init__()
+        if int(episodes) < 1:
+            raise ValueError(f"validation episodes must be >= 1, got {episodes}")
+        self.env_id, self.env_kwargs = env_id, dict(env_kwargs or {})
+        self.out, self.eval_freq, self.episodes, self.seed = Path(out), int(eval_freq), int(episodes), int(seed)
+        self.log = self.out / "validation.jsonl"
+        self.path = self.out / "best_by_validation" / "best_model.zip"
+        self.best = -float("inf")
+        self.best_record: dict[str, Any] | None = None
+        self.records: list[dict[str, Any]] = []
+
+    def _init_callback(self) -> None:
+        from flapgym.evaluation.robustness import trial_seeds
+        from flapgym.rl.vec_env import make_sb3_vec_env
+
+        self.rows = self.venv = make_sb3_vec_env(self.env_id, num_envs=self.episodes, seed=self.seed,
+                                                 **self.env_kwargs)
+        self.reset_seeds = trial_seeds(self.seed, self.episodes)
+        if self.log.exists():
+            for line in self.log.read_text().splitlines():
+                rec = json.loads(line)
+                self.records.append(rec)
+                if rec["mean_return"] > self.best:
+                    self.best, self.best_record = rec["mean_return"], rec
+
+    def returns(self) -> tuple[np.ndarray, np.ndarray]:
+        """The current policy's return and length on each validation episode."""
+        from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalization
+
+        venv = self.venv
+        train_env = self.model.get_env()
+        if isinstance(train_env, VecNormalize):  # the policy sees normalised observations
+            if not isinstance(venv, VecNormalize):
+                self.venv = venv = VecNormalize(self.rows, training=False, norm_reward=False)
+            sync_envs_normalization(train_env, venv)
+        self.rows.seed_rows(self.reset_seeds)
+        obs = venv.reset()
+        n = self.episodes
+        ret, length, active = np.zeros(n), np.zeros(n, dtype=np.int64), np.ones(n, dtype=bool)
+        while active.any():
+            action, _ = self.model.predict(obs, deterministic=True)
+            obs, r, dones, _ = venv.step(action)
+            ret[active] += r[active]
+            length[active] += 1
+            active &= ~dones
+        return ret, length
+
+    def evaluate(self, final: bool = False) -> dict[str, Any]:
+        """Evaluate the current policy now, log it and keep it if it is the best."""
+        ret, length = self.returns()
+        rec = {"timesteps": int(self.num_timesteps), "final": final, "mean_return": float(ret.mean()),
+               "returns": ret.tolist(), "lengths": length.tolist()}
+        rec["best"] = rec["mean_return"] > self.best
+        if rec["best"]:
+            self.best, self.best_record = rec["mean_return"], rec
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            _atomic_write(self.path, self.model.save)
+        with open(self.log, "a") as fh:
+            fh.write(json.dumps(rec) + "\n")
+        self.records.append(rec)
+        return rec
+
+    def _on_training_start(self) -> None:
+        if not self.records:
+            self.evaluate()
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.eval_freq == 0:
+            self.evaluate()
+        return True
+
+    def _on_training_end(self) -> None:
+        self.evaluate(final=True)
 
 
 def appending_logger(folder: Path, tensorboard: bool = False):

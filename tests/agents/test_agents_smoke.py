@@ -246,6 +246,8 @@ def test_killed_run_resumes_from_its_checkpoint(tmp_path):
     (["--env", "flapgym/Nope-v0"], "--env 'flapgym/Nope-v0'"),
     (["--timesteps", "0"], "--timesteps must be > 0"),
     (["--env-kwargs", "[1]"], "--env-kwargs must be a JSON object"),
+    (["--validation-episodes", "-1"], "--validation-episodes"),
+    (["--validation-freq", "0"], "--validation-freq must be >= 1"),
 ])
 def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys, args, msg):
     import train as T

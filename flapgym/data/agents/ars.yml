@@ -48,13 +48,19 @@ flapgym/MonarchClimb-v0:
 # task's, hence a third of the flight tasks' exploration (docs/envs.md, MonarchCruise-v0).
 flapgym/MonarchCruise-v0:
   <<: *ars_flight
-  learning_rate: lin_0.01
-  delta_std: lin_0.01
+  # steps 5x smaller than the flight tasks' first residual runs (lin_0.01 both): on the
+  # validation episodes of tuning seed 0 the first lin_0.01 update lost 10 of the scheduled
+  # LQR's ~107 per episode; lin_0.002 / lin_0.005 stayed within 2 of it (docs/envelope.md)
+  learning_rate: lin_0.002
+  delta_std: lin_0.005
   # residual RL: the action corrects the gain-scheduled LQR (residual=scheduled-lqr,
   # flapgym.envs.residual), so zero_policy starts from that baseline (settles in 3 wingbeats at
   # 1.02 x the optimizer's J) instead of the open loop, which a 15-minute run from zero left
   # settling in 19 wingbeats (tuning seed 0, docs/envelope.md)
   env_kwargs: {residual: scheduled-lqr}
+  # the shipped model: the best of the policies (the start, i.e. the scheduled LQR, included)
+  # on 32 fixed validation episodes (agents/train.py, best_by_validation/best_model.zip)
+  validation_episodes: 32
 
 # The gust tasks, as residual RL: the action corrects the LQR (residual=lqr,
 # flapgym.envs.residual), so zero_policy starts as the LQR and a linear policy a = W obs + b is
@@ -74,10 +80,17 @@ flapgym/MonarchHoverGust-v0: &ars_gust
 
 # The free hover with kicks and gusts (22 actions incl. the left-right wing differences): the
 # LQR is the 12-state free-thorax design (docs/closed_loop.md, Free hover).
-flapgym/MonarchFreeHoverGust-v0: *ars_gust
+flapgym/MonarchFreeHoverGust-v0: &ars_free
+  <<: *ars_gust
+  # 5x smaller steps than the gust task's: the free LQR is a 22-input x 33-observation gain, a
+  # residual step of the gust task's size moves it far from the LQR (docs/closed_loop.md)
+  learning_rate: lin_0.004
+  delta_std: lin_0.005
+  # the shipped model: the best on 32 fixed validation episodes, the start (the LQR) included
+  validation_episodes: 32
 
 # The hard regime (doubled kicks, sensor noise, the insect +-10 % per episode): the same
 # residual RL on the free-thorax LQR, which is designed on the nominal insect. The observation
 # carries the previous (flown) action, so a linear policy can also feed it back: a linear filter
 # over wingbeats, which an integral correction of a steady lift error needs.
-flapgym/MonarchFreeHoverHard-v0: *ars_gust
+flapgym/MonarchFreeHoverHard-v0: *ars_free
