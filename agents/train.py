@@ -353,10 +353,11 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     if isinstance(n_val, bool) or not isinstance(n_val, int) or not 0 <= n_val <= MAX_N_ENVS:
         raise TrainError(f"validation_episodes in the hyperparameter file must be an integer from 0 to {MAX_N_ENVS}, "
                          f"got {n_val!r}")
+    validation = {"episodes": n_val, "every_steps": args.validation_freq} if n_val else None
     resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs,
                 "vec_env": "batched" if batched else "sequential", "n_timesteps": total,
                 "env_kwargs": env_kwargs, "hyperparams": hp, "torch_threads": args.threads,
-                "torch_version": str(torch.__version__)}
+                "torch_version": str(torch.__version__), "validation": validation}
     callbacks = config_callbacks(hp)  # before any output: a bad entry is an argument error
     check_env_kwargs(args.env, env_kwargs)
     check_run_folder(out, resolved, args.resume)

@@ -48,9 +48,10 @@ flapgym/MonarchClimb-v0:
 # task's, hence a third of the flight tasks' exploration (docs/envs.md, MonarchCruise-v0).
 flapgym/MonarchCruise-v0:
   <<: *ars_flight
-  # steps 5x smaller than the flight tasks' first residual runs (lin_0.01 both): on the
-  # validation episodes of tuning seed 0 the first lin_0.01 update lost 10 of the scheduled
-  # LQR's ~107 per episode; lin_0.002 / lin_0.005 stayed within 2 of it (docs/envelope.md)
+  # steps 5x smaller than the first residual runs' (lin_0.01 both): on the validation
+  # episodes of tuning seed 5 the first lin_0.01 update lost 10 of the scheduled LQR's 107 per
+  # episode; at lin_0.002 / lin_0.005 tuning seed 0 stayed within 2 of its start
+  # (benchmarks/results/rl_tuning/)
   learning_rate: lin_0.002
   delta_std: lin_0.005
   # residual RL: the action corrects the gain-scheduled LQR (residual=scheduled-lqr,
