@@ -22,9 +22,10 @@ are reported beside the best one's (``final_model``). SB3's EvalCallback still r
 episode reward over ``--eval-episodes`` episodes with reset noise, ``evaluations.npz``) and
 keeps its best model in ``best_by_reward/best_model.zip``.
 
-Validation (``--validation-episodes N``, or the config's ``validation_episodes``; the
-residual entries of ``ars.yml`` set 32). On a disturbed or commanded task no evaluation is
-a periodic gait, and the EvalCallback's new random episodes rank luck. With N > 0 the policy
+Validation (``--validation-episodes N``; by default 32 when the env keywords set
+``residual``, as the gust, cruise and free-hover entries of ``ars.yml`` do, else 0). On a
+disturbed or commanded task no evaluation is a periodic gait, and the EvalCallback's new
+random episodes rank luck. With N > 0 the policy
 flies the same N resets at training start, every ``--validation-freq`` steps and at the end
 (flapgym.rl.ValidationCallback, ``validation.jsonl``), and
 ``best_by_validation/best_model.zip`` is the one with the highest mean return: for residual
@@ -68,7 +69,7 @@ ALGOS = ("ppo", "sac", "td3", "tqc", "crossq", "ars")
 DEFAULT_ALGO = "ars"
 # keys of the rl-zoo3 files that are not constructor arguments of the algorithm
 _ZOO_ONLY = {"n_timesteps", "n_envs", "normalize", "noise_type", "noise_std", "env_wrapper", "frame_stack",
-             "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs", "validation_episodes"}
+             "callback", "vec_env_wrapper", "normalize_kwargs", "env_kwargs"}
 
 
 #: --seed range (numpy's and torch's seeds are 32-bit)
@@ -112,6 +113,18 @@ def merged_env_kwargs(hp: dict[str, Any], cli: dict[str, Any]) -> dict[str, Any]
     if not isinstance(conf, dict):
         raise TrainError(f"env_kwargs in the hyperparameter file must be a mapping, got {conf!r}")
     return {**conf, **cli}
+
+
+#: --validation-episodes when it is not given and the run trains residual actions
+VALIDATION_EPISODES = 32
+
+
+def default_validation_episodes(env_kwargs: dict[str, Any]) -> int:
+    """--validation-episodes when it is not given: :data:`VALIDATION_EPISODES` for residual
+    actions (``residual=`` in the env keywords: the kept policy is then never below the base
+    controller on the validation episodes), 0 (off) otherwise. A default of train.py, not a
+    config key, because rl-zoo3 hands every key it does not know to the algorithm."""
+    return VALIDATION_EPISODES if env_kwargs.get("residual") else 0
 
 
 def population_rows(algo: str, hp: dict[str, Any]) -> int | None:
@@ -214,7 +227,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--eval-episodes", type=int, default=3)
     p.add_argument("--validation-episodes", type=int, default=None,
                    help="keep the policy with the best mean return on this many fixed validation episodes in "
-                        "OUT/best_by_validation (0: off; default: the config's validation_episodes or 0)")
+                        f"OUT/best_by_validation (0: off; default {VALIDATION_EPISODES} with residual=, else 0)")
     p.add_argument("--validation-freq", type=int, default=50000,
                    help="validate every N steps (all envs; default 50000)")
     p.add_argument("--steady-wingbeats", type=int, default=60,
@@ -314,6 +327,9 @@ def check_run_folder(out: Path, resolved: dict[str, Any], resume: bool) -> None:
     if not resume:
         raise TrainError(f"--out {str(out)!r} already holds a training run ({label}): --resume continues it, "
                          f"or choose another --out")
+    ov, nv = ((c.get("validation") or {}).get("episodes", 0) for c in (old, resolved))
+    if ov != nv:  # the best so far was chosen on the run's validation episodes
+        raise TrainError(f"--resume: the run validates on {ov} episodes, {nv} now; pass --validation-episodes {ov}")
     for k in RUN_IDENTITY:
         a, b = old.get(k), resolved[k]
         if k == "hyperparams" and isinstance(a, dict):  # --timesteps may change on resume
@@ -349,10 +365,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     total = int(args.timesteps or hp.get("n_timesteps", 100000))
     batched = n_envs == population_rows(args.algo, hp)  # ARS: a row per candidate episode
-    n_val = hp.get("validation_episodes", 0) if args.validation_episodes is None else args.validation_episodes
-    if isinstance(n_val, bool) or not isinstance(n_val, int) or not 0 <= n_val <= MAX_N_ENVS:
-        raise TrainError(f"validation_episodes in the hyperparameter file must be an integer from 0 to {MAX_N_ENVS}, "
-                         f"got {n_val!r}")
+    n_val = default_validation_episodes(env_kwargs) if args.validation_episodes is None else args.validation_episodes
     validation = {"episodes": n_val, "every_steps": args.validation_freq} if n_val else None
     resolved = {"env_id": args.env, "algo": args.algo, "seed": args.seed, "n_envs": n_envs,
                 "vec_env": "batched" if batched else "sequential", "n_timesteps": total,

@@ -20,7 +20,9 @@ episode e:
 Reported per direction: the mean of d over the episodes and its spread between episodes, their
 ratio (the signal-to-noise ratio of one episode's difference; with k episodes per candidate,
 sqrt(k) times it), the number of episodes per candidate that a ratio of 1 would take, and the
-mean curvature. Written to ``benchmarks/results/rl_signal/<env name>.json``.
+mean curvature. The env keywords are the ``ars.yml`` entry's (the reward ARS trains on), sigma
+its ``delta_std`` start unless given. Written to
+``benchmarks/results/rl_signal/<env name>-sigma<sigma>.json``.
 """
 
 from __future__ import annotations
@@ -59,13 +61,14 @@ def fly(env_id: str, env_kwargs: dict, W: np.ndarray, b: np.ndarray, seeds: list
     return ret
 
 
-def measure(env_id: str, residual: str, directions: int, delta_std: float, episodes: int, seed: int) -> dict:
+def measure(env_id: str, residual: str | None, directions: int, delta_std: float, episodes: int, seed: int,
+            env_kwargs: dict | None = None) -> dict:
     import gymnasium as gym
 
     import flapgym.envs  # noqa: F401
     from flapgym.evaluation.robustness import trial_seeds
 
-    kw = {"residual": residual} if residual else {}
+    kw = {**(env_kwargs or {}), **({"residual": residual} if residual else {})}
     probe = gym.make(env_id, **kw)
     na, no = probe.action_space.shape[0], probe.observation_space.shape[0]
     probe.close()
@@ -85,7 +88,7 @@ def measure(env_id: str, residual: str, directions: int, delta_std: float, episo
     per_dir = [{"mean_difference": float(mean[i]), "difference_spread": float(spread[i]), "snr_one_episode": float(snr[i]),
                 "episodes_for_snr_1": float(1 / snr[i] ** 2) if snr[i] > 0 else None,
                 "curvature_mean": float(c[i].mean())} for i in range(directions)]
-    return {"env": env_id, "residual": residual or None, "policy": f"linear, {na} x {no} + {na} parameters",
+    return {"env": env_id, "residual": residual or None, "env_kwargs": kw, "policy": f"linear, {na} x {no} + {na} parameters",
             "delta_std": delta_std, "directions": directions, "episodes": episodes, "seed": seed,
             "start_return_mean": float(R0.mean()), "start_return_spread": float(R0.std(ddof=1)),
             "snr_one_episode_median": float(np.nanmedian(snr)),
@@ -111,8 +114,9 @@ def main(argv=None) -> int:
     import yaml
 
     conf = yaml.safe_load((Path(__file__).resolve().parents[1] / "configs" / "agents" / "ars.yml").read_text())
-    hp = conf.get(a.env, {})
-    residual = a.residual if a.residual is not None else (hp.get("env_kwargs") or {}).get("residual")
+    hp = conf.get(a.env, conf["default"])  # as agents/train.py reads it
+    env_kwargs = dict(hp.get("env_kwargs") or {})  # the reward ARS trains on
+    residual = a.residual if a.residual is not None else env_kwargs.get("residual")
     sigma = a.delta_std
     if sigma is None:
         v = hp.get("delta_std", 0.05)
@@ -122,7 +126,8 @@ def main(argv=None) -> int:
             p.error(f"--{k} must be >= 2, got {getattr(a, k)}")
     if not sigma > 0:
         p.error(f"--delta-std must be > 0, got {sigma}")
-    out = measure(a.env, residual, a.directions, sigma, a.episodes, a.seed)
+    env_kwargs.pop("residual", None)
+    out = measure(a.env, residual, a.directions, sigma, a.episodes, a.seed, env_kwargs)
     a.out.mkdir(parents=True, exist_ok=True)
     path = a.out / f"{a.env.split('/')[-1]}-sigma{sigma:g}.json"
     path.write_text(json.dumps(out, indent=1) + "\n")

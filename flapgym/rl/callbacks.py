@@ -17,7 +17,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import CSVOutputFormat
 from stable_baselines3.common.utils import LinearSchedule
 
-__all__ = ["SACAnneal", "SteadyEvalCallback", "ValidationCallback", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
+__all__ = ["SACAnneal", "SteadyEvalCallback", "ValidationCallback", "read_log", "AtomicCheckpoint", "load_latest_checkpoint", "WallClockBudget",
            "LearningStartsNotice", "appending_logger", "AppendingCSVOutputFormat", "restore_eval_log"]
 
 
@@ -243,6 +243,28 @@ def load_latest_checkpoint(folder: Path, algo_cls, env=None, device: str = "cpu"
     return None, 0, None
 
 
+def read_log(path: Path, log=print) -> list[dict[str, Any]]:
+    """The records of a JSON-lines log written by the evaluation callbacks; a line that does
+    not parse (a kill mid-append) is skipped with a message and the file is made to end in a
+    newline, so the next append starts a line of its own."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    text = path.read_text()
+    out = []
+    for i, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:
+            log(f"{path.name}: line {i} is cut short or unreadable; skipped")
+    if text and not text.endswith("\n"):
+        with open(path, "a") as fh:
+            fh.write("\n")
+    return out
+
+
 class SteadyEvalCallback(BaseCallback):
     """Keep the policy with the lowest steady J among periodic evaluations that hold the start.
 
@@ -275,12 +297,10 @@ class SteadyEvalCallback(BaseCallback):
         from flapgym.rl.evaluation import make_eval_env
 
         self.env = make_eval_env(self.env_id, self.env_kwargs, self.wingbeats)
-        if self.log.exists():  # a resumed run keeps the best found before
-            for line in self.log.read_text().splitlines():
-                rec = json.loads(line)
-                if rec.get("best"):
-                    self.best_record = rec
-                    self.best = rec["J_mean"] if rec.get("criteria_met", True) else float("inf")
+        for rec in read_log(self.log):  # a resumed run keeps the best found before
+            if rec.get("best"):
+                self.best_record = rec
+                self.best = rec["J_mean"] if rec.get("criteria_met", True) else float("inf")
 
     def evaluate(self, final: bool = False) -> dict[str, Any]:
         """Evaluate the current policy now, log it and keep it if it is the best."""
@@ -330,10 +350,11 @@ class ValidationCallback(BaseCallback):
     never scores below it on these episodes.
 
     Evaluations run at training start, every ``eval_freq`` calls and at training end. Each
-    appends ``{"timesteps", "mean_return", "returns", "lengths", "best"}`` to
+    appends ``{"timesteps", "final", "seed", "mean_return", "returns", "lengths", "best"}`` to
     ``out/validation.jsonl`` (the per-episode returns let two evaluations be paired), and
     the best so far is ``out/best_by_validation/best_model.zip``, written atomically. A
-    resumed run restores the best record from the log and skips the start evaluation.
+    resumed run restores the best record from the log and skips the start evaluation; a log
+    of other validation episodes (their number or seed) is refused.
     """
 
     def __init__(self, env_id: str, env_kwargs: dict[str, Any] | None, out: Path, eval_freq: int,
@@ -356,23 +377,28 @@ class ValidationCallback(BaseCallback):
         self.rows = self.venv = make_sb3_vec_env(self.env_id, num_envs=self.episodes, seed=self.seed,
                                                  **self.env_kwargs)
         self.reset_seeds = trial_seeds(self.seed, self.episodes)
-        if self.log.exists():
-            for line in self.log.read_text().splitlines():
-                rec = json.loads(line)
-                self.records.append(rec)
-                if rec["mean_return"] > self.best:
-                    self.best, self.best_record = rec["mean_return"], rec
+        for rec in read_log(self.log):  # a resumed run: the best of the same episodes found before
+            if len(rec.get("returns", ())) != self.episodes or rec.get("seed", self.seed) != self.seed:
+                raise ValueError(f"{self.log}: its evaluations flew other validation episodes "
+                                 f"({len(rec.get('returns', ()))} of seed {rec.get('seed')}) than this run's "
+                                 f"{self.episodes} of seed {self.seed}")
+            self.records.append(rec)
+            if rec["mean_return"] > self.best:
+                self.best, self.best_record = rec["mean_return"], rec
 
     def returns(self) -> tuple[np.ndarray, np.ndarray]:
         """The current policy's return and length on each validation episode."""
-        from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalization
+        import copy
+
+        from stable_baselines3.common.vec_env import VecNormalize
 
         venv = self.venv
-        train_env = self.model.get_env()
-        if isinstance(train_env, VecNormalize):  # the policy sees normalised observations
+        vn = self.model.get_vec_normalize_env()
+        if vn is not None:  # the policy sees observations normalised as in training
             if not isinstance(venv, VecNormalize):
-                self.venv = venv = VecNormalize(self.rows, training=False, norm_reward=False)
-            sync_envs_normalization(train_env, venv)
+                self.venv = venv = VecNormalize(self.rows, training=False, norm_obs=vn.norm_obs, norm_reward=False,
+                                                clip_obs=vn.clip_obs, epsilon=vn.epsilon)
+            venv.obs_rms = copy.deepcopy(vn.obs_rms)
         self.rows.seed_rows(self.reset_seeds)
         obs = venv.reset()
         n = self.episodes
@@ -388,9 +414,9 @@ class ValidationCallback(BaseCallback):
     def evaluate(self, final: bool = False) -> dict[str, Any]:
         """Evaluate the current policy now, log it and keep it if it is the best."""
         ret, length = self.returns()
-        rec = {"timesteps": int(self.num_timesteps), "final": final, "mean_return": float(ret.mean()),
-               "returns": ret.tolist(), "lengths": length.tolist()}
-        rec["best"] = rec["mean_return"] > self.best
+        rec = {"timesteps": int(self.num_timesteps), "final": final, "seed": self.seed,
+               "mean_return": float(ret.mean()), "returns": ret.tolist(), "lengths": length.tolist()}
+        rec["best"] = self.best_record is None or rec["mean_return"] > self.best  # the first always stands
         if rec["best"]:
             self.best, self.best_record = rec["mean_return"], rec
             self.path.parent.mkdir(parents=True, exist_ok=True)

@@ -59,9 +59,6 @@ flapgym/MonarchCruise-v0:
   # 1.02 x the optimizer's J) instead of the open loop, which a 15-minute run from zero left
   # settling in 19 wingbeats (tuning seed 0, docs/envelope.md)
   env_kwargs: {residual: scheduled-lqr}
-  # the shipped model: the best of the policies (the start, i.e. the scheduled LQR, included)
-  # on 32 fixed validation episodes (agents/train.py, best_by_validation/best_model.zip)
-  validation_episodes: 32
 
 # The gust tasks, as residual RL: the action corrects the LQR (residual=lqr,
 # flapgym.envs.residual), so zero_policy starts as the LQR and a linear policy a = W obs + b is
@@ -87,8 +84,6 @@ flapgym/MonarchFreeHoverGust-v0: &ars_free
   # residual step of the gust task's size moves it far from the LQR (docs/closed_loop.md)
   learning_rate: lin_0.004
   delta_std: lin_0.005
-  # the shipped model: the best on 32 fixed validation episodes, the start (the LQR) included
-  validation_episodes: 32
 
 # The hard regime (doubled kicks, sensor noise, the insect +-10 % per episode): the same
 # residual RL on the free-thorax LQR, which is designed on the nominal insect. The observation
