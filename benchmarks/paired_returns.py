@@ -1,7 +1,7 @@
 """Episode returns of several controllers on the same resets, paired against the first.
 
     python benchmarks/paired_returns.py --env flapgym/MonarchFreeHoverHard-v0 \\
-        --controller lqr benchmarks/results/closed_loop/models/ars-fhard-res-s100/final_model.zip [--trials 64] [--seed 20]
+        --controller lqr benchmarks/results/closed_loop/models/ars-fhard-res-s100/best_model.zip [--trials 64] [--seed 20]
 
 Each controller flies ``--trials`` whole episodes of the env (its registered length), trial i
 reset with the robustness protocol's trial seed i of ``--seed``

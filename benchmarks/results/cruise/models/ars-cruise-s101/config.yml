@@ -12,8 +12,8 @@ hyperparams:
   n_envs: 16
   n_delta: 8
   n_top: 4
-  learning_rate: lin_0.01
-  delta_std: lin_0.01
+  learning_rate: lin_0.002
+  delta_std: lin_0.005
   n_eval_episodes: 1
   zero_policy: true
   normalize: false
@@ -21,5 +21,6 @@ hyperparams:
     with_bias: true
   env_kwargs:
     residual: scheduled-lqr
+  validation_episodes: 32
 torch_threads: 1
 torch_version: 2.13.0+cpu
