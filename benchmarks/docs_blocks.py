@@ -340,7 +340,29 @@ def block_free_mpc() -> str:
     return "\n".join(lines)
 
 
+def block_rl_signal() -> str:
+    """What one ARS step can see at the base controller (benchmarks/ars_signal.py), per task."""
+    files = sorted((RESULTS / "rl_signal").glob("*.json"))
+    if not files:
+        return "(not measured yet: `python benchmarks/ars_signal.py --env ID`)"
+    out = ["| task (residual base) | policy | sigma | start return (spread over episodes) | |mean R+ - R-| (median) | "
+           "one-episode SNR (median) | episodes per candidate for SNR 1 | curvature (R+ + R-)/2 - R0 | CPU s |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for f in files:
+        d = json.loads(f.read_text())
+        out.append(f"| `{d['env']}` ({d['residual'] or 'none'}) | {d['policy']} | {d['delta_std']:g} | "
+                   f"{d['start_return_mean']:.4g} ({d['start_return_spread']:.3g}) | {d['abs_mean_difference_median']:.3g} | "
+                   f"{d['snr_one_episode_median']:.3g} | {d['episodes_for_snr_1_median']:.3g} | {d['curvature_mean']:.3g} | "
+                   f"{d['cpu_s']:.0f} |")
+    d = json.loads(files[0].read_text())
+    out += ["", f"{d['directions']} random directions, {d['episodes']} episodes each (trial seeds of protocol seed "
+            f"{d['seed']}), sigma the `ars.yml` entry's starting `delta_std`; one core, process time "
+            f"(`benchmarks/results/rl_signal/`)."]
+    return "\n".join(out)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
+    "rl-signal": block_rl_signal,
     "free-hover": block_free_hover, "free-hover-table": block_free_hover_table,
     "free-hover-ablation": block_free_hover_ablation, "free-mpc": block_free_mpc,
     "rl-protocol": block_rl_protocol, "optimizer-table": block_optimizer_table, "quick-train": block_quick_train,
