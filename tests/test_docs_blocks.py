@@ -65,7 +65,7 @@ def test_a_stale_block_fails(blocks, tree):
 
 
 @pytest.mark.parametrize("planted, what", [
-    ("The shipped default reached 1.0123 x the optimizer's J.", "ratio '1.0123 x'"),
+    ("The shipped default reached 9.8765 x the optimizer's J.", "ratio '9.8765 x'"),
     ("ARS held position with an RMS of 0.318 cm.", "RMS"),
     ("The LQR settles in 37-39 wingbeats.", "settle"),
     ("Flown open loop, the gait recovers 31.7 % of the trials.", "success"),
