@@ -44,21 +44,16 @@ def fly(env_id: str, env_kwargs: dict, W: np.ndarray, b: np.ndarray, seeds: list
     import gymnasium as gym
 
     import flapgym.envs  # noqa: F401
+    from flapgym.evaluation.robustness import first_episode_returns
 
-    n = len(seeds)
-    venv = gym.make_vec(env_id, num_envs=n, **env_kwargs)
+    venv = gym.make_vec(env_id, num_envs=len(seeds), **env_kwargs)
+    W32, b32 = W.astype(np.float32), b.astype(np.float32)
     try:
-        obs, _ = venv.reset(seed=seeds)
-        W32, b32 = W.astype(np.float32), b.astype(np.float32)
-        ret, alive = np.zeros(n), np.ones(n, bool)
-        while alive.any():
-            a = np.clip(np.einsum("rao,ro->ra", W32, obs.astype(np.float32)) + b32, -1.0, 1.0)
-            obs, r, te, tr, _ = venv.step(a)
-            ret[alive] += r[alive]
-            alive &= ~(te | tr)
+        return first_episode_returns(
+            venv, lambda obs, first: np.clip(np.einsum("rao,ro->ra", W32, obs.astype(np.float32)) + b32, -1.0, 1.0),
+            seeds)
     finally:
         venv.close()
-    return ret
 
 
 def measure(env_id: str, residual: str | None, directions: int, delta_std: float, episodes: int, seed: int,

@@ -30,24 +30,17 @@ def returns(controller: str, env_id: str, trials: int, seed: int) -> np.ndarray:
     import gymnasium as gym
 
     import flapgym.envs  # noqa: F401
-    from flapgym.evaluation.robustness import load_controller, trial_seeds
+    from flapgym.evaluation.robustness import first_episode_returns, load_controller, trial_seeds
 
     venv = gym.make_vec(env_id, num_envs=trials)
     try:
         _, ctrl = load_controller(controller, venv)
-        obs, _ = venv.reset(seed=trial_seeds(seed, trials))
-        ret = np.zeros(trials)
-        alive = np.ones(trials, bool)
         starts = np.ones(trials, bool)
-        while alive.any():
-            a, _ = ctrl.predict(obs, episode_start=starts, deterministic=True)
-            starts[:] = False
-            obs, r, te, tr, _ = venv.step(a)
-            ret[alive] += r[alive]
-            alive &= ~(te | tr)
+        return first_episode_returns(
+            venv, lambda obs, first: ctrl.predict(obs, episode_start=starts & first, deterministic=True)[0],
+            trial_seeds(seed, trials))
     finally:
         venv.close()
-    return ret
 
 
 def main(argv=None) -> int:

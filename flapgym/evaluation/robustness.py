@@ -59,7 +59,7 @@ import numpy as np
 from flapgym.errors import FlapgymValueError
 
 __all__ = ["OpenLoopController", "SuccessCriterion", "RobustnessResult", "evaluate", "load_controller",
-           "wilson_interval", "plot_results", "DEFAULT_ENV", "trial_seeds"]
+           "wilson_interval", "plot_results", "DEFAULT_ENV", "trial_seeds", "first_episode_returns"]
 
 DEFAULT_ENV = "flapgym/MonarchHoverGust-v0"
 _BOOT = 2000
@@ -303,6 +303,22 @@ def _trial_seeds(seed: int, n: int) -> list[int]:
 
 #: the reset seeds of a protocol seed's ``n`` trials: trial i gets ``SeedSequence([seed, i])``'s first word
 trial_seeds = _trial_seeds
+
+
+def first_episode_returns(venv: Any, act: Any, seeds: list[int]) -> np.ndarray:
+    """Each row's summed reward over its first episode: the rows of the Gymnasium vector env
+    ``venv`` reset with ``seeds`` (one each), then every wingbeat flies ``act(obs, first)``
+    (``first``: whether this is the episode's first action) until every row has ended once; a
+    row that ends keeps stepping (autoreset), uncounted."""
+    obs, _ = venv.reset(seed=list(seeds))
+    n = len(seeds)
+    ret, alive, first = np.zeros(n), np.ones(n, bool), True
+    while alive.any():
+        obs, r, te, tr, _ = venv.step(act(obs, first))
+        first = False
+        ret[alive] += r[alive]
+        alive &= ~(te | tr)
+    return ret
 
 
 def _settle_boundary(good: np.ndarray, last: int) -> int | None:
