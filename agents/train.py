@@ -377,11 +377,10 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     from flapgym.cli._checks import FolderLock
 
     with FolderLock(out, "--out", "agents/train.py"):  # a second run on the same --out is refused
-        return _train(args, out, hp, resolved, env_kwargs, n_envs, total, batched, callbacks, n_val)
+        return _train(args, out, hp, resolved, env_kwargs, n_envs, total, batched, callbacks)
 
 
-def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, batched: bool, callbacks,
-           n_val: int = 0):
+def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, batched: bool, callbacks):
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -426,8 +425,9 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
                              eval_freq=max(1, args.eval_freq // n_envs), n_eval_episodes=args.eval_episodes,
                              deterministic=True, verbose=0)
     restore_eval_log(by_reward, out / "evaluations.npz", log=lambda m: print(m, flush=True))  # kept on resume
-    validation = (ValidationCallback(args.env, env_kwargs, out, max(1, args.validation_freq // n_envs), n_val)
-                  if n_val else None)
+    val = resolved["validation"]  # None: off
+    validation = (ValidationCallback(args.env, env_kwargs, out, max(1, val["every_steps"] // n_envs), val["episodes"])
+                  if val else None)
     callbacks = CallbackList(callbacks + [
         LearningStartsNotice(),
         budget,
@@ -460,7 +460,7 @@ def _train(args, out: Path, hp, resolved, env_kwargs, n_envs: int, total: int, b
                "checkpoints": [f"model_{s}_steps.zip" for s in checkpoint.saved]}
     if validation is not None:
         recs, best = validation.records, validation.best_record
-        summary["validation"] = {"episodes": n_val, "seed": validation.seed, "evaluations": len(recs),
+        summary["validation"] = {"episodes": validation.episodes, "seed": validation.seed, "evaluations": len(recs),
                                  "best_timesteps": best["timesteps"], "best_mean_return": best["mean_return"],
                                  "start_mean_return": recs[0]["mean_return"],
                                  "final_mean_return": recs[-1]["mean_return"],

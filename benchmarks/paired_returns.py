@@ -35,9 +35,8 @@ def returns(controller: str, env_id: str, trials: int, seed: int) -> np.ndarray:
     venv = gym.make_vec(env_id, num_envs=trials)
     try:
         _, ctrl = load_controller(controller, venv)
-        starts = np.ones(trials, bool)
         return first_episode_returns(
-            venv, lambda obs, first: ctrl.predict(obs, episode_start=starts & first, deterministic=True)[0],
+            venv, lambda obs, first: ctrl.predict(obs, episode_start=np.full(trials, first), deterministic=True)[0],
             trial_seeds(seed, trials))
     finally:
         venv.close()

@@ -366,9 +366,13 @@ class ValidationCallback(BaseCallback):
         self.out, self.eval_freq, self.episodes, self.seed = Path(out), int(eval_freq), int(episodes), int(seed)
         self.log = self.out / "validation.jsonl"
         self.path = self.out / "best_by_validation" / "best_model.zip"
-        self.best = -float("inf")
         self.best_record: dict[str, Any] | None = None
         self.records: list[dict[str, Any]] = []
+
+    @property
+    def best(self) -> float:
+        """The best mean return so far (-inf before the first evaluation)."""
+        return -float("inf") if self.best_record is None else self.best_record["mean_return"]
 
     def _init_callback(self) -> None:
         from flapgym.evaluation.robustness import trial_seeds
@@ -384,7 +388,7 @@ class ValidationCallback(BaseCallback):
                                  f"{self.episodes} of seed {self.seed}")
             self.records.append(rec)
             if rec["mean_return"] > self.best:
-                self.best, self.best_record = rec["mean_return"], rec
+                self.best_record = rec
 
     def returns(self) -> tuple[np.ndarray, np.ndarray]:
         """The current policy's return and length on each validation episode."""
@@ -418,7 +422,7 @@ class ValidationCallback(BaseCallback):
                "mean_return": float(ret.mean()), "returns": ret.tolist(), "lengths": length.tolist()}
         rec["best"] = self.best_record is None or rec["mean_return"] > self.best  # the first always stands
         if rec["best"]:
-            self.best, self.best_record = rec["mean_return"], rec
+            self.best_record = rec
             self.path.parent.mkdir(parents=True, exist_ok=True)
             _atomic_write(self.path, self.model.save)
         with open(self.log, "a") as fh:

@@ -44,7 +44,7 @@ def _check_validation(out):
     import numpy as np
 
     from flapgym.baselines.cruise import cruise_controller
-    from flapgym.evaluation.robustness import trial_seeds
+    from flapgym.evaluation.robustness import first_episode_returns, trial_seeds
 
     recs = [json.loads(line) for line in (out / "validation.jsonl").read_text().splitlines()]
     assert [r["timesteps"] for r in recs[:2]] == [0, 1200] and recs[-1]["final"]
@@ -58,12 +58,7 @@ def _check_validation(out):
     env = gym.make_vec("flapgym/MonarchCruise-v0", num_envs=2)
     try:
         ctrl = cruise_controller("scheduled-lqr", env)
-        obs, _ = env.reset(seed=trial_seeds(7000, 2))
-        ret, active = np.zeros(2), np.ones(2, bool)
-        while active.any():
-            obs, r, term, trunc, _ = env.step(ctrl.predict(obs)[0])
-            ret[active] += r[active]
-            active &= ~(term | trunc)
+        ret = first_episode_returns(env, lambda obs, first: ctrl.predict(obs)[0], trial_seeds(7000, 2))
     finally:
         env.close()
     np.testing.assert_allclose(recs[0]["returns"], ret, rtol=1e-5)  # float32 rewards in SB3
